@@ -1,0 +1,14 @@
+//! heelstrike: impulses at heel strike in human walking, on the ground and on a treadmill.
+//!
+//! The closed-form model of So, Yi & Han (2008) ([`impulse`]) on a planar 7-link body
+//! ([`model`], [`posture`]), for impact scenarios read from files ([`scenario`]).
+
+pub mod error;
+pub mod impulse;
+pub mod model;
+pub mod posture;
+pub mod report;
+pub mod scenario;
+pub mod tree;
+
+pub use error::{Error, Result};

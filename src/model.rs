@@ -1,0 +1,323 @@
+//! Body models as data: the 7-link planar human (trunk, two thighs, two shanks, two feet).
+//!
+//! A model file (`models/*.toml`) gives one set of segment parameters for the trunk and one for each
+//! leg segment (both legs are the same), the foot's contact geometry and the anatomical joint ranges.
+//! Loading validates every value once; afterwards a [`Model`] is read-only.
+//!
+//! Segment frames (used everywhere downstream): the origin is the segment's proximal joint (the hip
+//! for the trunk and the thigh, the knee for the shank, the ankle for the foot), and at a segment
+//! angle of 0 the body stands upright: the trunk points up (+y), thigh and shank point down (−y),
+//! the foot's sole is horizontal, `ankle_height_m` below the ankle, toes towards +x.
+
+use crate::error::{Error, Result, read_text};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Inertial parameters of one segment, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Segment {
+    /// Joint-to-joint length, m (for the foot: ankle joint to the ball, see [`Foot`]).
+    pub length_m: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Moment of inertia about the centre of mass, kg·m².
+    pub inertia_kg_m2: f64,
+    /// Centre of mass as a fraction of `length_m` from the proximal joint, in [0, 1].
+    pub com_fraction: f64,
+}
+
+/// The foot: inertial parameters plus the two contact points on the sole.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Foot {
+    /// Distance from the ankle joint to the ball (metatarsal head) on the sole, m.
+    pub length_m: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Moment of inertia about the centre of mass, kg·m².
+    pub inertia_kg_m2: f64,
+    /// Centre of mass as a fraction of the ankle→ball line from the ankle, in [0, 1].
+    pub com_fraction: f64,
+    /// Height of the ankle joint above the sole, m.
+    pub ankle_height_m: f64,
+    /// Distance of the heel contact point behind the ankle, along the sole, m.
+    pub heel_behind_ankle_m: f64,
+}
+
+/// Anatomical joint ranges in clinical degrees (hip flexion +, knee flexion +, ankle dorsiflexion +).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointLimits {
+    /// Hip [extension limit, flexion limit], degrees.
+    pub hip_deg: [f64; 2],
+    /// Knee [hyperextension limit, flexion limit], degrees.
+    pub knee_deg: [f64; 2],
+    /// Ankle [plantarflexion limit, dorsiflexion limit], degrees.
+    pub ankle_deg: [f64; 2],
+}
+
+/// A validated body model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Model {
+    /// Human-readable name.
+    pub name: String,
+    /// Where the numbers come from.
+    #[serde(default)]
+    pub source: String,
+    /// Standing height, m (informative; used by generated models).
+    pub height_m: f64,
+    /// Head, arms and trunk, one rigid segment above the hip.
+    pub trunk: Segment,
+    /// Thigh, hip to knee.
+    pub thigh: Segment,
+    /// Shank, knee to ankle.
+    pub shank: Segment,
+    /// Foot, ankle to ball, with its contact points.
+    pub foot: Foot,
+    /// Anatomical joint ranges.
+    pub joint_limits: JointLimits,
+}
+
+/// The four kinds of segment; both legs share the leg kinds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SegmentKind {
+    Trunk,
+    Thigh,
+    Shank,
+    Foot,
+}
+
+/// Inertial parameters of one segment in its own frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inertial {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Inertia about the centre of mass, kg·m².
+    pub inertia: f64,
+    /// Centre of mass in the segment frame, m.
+    pub com: Vector2<f64>,
+}
+
+impl Model {
+    /// Reads and validates a model file.
+    pub fn load(file: &Path) -> Result<Model> {
+        let text = read_text(file)?;
+        Self::from_toml(&text, file)
+    }
+
+    /// Parses and validates model TOML; `file` is only used in error messages.
+    pub fn from_toml(text: &str, file: &Path) -> Result<Model> {
+        let model: Model = toml::from_str(text).map_err(|e| Error::Parse {
+            file: file.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        model.validate(file)?;
+        Ok(model)
+    }
+
+    /// Checks every value; the error names the field and the value.
+    pub fn validate(&self, file: &Path) -> Result<()> {
+        let positive = |field: &str, v: f64| -> Result<()> {
+            if !v.is_finite() || v <= 0.0 {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    v,
+                    "must be a finite number > 0",
+                ));
+            }
+            Ok(())
+        };
+        let fraction = |field: &str, v: f64| -> Result<()> {
+            if !v.is_finite() || !(0.0..=1.0).contains(&v) {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    v,
+                    "centre of mass must lie on its segment: a fraction in [0, 1]",
+                ));
+            }
+            Ok(())
+        };
+        positive("height_m", self.height_m)?;
+        for (name, s) in [
+            ("trunk", &self.trunk),
+            ("thigh", &self.thigh),
+            ("shank", &self.shank),
+        ] {
+            positive(&format!("{name}.length_m"), s.length_m)?;
+            positive(&format!("{name}.mass_kg"), s.mass_kg)?;
+            positive(&format!("{name}.inertia_kg_m2"), s.inertia_kg_m2)?;
+            fraction(&format!("{name}.com_fraction"), s.com_fraction)?;
+        }
+        let f = &self.foot;
+        positive("foot.length_m", f.length_m)?;
+        positive("foot.mass_kg", f.mass_kg)?;
+        positive("foot.inertia_kg_m2", f.inertia_kg_m2)?;
+        fraction("foot.com_fraction", f.com_fraction)?;
+        positive("foot.ankle_height_m", f.ankle_height_m)?;
+        if f.ankle_height_m >= f.length_m {
+            return Err(Error::invalid(
+                file,
+                "foot.ankle_height_m",
+                f.ankle_height_m,
+                format!(
+                    "must be below foot.length_m = {} (the ball lies on the sole, that far from the ankle)",
+                    f.length_m
+                ),
+            ));
+        }
+        if !f.heel_behind_ankle_m.is_finite() || f.heel_behind_ankle_m < 0.0 {
+            return Err(Error::invalid(
+                file,
+                "foot.heel_behind_ankle_m",
+                f.heel_behind_ankle_m,
+                "must be a finite number >= 0",
+            ));
+        }
+        let l = &self.joint_limits;
+        for (name, [lo, hi]) in [
+            ("joint_limits.hip_deg", l.hip_deg),
+            ("joint_limits.knee_deg", l.knee_deg),
+            ("joint_limits.ankle_deg", l.ankle_deg),
+        ] {
+            if !lo.is_finite() || !hi.is_finite() || lo >= hi || lo < -180.0 || hi > 180.0 {
+                return Err(Error::invalid(
+                    file,
+                    name,
+                    format!("[{lo}, {hi}]"),
+                    "must be [lower, upper] with lower < upper, within ±180°",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Total body mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.trunk.mass_kg + 2.0 * (self.thigh.mass_kg + self.shank.mass_kg + self.foot.mass_kg)
+    }
+
+    /// Ball (metatarsal head) contact point in the foot frame, m.
+    pub fn ball_local(&self) -> Vector2<f64> {
+        let f = &self.foot;
+        Vector2::new(
+            (f.length_m * f.length_m - f.ankle_height_m * f.ankle_height_m).sqrt(),
+            -f.ankle_height_m,
+        )
+    }
+
+    /// Heel contact point in the foot frame, m.
+    pub fn heel_local(&self) -> Vector2<f64> {
+        Vector2::new(-self.foot.heel_behind_ankle_m, -self.foot.ankle_height_m)
+    }
+
+    /// Distal joint of a segment in its own frame (knee for the thigh, ankle for the shank;
+    /// the top of the trunk and the ball of the foot), m.
+    pub fn distal_local(&self, kind: SegmentKind) -> Vector2<f64> {
+        match kind {
+            SegmentKind::Trunk => Vector2::new(0.0, self.trunk.length_m),
+            SegmentKind::Thigh => Vector2::new(0.0, -self.thigh.length_m),
+            SegmentKind::Shank => Vector2::new(0.0, -self.shank.length_m),
+            SegmentKind::Foot => self.ball_local(),
+        }
+    }
+
+    /// Mass, inertia and centre of mass (segment frame) of a segment.
+    pub fn inertial(&self, kind: SegmentKind) -> Inertial {
+        let (mass, inertia, com_fraction) = match kind {
+            SegmentKind::Trunk => (
+                self.trunk.mass_kg,
+                self.trunk.inertia_kg_m2,
+                self.trunk.com_fraction,
+            ),
+            SegmentKind::Thigh => (
+                self.thigh.mass_kg,
+                self.thigh.inertia_kg_m2,
+                self.thigh.com_fraction,
+            ),
+            SegmentKind::Shank => (
+                self.shank.mass_kg,
+                self.shank.inertia_kg_m2,
+                self.shank.com_fraction,
+            ),
+            SegmentKind::Foot => (
+                self.foot.mass_kg,
+                self.foot.inertia_kg_m2,
+                self.foot.com_fraction,
+            ),
+        };
+        Inertial {
+            mass,
+            inertia,
+            com: self.distal_local(kind) * com_fraction,
+        }
+    }
+}
+
+/// Winter's anthropometric table (Biomechanics and Motor Control of Human Movement, 4th ed.,
+/// Table 4.1 and Fig. 4.1): segment lengths as fractions of height, masses as fractions of body mass,
+/// COM positions from the proximal end and radii of gyration about the COM as fractions of length.
+///
+/// Winter does not tabulate the foot's contact points; they are scaled with height from the
+/// `so2008` subject (ankle→ball 0.2 m, heel 0.05 m behind the ankle at 1.81 m) and Winter's ankle
+/// height 0.039·H.
+pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
+    let arg = |name: &str, v: f64| -> Result<()> {
+        if !v.is_finite() || v <= 0.0 {
+            return Err(Error::Argument {
+                argument: name.into(),
+                value: v.to_string(),
+                reason: "must be a finite number > 0".into(),
+            });
+        }
+        Ok(())
+    };
+    arg("height", height_m)?;
+    arg("mass", mass_kg)?;
+    let segment = |length_fraction: f64, mass_fraction: f64, com: f64, gyration: f64| {
+        let length_m = length_fraction * height_m;
+        let mass = mass_fraction * mass_kg;
+        Segment {
+            length_m,
+            mass_kg: mass,
+            inertia_kg_m2: mass * (gyration * length_m).powi(2),
+            com_fraction: com,
+        }
+    };
+    // Lengths: hip 0.530 H, knee 0.285 H, ankle 0.039 H, shoulder 0.818 H.
+    let trunk = segment(0.818 - 0.530, 0.678, 0.626, 0.496);
+    let thigh = segment(0.530 - 0.285, 0.100, 0.433, 0.323);
+    let shank = segment(0.285 - 0.039, 0.0465, 0.433, 0.302);
+    let foot_length = 0.2 / 1.81 * height_m;
+    let foot_mass = 0.0145 * mass_kg;
+    let model = Model {
+        name: format!("Winter anthropometry, {height_m} m, {mass_kg} kg"),
+        source:
+            "Winter, Biomechanics and Motor Control of Human Movement, Table 4.1; foot contact \
+                 points scaled from So, Yi & Han (2008)"
+                .into(),
+        height_m,
+        trunk,
+        thigh,
+        shank,
+        foot: Foot {
+            length_m: foot_length,
+            mass_kg: foot_mass,
+            inertia_kg_m2: foot_mass * (0.475 * foot_length).powi(2),
+            com_fraction: 0.5,
+            ankle_height_m: 0.039 * height_m,
+            heel_behind_ankle_m: 0.05 / 1.81 * height_m,
+        },
+        joint_limits: JointLimits {
+            hip_deg: [-30.0, 120.0],
+            knee_deg: [-5.0, 140.0],
+            ankle_deg: [-50.0, 30.0],
+        },
+    };
+    model.validate(Path::new("<generated>"))?;
+    Ok(model)
+}

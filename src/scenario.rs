@@ -1,0 +1,348 @@
+//! Impact scenarios (`gaits/*.toml`): one heel strike, as a posture, a surface and the velocities
+//! just before impact.
+
+use crate::error::{Error, Result, read_text};
+use crate::impulse::Law;
+use crate::model::Model;
+use crate::posture::{Posture, PostureAngle, Side, close_posture};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The surface the heel strikes (and the support ball stands on).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum Surface {
+    /// Fixed ground.
+    Ground,
+    /// A belt driven at constant velocity: infinite inertia.
+    BeltKinematic,
+    /// A belt body of `mass_kg` on a free, frictionless prismatic DoF along x; the motor does not
+    /// act within the impact.
+    BeltInertial { mass_kg: f64 },
+}
+
+impl Surface {
+    /// The file / command-line name of the surface kind.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Surface::Ground => "ground",
+            Surface::BeltKinematic => "belt_kinematic",
+            Surface::BeltInertial { .. } => "belt_inertial",
+        }
+    }
+}
+
+/// A fully specified heel strike, validated and with its posture closed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The scenario file (for messages), or a description.
+    pub file: PathBuf,
+    /// The body.
+    pub model: Model,
+    /// Which leg strikes.
+    pub front: Side,
+    /// The closed posture, rad.
+    pub posture: Posture,
+    /// The angle that was solved to close the posture, if any.
+    pub solved: Option<PostureAngle>,
+    /// Surface model.
+    pub surface: Surface,
+    /// Heel velocity just before impact, world frame, m/s.
+    pub heel_velocity: Vector2<f64>,
+    /// Belt velocity (x only), world frame, m/s; zero on the ground.
+    pub belt_velocity: Vector2<f64>,
+    /// Coefficient of restitution of the heel contact, in [0, 1].
+    pub restitution: f64,
+    /// Coulomb friction coefficient of the heel contact, ≥ 0.
+    pub friction: f64,
+    /// Laws to evaluate, in report order.
+    pub laws: Vec<Law>,
+}
+
+/// One posture angle in a file: degrees, or the word "solve".
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+enum AngleSpec {
+    Degrees(f64),
+    Word(String),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PostureFile {
+    trunk_lean_deg: AngleSpec,
+    front_hip_deg: AngleSpec,
+    front_knee_deg: AngleSpec,
+    front_ankle_deg: AngleSpec,
+    support_hip_deg: AngleSpec,
+    support_knee_deg: AngleSpec,
+    support_ankle_deg: AngleSpec,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ImpactFile {
+    surface: String,
+    heel_velocity_m_per_s: [f64; 2],
+    #[serde(default)]
+    belt_velocity_m_per_s: [f64; 2],
+    belt_mass_kg: Option<f64>,
+    restitution: f64,
+    friction: f64,
+    #[serde(default = "default_laws")]
+    laws: Vec<String>,
+}
+
+fn default_laws() -> Vec<String> {
+    Law::ALL.iter().map(|l| l.name().to_string()).collect()
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    #[serde(default)]
+    description: String,
+    model: String,
+    front: Side,
+    posture: PostureFile,
+    impact: ImpactFile,
+}
+
+impl Scenario {
+    /// Reads, validates and closes a scenario file. The model path is tried relative to the
+    /// scenario file, then relative to the repository root (the current directory).
+    pub fn load(file: &Path) -> Result<Scenario> {
+        let text = read_text(file)?;
+        let raw: ScenarioFile = toml::from_str(&text).map_err(|e| Error::Parse {
+            file: file.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let _ = &raw.description;
+        let model_path = resolve(file, &raw.model).ok_or_else(|| {
+            Error::invalid(
+                file,
+                "model",
+                format!("\"{}\"", raw.model),
+                "no such file relative to this file or to the current directory",
+            )
+        })?;
+        let model = Model::load(&model_path)?;
+
+        let mut posture = Posture {
+            trunk_lean: 0.0,
+            front_hip: 0.0,
+            front_knee: 0.0,
+            front_ankle: 0.0,
+            support_hip: 0.0,
+            support_knee: 0.0,
+            support_ankle: 0.0,
+        };
+        let p = &raw.posture;
+        let specs = [
+            &p.trunk_lean_deg,
+            &p.front_hip_deg,
+            &p.front_knee_deg,
+            &p.front_ankle_deg,
+            &p.support_hip_deg,
+            &p.support_knee_deg,
+            &p.support_ankle_deg,
+        ];
+        let mut solved = None;
+        for (which, spec) in PostureAngle::ALL.into_iter().zip(specs) {
+            let field = format!("posture.{}", which.field());
+            match spec {
+                AngleSpec::Degrees(deg) => {
+                    if !deg.is_finite() || deg.abs() > 180.0 {
+                        return Err(Error::invalid(
+                            file,
+                            field,
+                            deg,
+                            "must be a finite angle within ±180°",
+                        ));
+                    }
+                    *posture.angle_mut(which) = deg.to_radians();
+                }
+                AngleSpec::Word(word) if word == "solve" => {
+                    if let Some(first) = solved {
+                        return Err(Error::invalid(
+                            file,
+                            field,
+                            "\"solve\"",
+                            format!(
+                                "only one angle may be \"solve\"; posture.{} is already",
+                                PostureAngle::field(first)
+                            ),
+                        ));
+                    }
+                    solved = Some(which);
+                }
+                AngleSpec::Word(word) => {
+                    return Err(Error::invalid(
+                        file,
+                        field,
+                        format!("\"{word}\""),
+                        "must be a number of degrees or \"solve\"",
+                    ));
+                }
+            }
+        }
+        let posture = close_posture(&model, posture, solved).map_err(|problem| Error::Posture {
+            file: file.to_path_buf(),
+            reason: problem.to_string(),
+        })?;
+
+        let imp = &raw.impact;
+        let surface = match imp.surface.as_str() {
+            "ground" => Surface::Ground,
+            "belt_kinematic" => Surface::BeltKinematic,
+            "belt_inertial" => {
+                let mass = imp.belt_mass_kg.ok_or_else(|| {
+                    Error::invalid(
+                        file,
+                        "impact.belt_mass_kg",
+                        "(missing)",
+                        "required for surface = \"belt_inertial\"",
+                    )
+                })?;
+                Surface::BeltInertial { mass_kg: mass }
+            }
+            other => {
+                return Err(Error::invalid(
+                    file,
+                    "impact.surface",
+                    format!("\"{other}\""),
+                    "must be \"ground\", \"belt_kinematic\" or \"belt_inertial\"",
+                ));
+            }
+        };
+        let laws = imp
+            .laws
+            .iter()
+            .map(|name| {
+                Law::from_name(name).ok_or_else(|| {
+                    Error::invalid(
+                        file,
+                        "impact.laws",
+                        format!("\"{name}\""),
+                        "unknown law; known: paper, normal, stick, coulomb, engine",
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let scenario = Scenario {
+            file: file.to_path_buf(),
+            model,
+            front: raw.front,
+            posture,
+            solved,
+            surface,
+            heel_velocity: Vector2::from(imp.heel_velocity_m_per_s),
+            belt_velocity: Vector2::from(imp.belt_velocity_m_per_s),
+            restitution: imp.restitution,
+            friction: imp.friction,
+            laws,
+        };
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Checks the impact values; errors name the field and the value.
+    pub fn validate(&self) -> Result<()> {
+        let file = &self.file;
+        let vector = |field: &str, v: Vector2<f64>| -> Result<()> {
+            if !v.iter().all(|x| x.is_finite()) {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    format!("[{}, {}]", v.x, v.y),
+                    "must be finite",
+                ));
+            }
+            Ok(())
+        };
+        vector("impact.heel_velocity_m_per_s", self.heel_velocity)?;
+        vector("impact.belt_velocity_m_per_s", self.belt_velocity)?;
+        if self.belt_velocity.y != 0.0 {
+            return Err(Error::invalid(
+                file,
+                "impact.belt_velocity_m_per_s",
+                format!("[{}, {}]", self.belt_velocity.x, self.belt_velocity.y),
+                "a belt moves along x only: the y component must be 0",
+            ));
+        }
+        if self.surface == Surface::Ground && self.belt_velocity.x != 0.0 {
+            return Err(Error::invalid(
+                file,
+                "impact.belt_velocity_m_per_s",
+                format!("[{}, {}]", self.belt_velocity.x, self.belt_velocity.y),
+                "the ground does not move: use surface = \"belt_kinematic\" for a moving belt",
+            ));
+        }
+        let approach = self.heel_velocity.y - self.belt_velocity.y;
+        if approach >= 0.0 {
+            return Err(Error::invalid(
+                file,
+                "impact.heel_velocity_m_per_s",
+                format!("[{}, {}]", self.heel_velocity.x, self.heel_velocity.y),
+                format!(
+                    "the heel must approach the surface: its normal velocity relative to the \
+                     surface is {approach} m/s, not < 0"
+                ),
+            ));
+        }
+        if let Surface::BeltInertial { mass_kg } = self.surface
+            && (!mass_kg.is_finite() || mass_kg <= 0.0)
+        {
+            return Err(Error::invalid(
+                file,
+                "impact.belt_mass_kg",
+                mass_kg,
+                "must be a finite mass > 0 kg (use belt_kinematic for an infinite one)",
+            ));
+        }
+        if !self.restitution.is_finite() || !(0.0..=1.0).contains(&self.restitution) {
+            return Err(Error::invalid(
+                file,
+                "impact.restitution",
+                self.restitution,
+                "must lie in [0, 1]",
+            ));
+        }
+        if !self.friction.is_finite() || self.friction < 0.0 {
+            return Err(Error::invalid(
+                file,
+                "impact.friction",
+                self.friction,
+                "must be a finite number >= 0",
+            ));
+        }
+        if self.laws.is_empty() {
+            return Err(Error::invalid(
+                file,
+                "impact.laws",
+                "[]",
+                "list at least one law",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Heel velocity relative to the surface just before impact, m/s.
+    pub fn relative_heel_velocity(&self) -> Vector2<f64> {
+        self.heel_velocity - self.belt_velocity
+    }
+}
+
+/// Resolves a path named inside `file`: relative to the file's folder, else to the current directory.
+pub fn resolve(file: &Path, named: &str) -> Option<PathBuf> {
+    let named = Path::new(named);
+    if named.is_absolute() {
+        return named.exists().then(|| named.to_path_buf());
+    }
+    let beside = file.parent().map(|d| d.join(named));
+    match beside {
+        Some(p) if p.exists() => Some(p),
+        _ => named.exists().then(|| named.to_path_buf()),
+    }
+}
