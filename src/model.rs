@@ -278,13 +278,15 @@ pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
     };
     arg("height", height_m)?;
     arg("mass", mass_kg)?;
+    // Six decimals: µm, mg and 1e-6 kg·m² are far below what the table resolves.
+    let round = |x: f64| (x * 1e6).round() / 1e6;
     let segment = |length_fraction: f64, mass_fraction: f64, com: f64, gyration: f64| {
         let length_m = length_fraction * height_m;
         let mass = mass_fraction * mass_kg;
         Segment {
-            length_m,
-            mass_kg: mass,
-            inertia_kg_m2: mass * (gyration * length_m).powi(2),
+            length_m: round(length_m),
+            mass_kg: round(mass),
+            inertia_kg_m2: round(mass * (gyration * length_m).powi(2)),
             com_fraction: com,
         }
     };
@@ -305,12 +307,12 @@ pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
         thigh,
         shank,
         foot: Foot {
-            length_m: foot_length,
-            mass_kg: foot_mass,
-            inertia_kg_m2: foot_mass * (0.475 * foot_length).powi(2),
+            length_m: round(foot_length),
+            mass_kg: round(foot_mass),
+            inertia_kg_m2: round(foot_mass * (0.475 * foot_length).powi(2)),
             com_fraction: 0.5,
-            ankle_height_m: 0.039 * height_m,
-            heel_behind_ankle_m: 0.05 / 1.81 * height_m,
+            ankle_height_m: round(0.039 * height_m),
+            heel_behind_ankle_m: round(0.05 / 1.81 * height_m),
         },
         joint_limits: JointLimits {
             hip_deg: [-30.0, 120.0],
