@@ -4,6 +4,7 @@
 //! ([`model`], [`posture`]), for impact scenarios read from files ([`scenario`]).
 
 pub mod error;
+pub mod gait;
 pub mod impulse;
 pub mod model;
 pub mod posture;

@@ -1,0 +1,239 @@
+//! The walking controller: per-leg stance/swing state machine, PD tracking of the gait's curves,
+//! torso control through the stance hip(s), balance feedback on the swing hip. Engine-free: it maps
+//! a [`BodyState`] to [`JointTorques`].
+//!
+//! Joint coordinates are the relative angles of the engine's tree (rad, CCW +):
+//! hip = θ_thigh − θ_trunk (= hip flexion), knee = θ_shank − θ_thigh (= −knee flexion),
+//! ankle = θ_foot − θ_shank (= ankle dorsiflexion). A torque τ acts on the child segment and −τ on
+//! the parent, about the joint.
+
+use super::params::{Gait, sample, slope};
+
+/// Right = 0, left = 1.
+pub const LEGS: [usize; 2] = [0, 1];
+
+/// What the controller reads of one leg.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegState {
+    /// Relative joint angles (rad) and rates (rad/s), see the module doc.
+    pub hip: f64,
+    pub hip_rate: f64,
+    pub knee: f64,
+    pub knee_rate: f64,
+    pub ankle: f64,
+    pub ankle_rate: f64,
+    /// World angle (rad) and rate (rad/s) of the thigh.
+    pub thigh_angle: f64,
+    pub thigh_rate: f64,
+    /// Ankle x in the surface frame, m.
+    pub ankle_x: f64,
+    /// Vertical contact force on this foot in the last step, N.
+    pub load_n: f64,
+    /// True on the step at which the heel (or ball) of this foot first takes load after a swing.
+    pub touchdown: bool,
+}
+
+/// What the controller reads of the body.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodyState {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Trunk world angle (rad, CCW +; forward lean is negative) and rate (rad/s).
+    pub trunk_angle: f64,
+    pub trunk_rate: f64,
+    /// Centre of mass x and x-velocity relative to the surface, m and m/s.
+    pub com_x: f64,
+    pub com_vx: f64,
+    /// Right, left.
+    pub legs: [LegState; 2],
+}
+
+/// Joint torques per leg, N·m, on the child about the joint (CCW +).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointTorques {
+    /// [hip, knee, ankle] for right, left.
+    pub legs: [[f64; 3]; 2],
+}
+
+/// Whether a leg carries the body or swings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegMode {
+    Stance,
+    Swing,
+}
+
+/// A heel strike the controller accepted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Strike {
+    /// Leg index (0 right, 1 left).
+    pub leg: usize,
+    /// s.
+    pub time: f64,
+}
+
+/// The controller's state.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    gait: Gait,
+    /// Target speed relative to the surface, m/s.
+    speed: f64,
+    period: f64,
+    /// Where the COM is held on a treadmill (surface-frame x of the deck centre), m.
+    hold_x: Option<f64>,
+    mode: [LegMode; 2],
+    /// Time of the leg's last heel strike (start of its cycle), s.
+    cycle_start: [f64; 2],
+}
+
+impl Controller {
+    /// A controller for `gait` at `speed` (m/s relative to the surface). `hold_x` (world x, m)
+    /// enables the treadmill position hold. The walk starts with the right leg in stance at 0 %
+    /// and the left at 50 %.
+    pub fn new(gait: &Gait, speed: f64, hold_x: Option<f64>) -> Controller {
+        let period = gait.period_at(speed);
+        Controller {
+            gait: gait.clone(),
+            speed,
+            period,
+            hold_x,
+            mode: [LegMode::Stance, LegMode::Stance],
+            cycle_start: [0.0, -0.5 * period],
+        }
+    }
+
+    /// Gait-cycle period, s.
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// Mode of a leg.
+    pub fn mode(&self, leg: usize) -> LegMode {
+        self.mode[leg]
+    }
+
+    /// Percent of its cycle a leg is at, at `time`.
+    pub fn percent(&self, leg: usize, time: f64) -> f64 {
+        100.0 * (time - self.cycle_start[leg]) / self.period
+    }
+
+    /// Sets a leg's cycle so that it is at `percent` at `time`, in `mode` (initial conditions).
+    pub fn set_phase(&mut self, leg: usize, time: f64, percent: f64, mode: LegMode) {
+        self.cycle_start[leg] = time - percent / 100.0 * self.period;
+        self.mode[leg] = mode;
+    }
+
+    /// Updates the state machine (touchdowns, lift-offs) and returns the accepted heel strike, if any.
+    pub fn update(&mut self, s: &BodyState) -> Option<Strike> {
+        let mut strike = None;
+        for leg in LEGS {
+            let other = 1 - leg;
+            let pct = self.percent(leg, s.time);
+            match self.mode[leg] {
+                LegMode::Swing => {
+                    if s.legs[leg].touchdown && pct >= self.gait.min_strike_percent {
+                        self.mode[leg] = LegMode::Stance;
+                        self.cycle_start[leg] = s.time;
+                        strike = Some(Strike { leg, time: s.time });
+                    }
+                }
+                LegMode::Stance => {
+                    if pct >= self.gait.toe_off_percent && self.mode[other] == LegMode::Stance {
+                        self.mode[leg] = LegMode::Swing;
+                    }
+                }
+            }
+        }
+        strike
+    }
+
+    /// Desired COM speed relative to the surface, with the treadmill position hold, m/s.
+    fn desired_speed(&self, s: &BodyState) -> f64 {
+        let b = &self.gait.balance;
+        match self.hold_x {
+            Some(x0) => {
+                let correction = (b.position_gain_per_s * (x0 - s.com_x)).clamp(
+                    -b.max_position_correction_m_per_s,
+                    b.max_position_correction_m_per_s,
+                );
+                self.speed + correction
+            }
+            None => self.speed,
+        }
+    }
+
+    /// Joint torques for the current state (call [`Controller::update`] first).
+    pub fn torques(&self, s: &BodyState) -> JointTorques {
+        let g = &self.gait;
+        let lim = &g.torque_limits;
+        let trunk_target = -g.trunk_lean_deg.to_radians();
+        let torso =
+            g.gains.torso.kp * (trunk_target - s.trunk_angle) - g.gains.torso.kd * s.trunk_rate;
+        let rate_scale = 100.0 / self.period; // percent per second
+        let mut out = JointTorques::default();
+        let mut swing_hip_sum = 0.0;
+        let stance_ankle_x = self.stance_ankle_x(s);
+        let v_d = self.desired_speed(s);
+        for leg in LEGS {
+            let l = &s.legs[leg];
+            let pct = self.percent(leg, s.time).clamp(0.0, 100.0);
+            let knee_t = -sample(&g.knee_deg, pct).to_radians();
+            let knee_rate_t = -slope(&g.knee_deg, pct).to_radians() * rate_scale;
+            let ankle_t = sample(&g.ankle_deg, pct).to_radians();
+            let ankle_rate_t = slope(&g.ankle_deg, pct).to_radians() * rate_scale;
+            let knee =
+                g.gains.knee.kp * (knee_t - l.knee) + g.gains.knee.kd * (knee_rate_t - l.knee_rate);
+            let ankle = g.gains.ankle.kp * (ankle_t - l.ankle)
+                + g.gains.ankle.kd * (ankle_rate_t - l.ankle_rate);
+            out.legs[leg][1] = knee.clamp(-lim.knee_n_m, lim.knee_n_m);
+            out.legs[leg][2] = ankle.clamp(-lim.ankle_n_m, lim.ankle_n_m);
+            if self.mode[leg] == LegMode::Swing {
+                let d = s.com_x - stance_ankle_x;
+                let hip_t = trunk_target
+                    + sample(&g.hip_deg, pct).to_radians()
+                    + g.balance.c_d * d
+                    + g.balance.c_v * (s.com_vx - v_d);
+                let hip_rate_t = slope(&g.hip_deg, pct).to_radians() * rate_scale;
+                // Tracked in the world frame: the thigh's absolute angle.
+                let hip = g.gains.swing_hip.kp * (hip_t - l.thigh_angle)
+                    + g.gains.swing_hip.kd * (hip_rate_t - l.thigh_rate);
+                let hip = hip.clamp(-lim.hip_n_m, lim.hip_n_m);
+                out.legs[leg][0] = hip;
+                swing_hip_sum += hip;
+            }
+        }
+        // The stance hip(s) hold the torso: the trunk receives −Σ τ_hip = τ_torso. In double
+        // support the share follows the vertical load.
+        let stance: Vec<usize> = LEGS
+            .into_iter()
+            .filter(|&l| self.mode[l] == LegMode::Stance)
+            .collect();
+        let total_load: f64 = stance.iter().map(|&l| s.legs[l].load_n.max(0.0)).sum();
+        for &leg in &stance {
+            let share = if total_load > 0.0 {
+                s.legs[leg].load_n.max(0.0) / total_load
+            } else {
+                1.0 / stance.len() as f64
+            };
+            let hip = share * (-torso - swing_hip_sum);
+            out.legs[leg][0] = hip.clamp(-lim.hip_n_m, lim.hip_n_m);
+        }
+        out
+    }
+
+    /// x of the ankle of the leg the balance feedback refers to (the stance leg; in double support
+    /// the one that struck last), m.
+    fn stance_ankle_x(&self, s: &BodyState) -> f64 {
+        let leg = match self.mode {
+            [LegMode::Stance, LegMode::Swing] => 0,
+            [LegMode::Swing, LegMode::Stance] => 1,
+            _ => {
+                if self.cycle_start[0] >= self.cycle_start[1] {
+                    0
+                } else {
+                    1
+                }
+            }
+        };
+        s.legs[leg].ankle_x
+    }
+}

@@ -1,0 +1,7 @@
+//! Walking: controller parameters as data ([`params`]) and the controller ([`controller`]).
+
+pub mod controller;
+pub mod params;
+
+pub use controller::{BodyState, Controller, JointTorques, LegMode, LegState, Strike};
+pub use params::Gait;

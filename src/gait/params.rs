@@ -1,0 +1,253 @@
+//! Walking-controller parameters as data (`gaits/walk*.toml`).
+//!
+//! The controller is a two-state machine per leg (stance, swing) in the manner of SIMBICON: PD
+//! targets per joint, a torso held upright in the world frame through the stance hip(s), and
+//! balance feedback on the swing hip. Its targets are not constants per state but keyframe curves
+//! over the gait cycle (percent of the cycle → clinical degrees), so that a human reference
+//! (Winter's normal gait) is tracked; constant SIMBICON targets are the special case of flat curves.
+
+use crate::error::{Error, Result, read_text};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A curve over the gait cycle: `[percent, value]` pairs, percent strictly increasing in [0, 100].
+pub type Curve = Vec<[f64; 2]>;
+
+/// Proportional and derivative gain of one joint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pd {
+    /// N·m/rad.
+    pub kp: f64,
+    /// N·m·s/rad.
+    pub kd: f64,
+}
+
+/// Walking-controller parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gait {
+    /// What this gait is.
+    #[serde(default)]
+    pub description: String,
+    /// Walking speed the gait is made for, m/s (`--speed` overrides).
+    pub speed_m_per_s: f64,
+    /// Gait-cycle period at `reference_speed_m_per_s`, s.
+    pub cycle_period_s: f64,
+    /// Speed at which `cycle_period_s` holds, m/s.
+    pub reference_speed_m_per_s: f64,
+    /// The period scales as (v_ref / v)^exponent (human stride frequency rises with speed).
+    pub period_speed_exponent: f64,
+    /// Percent of the cycle at which the stance leg lifts off (toe-off), if the other leg is down.
+    pub toe_off_percent: f64,
+    /// A swing foot contact counts as a heel strike only after this percent of the cycle.
+    pub min_strike_percent: f64,
+    /// Forward lean of the trunk held by the torso controller, degrees.
+    pub trunk_lean_deg: f64,
+    /// Hip flexion target over the cycle (the swing hip tracks it in the world frame), degrees.
+    pub hip_deg: Curve,
+    /// Knee flexion target over the cycle, degrees.
+    pub knee_deg: Curve,
+    /// Ankle dorsiflexion target over the cycle, degrees.
+    pub ankle_deg: Curve,
+    /// Gains.
+    pub gains: Gains,
+    /// Torque limits, N·m (symmetric).
+    pub torque_limits: TorqueLimits,
+    /// Balance feedback.
+    pub balance: Balance,
+}
+
+/// PD gains per joint and for the torso.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gains {
+    pub torso: Pd,
+    pub swing_hip: Pd,
+    pub knee: Pd,
+    pub ankle: Pd,
+}
+
+/// Symmetric torque limits, N·m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueLimits {
+    pub hip_n_m: f64,
+    pub knee_n_m: f64,
+    pub ankle_n_m: f64,
+}
+
+/// SIMBICON-style balance feedback on the swing-hip target:
+/// θ_d = θ_ref + c_d·d + c_v·(v − v_d), with d the horizontal distance from the stance ankle to the
+/// centre of mass and v the COM velocity, both relative to the surface; and a slow position hold for
+/// the treadmill, v_d = v_target + k_x·(x₀ − x_COM), saturated at ±`max_position_correction_m_per_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Balance {
+    /// rad/m.
+    pub c_d: f64,
+    /// rad per m/s.
+    pub c_v: f64,
+    /// 1/s.
+    pub position_gain_per_s: f64,
+    /// m/s.
+    pub max_position_correction_m_per_s: f64,
+}
+
+impl Gait {
+    /// Reads and validates a gait file.
+    pub fn load(file: &Path) -> Result<Gait> {
+        let text = read_text(file)?;
+        let gait: Gait = toml::from_str(&text).map_err(|e| Error::Parse {
+            file: file.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        gait.validate(file)?;
+        Ok(gait)
+    }
+
+    /// Checks every value; the error names the field and the value.
+    pub fn validate(&self, file: &Path) -> Result<()> {
+        let positive = |field: &str, v: f64| -> Result<()> {
+            if !v.is_finite() || v <= 0.0 {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    v,
+                    "must be a finite number > 0",
+                ));
+            }
+            Ok(())
+        };
+        let non_negative = |field: &str, v: f64| -> Result<()> {
+            if !v.is_finite() || v < 0.0 {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    v,
+                    "must be a finite number >= 0",
+                ));
+            }
+            Ok(())
+        };
+        let percent = |field: &str, v: f64| -> Result<()> {
+            if !v.is_finite() || !(0.0..=100.0).contains(&v) {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    v,
+                    "must be a percent in [0, 100]",
+                ));
+            }
+            Ok(())
+        };
+        positive("speed_m_per_s", self.speed_m_per_s)?;
+        positive("cycle_period_s", self.cycle_period_s)?;
+        positive("reference_speed_m_per_s", self.reference_speed_m_per_s)?;
+        non_negative("period_speed_exponent", self.period_speed_exponent)?;
+        percent("toe_off_percent", self.toe_off_percent)?;
+        percent("min_strike_percent", self.min_strike_percent)?;
+        if !self.trunk_lean_deg.is_finite() || self.trunk_lean_deg.abs() > 45.0 {
+            return Err(Error::invalid(
+                file,
+                "trunk_lean_deg",
+                self.trunk_lean_deg,
+                "must be within ±45°",
+            ));
+        }
+        for (field, curve) in [
+            ("hip_deg", &self.hip_deg),
+            ("knee_deg", &self.knee_deg),
+            ("ankle_deg", &self.ankle_deg),
+        ] {
+            if curve.len() < 2 {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    format!("{} points", curve.len()),
+                    "a curve needs at least two [percent, degrees] points",
+                ));
+            }
+            for (i, w) in curve.windows(2).enumerate() {
+                if !(w[1][0] > w[0][0]) {
+                    return Err(Error::invalid(
+                        file,
+                        format!("{field}[{}]", i + 1),
+                        format!("[{}, {}]", w[1][0], w[1][1]),
+                        "percents must increase strictly",
+                    ));
+                }
+            }
+            for (i, p) in curve.iter().enumerate() {
+                percent(&format!("{field}[{i}][0]"), p[0])?;
+                if !p[1].is_finite() || p[1].abs() > 180.0 {
+                    return Err(Error::invalid(
+                        file,
+                        format!("{field}[{i}][1]"),
+                        p[1],
+                        "must be an angle within ±180°",
+                    ));
+                }
+            }
+        }
+        let g = &self.gains;
+        for (name, pd) in [
+            ("gains.torso", g.torso),
+            ("gains.swing_hip", g.swing_hip),
+            ("gains.knee", g.knee),
+            ("gains.ankle", g.ankle),
+        ] {
+            non_negative(&format!("{name}.kp"), pd.kp)?;
+            non_negative(&format!("{name}.kd"), pd.kd)?;
+        }
+        let l = &self.torque_limits;
+        positive("torque_limits.hip_n_m", l.hip_n_m)?;
+        positive("torque_limits.knee_n_m", l.knee_n_m)?;
+        positive("torque_limits.ankle_n_m", l.ankle_n_m)?;
+        let b = &self.balance;
+        for (name, v) in [("balance.c_d", b.c_d), ("balance.c_v", b.c_v)] {
+            if !v.is_finite() {
+                return Err(Error::invalid(file, name, v, "must be finite"));
+            }
+        }
+        non_negative("balance.position_gain_per_s", b.position_gain_per_s)?;
+        non_negative(
+            "balance.max_position_correction_m_per_s",
+            b.max_position_correction_m_per_s,
+        )?;
+        Ok(())
+    }
+
+    /// Gait-cycle period at walking speed `speed` (m/s), s.
+    pub fn period_at(&self, speed: f64) -> f64 {
+        self.cycle_period_s
+            * (self.reference_speed_m_per_s / speed).powf(self.period_speed_exponent)
+    }
+}
+
+/// Linear interpolation of a curve at `percent` (clamped to the curve's ends).
+pub fn sample(curve: &Curve, percent: f64) -> f64 {
+    let first = curve[0];
+    let last = curve[curve.len() - 1];
+    if percent <= first[0] {
+        return first[1];
+    }
+    if percent >= last[0] {
+        return last[1];
+    }
+    let i = curve.partition_point(|p| p[0] <= percent);
+    let (a, b) = (curve[i - 1], curve[i]);
+    a[1] + (b[1] - a[1]) * (percent - a[0]) / (b[0] - a[0])
+}
+
+/// Rate of a curve at `percent`, degrees per percent (0 outside the curve).
+pub fn slope(curve: &Curve, percent: f64) -> f64 {
+    let first = curve[0];
+    let last = curve[curve.len() - 1];
+    if percent <= first[0] || percent >= last[0] {
+        return 0.0;
+    }
+    let i = curve.partition_point(|p| p[0] <= percent);
+    let (a, b) = (curve[i - 1], curve[i]);
+    (b[1] - a[1]) / (b[0] - a[0])
+}
