@@ -169,7 +169,7 @@ impl Gait {
                 ));
             }
             for (i, w) in curve.windows(2).enumerate() {
-                if !(w[1][0] > w[0][0]) {
+                if w[1][0] <= w[0][0] || w[1][0].is_nan() {
                     return Err(Error::invalid(
                         file,
                         format!("{field}[{}]", i + 1),
