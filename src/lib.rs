@@ -8,6 +8,7 @@ pub mod gait;
 pub mod impulse;
 pub mod model;
 pub mod posture;
+pub mod realism;
 pub mod report;
 pub mod scenario;
 pub mod tree;

@@ -1,0 +1,143 @@
+//! Gait realism: joint angles normalised over gait cycles (heel strike to heel strike) and compared
+//! with Winter's normal gait (`gaits/reference/winter_normal_gait.csv`).
+
+use crate::error::{Error, Result, read_text};
+use serde::Serialize;
+use std::path::Path;
+
+/// Percent points of a normalised cycle: 0, 2, …, 100.
+pub const CYCLE_POINTS: usize = 51;
+
+/// Winter's reference curves at 0, 2, …, 100 % of the cycle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// Clinical degrees.
+    pub hip_deg: Vec<f64>,
+    pub knee_deg: Vec<f64>,
+    pub ankle_deg: Vec<f64>,
+    /// Vertical ground reaction force, N per kg of body mass.
+    pub grf_y_n_per_kg: Vec<f64>,
+}
+
+impl Reference {
+    /// Reads the reference CSV (comment lines start with `#`).
+    pub fn load(file: &Path) -> Result<Reference> {
+        let text = read_text(file)?;
+        let bad = |line: usize, why: &str| Error::Parse {
+            file: file.to_path_buf(),
+            message: format!("line {line}: {why}"),
+        };
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.starts_with('#') && !l.trim().is_empty());
+        let (_, header) = lines.next().ok_or_else(|| bad(1, "no header"))?;
+        let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+        let col = |name: &str| {
+            columns
+                .iter()
+                .position(|c| *c == name)
+                .ok_or_else(|| bad(1, &format!("no column `{name}`")))
+        };
+        let (ip, ih, ik, ia, ig) = (
+            col("percent_cycle")?,
+            col("hip_deg")?,
+            col("knee_deg")?,
+            col("ankle_deg")?,
+            col("grf_y_n_per_kg")?,
+        );
+        let mut r = Reference {
+            hip_deg: vec![],
+            knee_deg: vec![],
+            ankle_deg: vec![],
+            grf_y_n_per_kg: vec![],
+        };
+        for (n, line) in lines {
+            let cells: Vec<f64> = line
+                .split(',')
+                .map(|c| c.trim().parse::<f64>())
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|e| bad(n + 1, &format!("not a number: {e}")))?;
+            let expected = 2.0 * r.hip_deg.len() as f64;
+            if (cells[ip] - expected).abs() > 1e-9 {
+                return Err(bad(
+                    n + 1,
+                    &format!("percent_cycle {} where {expected} was expected", cells[ip]),
+                ));
+            }
+            r.hip_deg.push(cells[ih]);
+            r.knee_deg.push(cells[ik]);
+            r.ankle_deg.push(cells[ia]);
+            r.grf_y_n_per_kg.push(cells[ig]);
+        }
+        if r.hip_deg.len() != CYCLE_POINTS {
+            return Err(bad(
+                0,
+                &format!("{} rows, expected {CYCLE_POINTS}", r.hip_deg.len()),
+            ));
+        }
+        Ok(r)
+    }
+}
+
+/// Resamples one signal over each cycle [strikes[i], strikes[i+1]] at 0, 2, …, 100 % and averages
+/// over the cycles. `times` increasing; returns `None` with fewer than one full cycle.
+pub fn normalise(times: &[f64], values: &[f64], strikes: &[f64]) -> Option<Vec<f64>> {
+    let (first, last) = (*times.first()?, *times.last()?);
+    let cycles: Vec<(f64, f64)> = strikes
+        .windows(2)
+        .map(|w| (w[0], w[1]))
+        .filter(|&(a, b)| a >= first && b <= last)
+        .collect();
+    if cycles.is_empty() {
+        return None;
+    }
+    let mut mean = vec![0.0; CYCLE_POINTS];
+    for &(a, b) in &cycles {
+        for (k, m) in mean.iter_mut().enumerate() {
+            let t = a + (b - a) * k as f64 / (CYCLE_POINTS - 1) as f64;
+            *m += interpolate(times, values, t) / cycles.len() as f64;
+        }
+    }
+    Some(mean)
+}
+
+fn interpolate(times: &[f64], values: &[f64], t: f64) -> f64 {
+    let i = times.partition_point(|&x| x <= t).clamp(1, times.len() - 1);
+    let (t0, t1) = (times[i - 1], times[i]);
+    let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+    values[i - 1] + (values[i] - values[i - 1]) * w.clamp(0.0, 1.0)
+}
+
+/// RMS difference and Pearson correlation of two curves of equal length.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Agreement {
+    /// Same unit as the curves.
+    pub rms: f64,
+    pub correlation: f64,
+}
+
+/// Compares two curves.
+pub fn agreement(simulated: &[f64], reference: &[f64]) -> Agreement {
+    let n = simulated.len() as f64;
+    let rms = (simulated
+        .iter()
+        .zip(reference)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    let ma = simulated.iter().sum::<f64>() / n;
+    let mb = reference.iter().sum::<f64>() / n;
+    let cov: f64 = simulated
+        .iter()
+        .zip(reference)
+        .map(|(a, b)| (a - ma) * (b - mb))
+        .sum();
+    let va: f64 = simulated.iter().map(|a| (a - ma).powi(2)).sum();
+    let vb: f64 = reference.iter().map(|b| (b - mb).powi(2)).sum();
+    Agreement {
+        rms,
+        correlation: cov / (va * vb).sqrt(),
+    }
+}
