@@ -1,0 +1,435 @@
+//! Every bad input is an error, not a panic, and the message names the file, the field and the
+//! value (or, for a posture, what is wrong and by how much). Checked through `Model::load`,
+//! `Scenario::load` and the `heelstrike` binary (non-zero exit, message on stderr, no panic text).
+//!
+//! Files are written to a fresh folder under the system temp dir.
+
+use heelstrike::model::Model;
+use heelstrike::posture::Posture;
+use heelstrike::scenario::Scenario;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+/// A new, empty folder for one test's files.
+fn temp_dir() -> PathBuf {
+    static COUNT: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "heelstrike-bad-input-{}-{}",
+        std::process::id(),
+        COUNT.fetch_add(1, Ordering::Relaxed)
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let file = dir.join(name);
+    std::fs::write(&file, text).expect("write test file");
+    file
+}
+
+/// `text` with `from` (which must occur exactly once) replaced by `to`.
+fn edit(text: &str, from: &str, to: &str) -> String {
+    assert_eq!(text.matches(from).count(), 1, "`{from}` must occur once");
+    text.replacen(from, to, 1)
+}
+
+fn model_text() -> String {
+    std::fs::read_to_string(repo("models/so2008.toml")).expect("model file")
+}
+
+/// Asserts that `message` contains every one of `parts`.
+fn assert_mentions(message: &str, parts: &[&str]) {
+    for part in parts {
+        assert!(
+            message.contains(part),
+            "message does not mention `{part}`:\n{message}"
+        );
+    }
+}
+
+/// Loads an edited model and returns the error message, which must name the file.
+fn model_error(from: &str, to: &str) -> String {
+    let dir = temp_dir();
+    let file = write(&dir, "model.toml", &edit(&model_text(), from, to));
+    let err = Model::load(&file).expect_err("the edited model must be rejected");
+    let message = err.to_string();
+    assert_mentions(&message, &[&file.display().to_string()]);
+    message
+}
+
+#[test]
+fn the_shipped_model_loads() {
+    let model = Model::load(&repo("models/so2008.toml")).expect("so2008 loads");
+    assert!((model.total_mass() - 82.0).abs() < 1e-9);
+}
+
+#[test]
+fn model_missing_and_unknown_fields() {
+    let m = model_error("inertia_kg_m2 = 0.0510\n", "");
+    assert_mentions(&m, &["missing field", "inertia_kg_m2"]);
+    let m = model_error("[shank]\n", "[shank]\ncolour = 3\n");
+    assert_mentions(&m, &["unknown field", "colour"]);
+    let m = model_error("height_m = 1.81\n", "height = 1.81\n");
+    assert_mentions(&m, &["height"]);
+}
+
+#[test]
+fn model_non_positive_values() {
+    let m = model_error("length_m = 0.443", "length_m = 0.0");
+    assert_mentions(&m, &["`thigh.length_m` = 0", "> 0"]);
+    let m = model_error("mass_kg = 3.527", "mass_kg = -3.527");
+    assert_mentions(&m, &["`shank.mass_kg` = -3.527"]);
+    let m = model_error("inertia_kg_m2 = 0.1000", "inertia_kg_m2 = 0.0");
+    assert_mentions(&m, &["`trunk.inertia_kg_m2` = 0"]);
+    let m = model_error("length_m = 0.2 ", "length_m = -0.2 ");
+    assert_mentions(&m, &["`foot.length_m` = -0.2"]);
+    let m = model_error("height_m = 1.81", "height_m = 0");
+    assert_mentions(&m, &["`height_m` = 0"]);
+}
+
+#[test]
+fn model_com_outside_its_segment() {
+    let m = model_error(
+        "com_fraction = 0.433    # from the hip",
+        "com_fraction = 1.2",
+    );
+    assert_mentions(&m, &["`thigh.com_fraction` = 1.2", "[0, 1]"]);
+    let m = model_error("com_fraction = 0.5 ", "com_fraction = -0.1 ");
+    assert_mentions(&m, &["`foot.com_fraction` = -0.1"]);
+}
+
+#[test]
+fn model_nan_and_infinity() {
+    let m = model_error("mass_kg = 8.201", "mass_kg = nan");
+    assert_mentions(&m, &["`thigh.mass_kg` = NaN"]);
+    let m = model_error("inertia_kg_m2 = 0.0011", "inertia_kg_m2 = inf");
+    assert_mentions(&m, &["`foot.inertia_kg_m2` = inf"]);
+    let m = model_error("length_m = 0.521", "length_m = -inf");
+    assert_mentions(&m, &["`trunk.length_m` = -inf"]);
+    let m = model_error("com_fraction = 0.626", "com_fraction = nan");
+    assert_mentions(&m, &["`trunk.com_fraction` = NaN"]);
+}
+
+#[test]
+fn model_ankle_at_or_above_foot_length() {
+    let m = model_error("ankle_height_m = 0.0706", "ankle_height_m = 0.25");
+    assert_mentions(&m, &["`foot.ankle_height_m` = 0.25", "foot.length_m = 0.2"]);
+    let m = model_error("ankle_height_m = 0.0706", "ankle_height_m = 0.2");
+    assert_mentions(&m, &["`foot.ankle_height_m` = 0.2"]);
+}
+
+/// A valid scenario (the paper's ground case on Winter's posture) naming the shipped model.
+fn scenario_text() -> String {
+    format!(
+        r#"model = "{}"
+front = "right"
+
+[posture]
+trunk_lean_deg = "solve"
+front_hip_deg = 19.33
+front_knee_deg = 3.97
+front_ankle_deg = 0.02
+support_hip_deg = -10.61
+support_knee_deg = 13.86
+support_ankle_deg = 7.20
+
+[impact]
+surface = "ground"
+heel_velocity_m_per_s = [1.2, -0.15]
+belt_velocity_m_per_s = [0.0, 0.0]
+restitution = 0.8
+friction = 0.8
+laws = ["paper", "normal", "stick", "coulomb", "engine"]
+"#,
+        repo("models/so2008.toml")
+            .display()
+            .to_string()
+            .replace('\\', "/")
+    )
+}
+
+/// Writes a scenario with the given edits (each `from` occurring once) and returns its path.
+fn scenario_file(edits: &[(&str, &str)]) -> PathBuf {
+    let mut text = scenario_text();
+    for (from, to) in edits {
+        text = edit(&text, from, to);
+    }
+    write(&temp_dir(), "scenario.toml", &text)
+}
+
+/// Loads an edited scenario and returns the error message, which must name the file.
+fn scenario_error(edits: &[(&str, &str)]) -> String {
+    let file = scenario_file(edits);
+    let err = Scenario::load(&file).expect_err("the edited scenario must be rejected");
+    let message = err.to_string();
+    assert_mentions(&message, &[&file.display().to_string()]);
+    message
+}
+
+#[test]
+fn the_base_scenario_loads() {
+    let s = Scenario::load(&scenario_file(&[])).expect("the base scenario is valid");
+    assert!(s.posture.points(&s.model).front_heel.y.abs() <= 1e-9);
+}
+
+#[test]
+fn scenario_unknown_surface_and_law() {
+    let m = scenario_error(&[(r#"surface = "ground""#, r#"surface = "ice""#)]);
+    assert_mentions(&m, &["impact.surface", "\"ice\"", "belt_inertial"]);
+    let m = scenario_error(&[(r#""engine"]"#, r#""engine", "magic"]"#)]);
+    assert_mentions(&m, &["impact.laws", "\"magic\"", "unknown law"]);
+    let m = scenario_error(&[("friction = 0.8\n", "friction = 0.8\nspeed = 3\n")]);
+    assert_mentions(&m, &["unknown field", "speed"]);
+    let m = scenario_error(&[("restitution = 0.8\n", "")]);
+    assert_mentions(&m, &["missing field", "restitution"]);
+}
+
+#[test]
+fn scenario_solve_words() {
+    let m = scenario_error(&[("support_ankle_deg = 7.20", r#"support_ankle_deg = "solve""#)]);
+    assert_mentions(
+        &m,
+        &[
+            "posture.support_ankle_deg",
+            "only one angle",
+            "trunk_lean_deg",
+        ],
+    );
+    let m = scenario_error(&[("front_knee_deg = 3.97", r#"front_knee_deg = "straight""#)]);
+    assert_mentions(&m, &["posture.front_knee_deg", "\"straight\"", "\"solve\""]);
+    let m = scenario_error(&[("front_hip_deg = 19.33", "front_hip_deg = 200.0")]);
+    assert_mentions(&m, &["posture.front_hip_deg", "200"]);
+    let m = scenario_error(&[("front_hip_deg = 19.33", "front_hip_deg = nan")]);
+    assert_mentions(&m, &["posture.front_hip_deg", "NaN"]);
+}
+
+#[test]
+fn scenario_belt_mass() {
+    let inertial = (r#"surface = "ground""#, r#"surface = "belt_inertial""#);
+    let m = scenario_error(&[inertial]);
+    assert_mentions(&m, &["impact.belt_mass_kg", "missing", "belt_inertial"]);
+    for bad in ["0.0", "-5.0", "nan", "inf"] {
+        let mass = format!("friction = 0.8\nbelt_mass_kg = {bad}");
+        let m = scenario_error(&[inertial, ("friction = 0.8", &mass)]);
+        let shown = bad.trim_end_matches(".0").replace("nan", "NaN");
+        assert_mentions(&m, &[&format!("`impact.belt_mass_kg` = {shown}")]);
+    }
+}
+
+#[test]
+fn scenario_restitution_and_friction_ranges() {
+    for bad in ["1.5", "-0.1", "nan"] {
+        let m = scenario_error(&[("restitution = 0.8", &format!("restitution = {bad}"))]);
+        let shown = bad.replace("nan", "NaN");
+        assert_mentions(&m, &[&format!("`impact.restitution` = {shown}"), "[0, 1]"]);
+    }
+    for bad in ["-0.2", "inf"] {
+        let m = scenario_error(&[("friction = 0.8", &format!("friction = {bad}"))]);
+        assert_mentions(&m, &[&format!("`impact.friction` = {bad}")]);
+    }
+}
+
+#[test]
+fn scenario_velocities() {
+    for heel in ["[1.2, 0.1]", "[1.2, 0.0]"] {
+        let m = scenario_error(&[(
+            "heel_velocity_m_per_s = [1.2, -0.15]",
+            &format!("heel_velocity_m_per_s = {heel}"),
+        )]);
+        assert_mentions(&m, &["impact.heel_velocity_m_per_s", "approach"]);
+    }
+    let m = scenario_error(&[(
+        "heel_velocity_m_per_s = [1.2, -0.15]",
+        "heel_velocity_m_per_s = [inf, -0.15]",
+    )]);
+    assert_mentions(&m, &["impact.heel_velocity_m_per_s", "inf", "finite"]);
+    let m = scenario_error(&[
+        (r#"surface = "ground""#, r#"surface = "belt_kinematic""#),
+        (
+            "belt_velocity_m_per_s = [0.0, 0.0]",
+            "belt_velocity_m_per_s = [-1.2, 0.1]",
+        ),
+    ]);
+    assert_mentions(
+        &m,
+        &["impact.belt_velocity_m_per_s", "[-1.2, 0.1]", "y component"],
+    );
+    let m = scenario_error(&[(
+        "belt_velocity_m_per_s = [0.0, 0.0]",
+        "belt_velocity_m_per_s = [-1.2, 0.0]",
+    )]);
+    assert_mentions(&m, &["impact.belt_velocity_m_per_s", "[-1.2, 0]", "ground"]);
+}
+
+#[test]
+fn scenario_model_file_missing_or_bad() {
+    let m = scenario_error(&[(
+        &format!("model = \"{}\"", repo("models/so2008.toml").display()),
+        "model = \"no/such/model.toml\"",
+    )]);
+    assert_mentions(&m, &["model", "\"no/such/model.toml\"", "no such file"]);
+    // A bad model named by a scenario: the message names the model file.
+    let dir = temp_dir();
+    let model = write(
+        &dir,
+        "bad_model.toml",
+        &edit(&model_text(), "mass_kg = 8.201", "mass_kg = 0"),
+    );
+    let scenario = write(
+        &dir,
+        "scenario.toml",
+        &edit(
+            &scenario_text(),
+            &format!("model = \"{}\"", repo("models/so2008.toml").display()),
+            "model = \"bad_model.toml\"",
+        ),
+    );
+    let m = Scenario::load(&scenario)
+        .expect_err("bad model")
+        .to_string();
+    assert_mentions(&m, &[&model.display().to_string(), "`thigh.mass_kg` = 0"]);
+}
+
+/// The number printed just before `unit` in `message` (e.g. "0.1234 m above").
+fn number_before(message: &str, unit: &str) -> f64 {
+    let end = message
+        .find(unit)
+        .unwrap_or_else(|| panic!("no `{unit}` in {message}"));
+    let head = message[..end].trim_end();
+    let start = head
+        .rfind(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+        .map_or(0, |i| i + 1);
+    head[start..].parse().expect("a number")
+}
+
+#[test]
+fn posture_that_cannot_be_closed_says_by_how_much() {
+    // Front thigh horizontal: no front ankle angle brings the heel down to the surface.
+    let m = scenario_error(&[
+        (r#"trunk_lean_deg = "solve""#, "trunk_lean_deg = 0.0"),
+        ("front_hip_deg = 19.33", "front_hip_deg = 90.0"),
+        ("front_ankle_deg = 0.02", r#"front_ankle_deg = "solve""#),
+    ]);
+    assert_mentions(&m, &["cannot be closed", "front_ankle_deg", "above"]);
+    let reported = number_before(&m, " m above");
+    // The closest the heel gets, found here by a fine scan of the ankle angle.
+    let model = Model::load(&repo("models/so2008.toml")).expect("model");
+    let r = |d: f64| d.to_radians();
+    let lowest = (-9000..=9000)
+        .map(|i| {
+            let p = Posture {
+                trunk_lean: 0.0,
+                front_hip: r(90.0),
+                front_knee: r(3.97),
+                front_ankle: r(i as f64 / 100.0),
+                support_hip: r(-10.61),
+                support_knee: r(13.86),
+                support_ankle: r(7.20),
+            };
+            p.points(&model).front_heel.y
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(lowest > 0.1, "the heel stays well above: {lowest}");
+    assert!(
+        (reported - lowest).abs() <= 1e-3,
+        "reported {reported} m, lowest {lowest} m"
+    );
+
+    // No angle to solve and the heel off the surface: says how far.
+    let m = scenario_error(&[(r#"trunk_lean_deg = "solve""#, "trunk_lean_deg = 0.0")]);
+    let p = Posture {
+        trunk_lean: 0.0,
+        front_hip: r(19.33),
+        front_knee: r(3.97),
+        front_ankle: r(0.02),
+        support_hip: r(-10.61),
+        support_knee: r(13.86),
+        support_ankle: r(7.20),
+    };
+    let height = p.points(&model).front_heel.y;
+    assert!(
+        height.abs() > 0.01,
+        "this posture leaves the heel off: {height}"
+    );
+    let side = if height > 0.0 { " m above" } else { " m below" };
+    assert_mentions(&m, &["front heel", side, "\"solve\""]);
+    let reported = number_before(&m, side);
+    assert!(
+        (reported - height.abs()).abs() <= 6e-5,
+        "reported {reported}, heel at {height} m"
+    );
+}
+
+#[test]
+fn posture_through_the_surface_names_the_point_and_depth() {
+    // Support foot rotated toes-down about the ball (foot angle +10.53°): its heel goes under.
+    let m = scenario_error(&[
+        (r#"trunk_lean_deg = "solve""#, "trunk_lean_deg = 0.0"),
+        ("support_ankle_deg = 7.20", "support_ankle_deg = 35.0"),
+        ("front_knee_deg = 3.97", r#"front_knee_deg = "solve""#),
+    ]);
+    assert_mentions(&m, &["posture", "support_heel", "below the surface"]);
+    let model = Model::load(&repo("models/so2008.toml")).expect("model");
+    // Hand geometry: heel − ball in the foot frame is (−0.05 − √(0.2² − h²), 0), h = 0.0706;
+    // rotated by the foot angle θ = 0 + (−10.61) − 13.86 + 35 degrees, its height is
+    // −sin θ · (0.05 + √(0.2² − h²)).
+    let theta = (-10.61f64 - 13.86 + 35.0).to_radians();
+    let f = &model.foot;
+    let span = f.heel_behind_ankle_m + (f.length_m.powi(2) - f.ankle_height_m.powi(2)).sqrt();
+    let depth = theta.sin() * span;
+    let reported = number_before(&m, " m below");
+    assert!(
+        (reported - depth).abs() <= 6e-5,
+        "reported {reported}, expected {depth:.5}"
+    );
+}
+
+#[test]
+fn binary_reports_bad_input_without_panicking() {
+    let bin = env!("CARGO_BIN_EXE_heelstrike");
+    let bad = scenario_file(&[("restitution = 0.8", "restitution = 1.5")]);
+    let unclosable = scenario_file(&[
+        (r#"trunk_lean_deg = "solve""#, "trunk_lean_deg = 0.0"),
+        ("front_hip_deg = 19.33", "front_hip_deg = 90.0"),
+        ("front_ankle_deg = 0.02", r#"front_ankle_deg = "solve""#),
+    ]);
+    let missing = temp_dir().join("absent.toml");
+    let cases: [(&Path, &[&str]); 3] = [
+        (&bad, &["impact.restitution", "1.5"]),
+        (&unclosable, &["cannot be closed"]),
+        (&missing, &["cannot read"]),
+    ];
+    for (file, parts) in cases {
+        let out = Command::new(bin)
+            .arg("impulse")
+            .arg(file)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("run heelstrike");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "exit status {:?}", out.status);
+        assert!(!stderr.contains("panicked"), "panic: {stderr}");
+        assert_mentions(&stderr, &[&file.display().to_string()]);
+        assert_mentions(&stderr, parts);
+        assert!(out.stdout.is_empty(), "no table on error");
+    }
+    // And a good scenario runs.
+    let out = Command::new(bin)
+        .arg("impulse")
+        .arg(scenario_file(&[]))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run heelstrike");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
