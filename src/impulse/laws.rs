@@ -52,7 +52,11 @@ impl Law {
         Law::ALL.into_iter().find(|l| l.name() == name)
     }
 
-    /// True for the laws that are physically consistent (they never add kinetic energy).
+    /// True for the laws that are physically consistent (each imposes its own post-impact
+    /// conditions exactly). `normal` and `engine` never add kinetic energy; `stick` and `coulomb`,
+    /// with Newton's kinematic restitution on a coupled contact, do not either while
+    /// e² ≤ 1 − ρ², ρ² = K_tn² / (K_tt K_nn) (0.149 on the default posture, so e ≤ 0.92); above
+    /// that they can, a known property of kinematic restitution. `paper` can at any e.
     pub fn is_physical(self) -> bool {
         self != Law::Paper
     }
