@@ -100,6 +100,19 @@ impl Posture {
         }
     }
 
+    /// The posture whose segment angles are `a` (inverse of [`Posture::segment_angles`]).
+    pub fn from_segment_angles(a: &SegmentAngles) -> Posture {
+        Posture {
+            trunk_lean: -a.trunk,
+            front_hip: a.front_thigh - a.trunk,
+            front_knee: a.front_thigh - a.front_shank,
+            front_ankle: a.front_foot - a.front_shank,
+            support_hip: a.support_thigh - a.trunk,
+            support_knee: a.support_thigh - a.support_shank,
+            support_ankle: a.support_foot - a.support_shank,
+        }
+    }
+
     /// Segment angles of this posture.
     pub fn segment_angles(&self) -> SegmentAngles {
         let trunk = -self.trunk_lean;
