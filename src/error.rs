@@ -41,6 +41,12 @@ pub enum Error {
         value: String,
         reason: String,
     },
+    /// A figure could not be drawn or written.
+    #[error("{file}: cannot draw: {reason}")]
+    Figure { file: PathBuf, reason: String },
+    /// A log file could not be written or finished.
+    #[error("{file}: log: {reason}")]
+    Log { file: PathBuf, reason: String },
     /// The engine could not set up or run what was asked.
     #[error("engine: {0}")]
     Engine(String),

@@ -4,11 +4,13 @@
 //! ([`model`], [`posture`]), for impact scenarios read from files ([`scenario`]).
 
 pub mod error;
+pub mod figures;
 pub mod impulse;
 pub mod model;
 pub mod posture;
 pub mod report;
 pub mod scenario;
+pub mod study;
 pub mod tree;
 
 pub use error::{Error, Result};

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use heelstrike::error::{Error, Result};
+use heelstrike::figures;
 use heelstrike::impulse::analyse;
 use heelstrike::model::winter_model;
 use heelstrike::report::{analysis_table, paper_comparison};
@@ -42,6 +43,18 @@ enum Command {
         /// Output file (default: stdout).
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Draws the closed-form figures (Figs 6, 7, 8 and the belt-mass study), PNG and SVG.
+    Figures {
+        /// Ground scenario.
+        #[arg(long, default_value = "gaits/paper_ground.toml")]
+        ground: PathBuf,
+        /// Treadmill scenario.
+        #[arg(long, default_value = "gaits/paper_treadmill.toml")]
+        treadmill: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = figures::DEFAULT_OUT)]
+        out: PathBuf,
     },
     /// The paper's ground-versus-treadmill comparison (the default job).
     Paper {
@@ -96,6 +109,18 @@ fn run(cli: Cli) -> Result<()> {
                     Ok(())
                 }
             }
+        }
+        Command::Figures {
+            ground,
+            treadmill,
+            out,
+        } => {
+            let ground = Scenario::load(&ground)?;
+            let treadmill = Scenario::load(&treadmill)?;
+            for file in figures::closed_form_figures(&ground, &treadmill, &out)? {
+                eprintln!("wrote {}", file.display());
+            }
+            Ok(())
         }
         Command::Paper {
             ground,

@@ -1,0 +1,219 @@
+//! Fig 6: the belted impulse ellipsoids of eq (24) at the front heel and at every joint, drawn on
+//! the body at heel strike (ground case), each centred on its site; and each one alone at its own
+//! scale, since the support leg's are two orders of magnitude smaller than the front leg's.
+
+use super::font::FAMILY as F;
+use super::palette;
+use super::render::{DrawResult, Figure};
+use super::sites::{site_label, site_point, surface_label};
+use super::stick::{draw_body, draw_surface, equal_aspect};
+use crate::impulse::analysis::Analysis;
+use crate::posture::PosturePoints;
+use crate::scenario::Scenario;
+use crate::study::SITES;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Drawing scale of the body panel: metres of drawing per N·s of impulse per m/s of normal heel
+/// velocity.
+pub const SCALE_M_PER_UNIT: f64 = 0.02;
+
+/// Fig 6 for one scenario.
+pub struct EllipsoidFigure {
+    points: PosturePoints,
+    /// By site ([`SITES`] order): boundary points, N·s per m/s.
+    sites: Vec<(&'static str, Vec<[f64; 2]>)>,
+    restitution: f64,
+    surface: crate::scenario::Surface,
+}
+
+impl EllipsoidFigure {
+    /// From a scenario and its analysis.
+    pub fn new(scenario: &Scenario, analysis: &Analysis) -> EllipsoidFigure {
+        let sites = SITES
+            .iter()
+            .filter_map(|&s| analysis.ellipsoids.sites.get(s).map(|pts| (s, pts.clone())))
+            .collect();
+        EllipsoidFigure {
+            points: scenario.posture.points(&scenario.model),
+            sites,
+            restitution: scenario.restitution,
+            surface: scenario.surface,
+        }
+    }
+}
+
+fn radius_max(points: &[[f64; 2]]) -> f64 {
+    points.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max)
+}
+
+fn colour_of(site: &str) -> RGBColor {
+    SITES
+        .iter()
+        .position(|&s| s == site)
+        .map(|k| palette::SITE[k])
+        .unwrap_or(BLACK)
+}
+
+impl Figure for EllipsoidFigure {
+    fn stem(&self) -> &str {
+        "fig6_ellipsoids"
+    }
+
+    fn size(&self) -> (u32, u32) {
+        (1600, 950)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let root = root.titled(
+            &format!(
+                "Fig 6 — belted impulse ellipsoids (eq 24) at heel strike on the {}, e = {}",
+                surface_label(self.surface),
+                self.restitution
+            ),
+            (F, palette::TITLE),
+        )?;
+        let (left, right) = root.split_horizontally(860);
+
+        // Body panel, world metres, equal aspect.
+        let (w_px, h_px) = (860.0 - 80.0, 880.0 - 120.0);
+        let (xr, yr) = equal_aspect((-0.4, 0.75), (-0.3, 1.55), w_px, h_px);
+        let mut chart = ChartBuilder::on(&left)
+            .caption(
+                format!(
+                    "on the body, common scale: 1 N·s per m/s = {:.0} cm",
+                    SCALE_M_PER_UNIT * 100.0
+                ),
+                (F, palette::CAPTION),
+            )
+            .margin(10)
+            .x_label_area_size(50)
+            .y_label_area_size(60)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x, forward (m)")
+            .y_desc("y, up (m)")
+            .axis_desc_style((F, palette::AXIS))
+            .label_style((F, palette::TICK))
+            .x_label_formatter(&|v| palette::tick(*v, 1))
+            .y_label_formatter(&|v| palette::tick(*v, 1))
+            .draw()?;
+        draw_surface(&mut chart, xr, self.surface, 0.0)?;
+        draw_body(&mut chart, &self.points)?;
+        for (site, boundary) in &self.sites {
+            let Some(centre) = site_point(&self.points, site) else {
+                continue;
+            };
+            let colour = colour_of(site);
+            let outline: Vec<(f64, f64)> = boundary
+                .iter()
+                .chain(boundary.first())
+                .map(|p| {
+                    (
+                        centre.x + SCALE_M_PER_UNIT * p[0],
+                        centre.y + SCALE_M_PER_UNIT * p[1],
+                    )
+                })
+                .collect();
+            chart.draw_series(std::iter::once(Polygon::new(
+                outline.clone(),
+                colour.mix(0.12).filled(),
+            )))?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    outline,
+                    colour.stroke_width(2),
+                )))?
+                .label(format!(
+                    "{}: up to {:.2} N·s per m/s",
+                    site_label(site),
+                    radius_max(boundary)
+                ))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font((F, palette::NOTE))
+            .draw()?;
+
+        // Each site alone, at its own scale.
+        let right = right.margin(30, 10, 10, 10);
+        let (note, grid) = right.split_vertically(60);
+        note.draw(&Text::new(
+            "each site alone, own scale (axes: impulse per unit normal heel velocity, N·s per m/s)",
+            (0, 5),
+            (F, palette::NOTE),
+        ))?;
+        let size_of = |leg: &str| {
+            self.sites
+                .iter()
+                .filter(|(s, _)| s.starts_with(leg))
+                .map(|(_, b)| radius_max(b))
+                .fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
+                    (lo.min(r), hi.max(r))
+                })
+        };
+        let (front, support) = (size_of("front"), size_of("support"));
+        note.draw(&Text::new(
+            format!(
+                "the support leg's ellipsoids are {:.0}–{:.0}× smaller than the front leg's",
+                front.0 / support.1,
+                front.1 / support.0
+            ),
+            (0, 28),
+            (F, palette::NOTE),
+        ))?;
+        let cells = grid.split_evenly((4, 2));
+        for (cell, (site, boundary)) in cells.iter().zip(&self.sites) {
+            let r = 1.1 * radius_max(boundary);
+            let colour = colour_of(site);
+            let (cw, ch) = cell.dim_in_pixel();
+            let (xr, yr) = equal_aspect(
+                (-r, r),
+                (-r, r),
+                f64::from(cw) - 12.0 - 46.0,
+                f64::from(ch) - 12.0 - 26.0 - 22.0,
+            );
+            let decimals = if r < 1.0 { 2 } else { 0 };
+            let mut c = ChartBuilder::on(cell)
+                .caption(
+                    format!("{} (max {:.2})", site_label(site), radius_max(boundary)),
+                    (F, palette::NOTE + 1),
+                )
+                .margin(6)
+                .x_label_area_size(26)
+                .y_label_area_size(46)
+                .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+            c.configure_mesh()
+                .x_labels(7)
+                .y_labels(5)
+                .light_line_style(WHITE)
+                .label_style((F, palette::TICK - 2))
+                .x_label_formatter(&|v| palette::tick(*v, decimals))
+                .y_label_formatter(&|v| palette::tick(*v, decimals))
+                .draw()?;
+            let outline: Vec<(f64, f64)> = boundary
+                .iter()
+                .chain(boundary.first())
+                .map(|p| (p[0], p[1]))
+                .collect();
+            c.draw_series(std::iter::once(Polygon::new(
+                outline.clone(),
+                colour.mix(0.15).filled(),
+            )))?;
+            c.draw_series(std::iter::once(PathElement::new(
+                outline,
+                colour.stroke_width(2),
+            )))?;
+            c.draw_series(std::iter::once(Circle::new((0.0, 0.0), 2, BLACK.filled())))?;
+        }
+        Ok(())
+    }
+}
