@@ -6,6 +6,7 @@
 pub mod error;
 pub mod figures;
 pub mod impulse;
+pub mod log;
 pub mod model;
 pub mod posture;
 pub mod report;

@@ -1,0 +1,154 @@
+//! [`McapLog`]: a run's MCAP file. Messages go to `NAME.mcap.tmp`; [`McapLog::finish`] writes the
+//! summary and indexes and only then renames the file to `NAME.mcap`. A run that is killed, or
+//! whose log is dropped unfinished, leaves only a `.tmp` file: nothing that looks complete.
+
+use super::time::log_time_ns;
+use super::topic::{LogMessage, Topic};
+use crate::error::{Error, Result};
+use mcap::records::MessageHeader;
+use mcap::{Compression, WriteOptions, Writer};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+/// Schema encoding of every channel.
+pub const SCHEMA_ENCODING: &str = "jsonschema";
+/// Message encoding of every channel.
+pub const MESSAGE_ENCODING: &str = "json";
+
+/// An MCAP log being written.
+pub struct McapLog {
+    writer: Writer<BufWriter<File>>,
+    /// The file written to until [`McapLog::finish`].
+    temporary: PathBuf,
+    /// The file's name once finished.
+    path: PathBuf,
+    /// Channel id of each topic, [`Topic::ALL`] order.
+    channels: [u16; 6],
+    /// Next sequence number of each topic.
+    sequence: [u32; 6],
+    /// Serialisation buffer, reused.
+    buffer: Vec<u8>,
+    messages: u64,
+}
+
+fn failed(file: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Log {
+        file: file.to_path_buf(),
+        reason: e.to_string(),
+    }
+}
+
+/// The temporary name of a log that will be `path` when finished: `path` + `.tmp`.
+pub fn temporary_path(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_os_string();
+    name.push(".tmp");
+    PathBuf::from(name)
+}
+
+impl McapLog {
+    /// Starts the log that will be `path` (e.g. `run/run.mcap`; its folder must exist): creates
+    /// `path.tmp` and registers every channel of [`Topic::ALL`] with its schema. Chunks are
+    /// zstd-compressed on the calling thread (runs of a sweep already use every core).
+    pub fn create(path: impl AsRef<Path>) -> Result<McapLog> {
+        let path = path.as_ref().to_path_buf();
+        let temporary = temporary_path(&path);
+        let file = File::create(&temporary).map_err(|source| Error::Write {
+            file: temporary.clone(),
+            source,
+        })?;
+        let mut writer = WriteOptions::new()
+            .compression(Some(Compression::Zstd))
+            .compression_threads(0)
+            .profile("")
+            .library(concat!("heelstrike ", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::new(file))
+            .map_err(|e| failed(&temporary, e))?;
+        let mut channels = [0u16; 6];
+        for topic in Topic::ALL {
+            let schema = writer
+                .add_schema(topic.schema_name(), SCHEMA_ENCODING, topic.schema())
+                .map_err(|e| failed(&temporary, e))?;
+            channels[topic.index()] = writer
+                .add_channel(schema, topic.name(), MESSAGE_ENCODING, &BTreeMap::new())
+                .map_err(|e| failed(&temporary, e))?;
+        }
+        Ok(McapLog {
+            writer,
+            temporary,
+            path,
+            channels,
+            sequence: [0; 6],
+            buffer: Vec::with_capacity(4096),
+            messages: 0,
+        })
+    }
+
+    /// Logs `message` on its channel at simulated time `t_s` (s, ≥ 0), which becomes both the
+    /// log time and the publish time, in ns.
+    pub fn write<M: LogMessage>(&mut self, t_s: f64, message: &M) -> Result<()> {
+        self.write_at(log_time_ns(t_s)?, message)
+    }
+
+    /// Logs `message` at log time `time_ns` (ns of simulated time).
+    pub fn write_at<M: LogMessage>(&mut self, time_ns: u64, message: &M) -> Result<()> {
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, message).map_err(|e| failed(&self.temporary, e))?;
+        let k = M::TOPIC.index();
+        let header = MessageHeader {
+            channel_id: self.channels[k],
+            sequence: self.sequence[k],
+            log_time: time_ns,
+            publish_time: time_ns,
+        };
+        self.writer
+            .write_to_known_channel(&header, &self.buffer)
+            .map_err(|e| failed(&self.temporary, e))?;
+        self.sequence[k] = self.sequence[k].wrapping_add(1);
+        self.messages += 1;
+        Ok(())
+    }
+
+    /// Messages written so far.
+    pub fn messages(&self) -> u64 {
+        self.messages
+    }
+
+    /// The file being written (`NAME.mcap.tmp`).
+    pub fn temporary(&self) -> &Path {
+        &self.temporary
+    }
+
+    /// The name the log will have when finished (`NAME.mcap`).
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Writes the summary, indexes and footer, flushes the file to disk and renames it to its
+    /// final name; returns that name.
+    pub fn finish(mut self) -> Result<PathBuf> {
+        self.writer
+            .finish()
+            .map_err(|e| failed(&self.temporary, e))?;
+        let McapLog {
+            writer,
+            temporary,
+            path,
+            ..
+        } = self;
+        let file = writer
+            .into_inner()
+            .into_inner()
+            .map_err(|e| failed(&temporary, e.error()))?;
+        file.sync_all().map_err(|source| Error::Write {
+            file: temporary.clone(),
+            source,
+        })?;
+        std::fs::rename(&temporary, &path).map_err(|source| Error::Write {
+            file: path.clone(),
+            source,
+        })?;
+        Ok(path)
+    }
+}
