@@ -141,6 +141,7 @@ fn run(cli: Cli) -> Result<()> {
                 &out.join("closed_form_treadmill.json"),
                 &analyse(&treadmill),
             )?;
+            figures::closed_form_figures(&ground, &treadmill, &out.join("figures"))?;
             eprintln!("wrote {}", out.display());
             Ok(())
         }

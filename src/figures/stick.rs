@@ -98,7 +98,7 @@ pub fn draw_surface<DB: DrawingBackend>(
                 _ => format!("driven belt {belt_velocity_x:+.2} m/s"),
             };
             let y = -depth - 0.05;
-            let from = x.0 + 0.55 * (x.1 - x.0);
+            let from = x.0 + 0.12 * (x.1 - x.0);
             let length = 0.12 * belt_velocity_x.signum();
             draw_arrow(
                 chart,
