@@ -4,13 +4,16 @@
 //! ([`model`], [`posture`]), for impact scenarios read from files ([`scenario`]).
 
 pub mod error;
+pub mod figures;
 pub mod gait;
 pub mod impulse;
+pub mod log;
 pub mod model;
 pub mod posture;
 pub mod realism;
 pub mod report;
 pub mod scenario;
+pub mod study;
 pub mod tree;
 
 pub use error::{Error, Result};
