@@ -11,6 +11,7 @@ pub mod posture;
 pub mod realism;
 pub mod report;
 pub mod scenario;
+pub mod sweep;
 pub mod tree;
 
 pub use error::{Error, Result};

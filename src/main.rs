@@ -6,6 +6,9 @@ use heelstrike::impulse::analyse;
 use heelstrike::model::winter_model;
 use heelstrike::report::{analysis_table, paper_comparison};
 use heelstrike::scenario::Scenario;
+use heelstrike::sweep::{
+    ClosedFormRunner, Progress, Shard, SurfaceKind, SweepGrid, merge, run_sweep,
+};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -53,6 +56,54 @@ enum Command {
         treadmill: PathBuf,
         /// Output folder.
         #[arg(long, default_value = "output/paper")]
+        out: PathBuf,
+    },
+    /// A batch sweep over speeds, surfaces, belt masses and restitutions, in parallel, one folder
+    /// per run and a summary table (docs/sweeps.md). Until walking exists each run is the
+    /// closed-form analysis of one heel strike (status `closed_form_only`), not a walking run.
+    Sweep {
+        /// Speeds, m/s (walking speed on the ground, belt speed on a treadmill).
+        #[arg(long, value_delimiter = ',', default_values_t = [0.8, 1.0, 1.2, 1.4, 1.6])]
+        speeds: Vec<f64>,
+        /// Surfaces: ground, belt_kinematic, belt_inertial.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "ground,belt_kinematic,belt_inertial"
+        )]
+        surfaces: Vec<String>,
+        /// Belt masses for belt_inertial, kg [default: 5,20,50,200 when belt_inertial is swept].
+        #[arg(long = "belt-mass", value_delimiter = ',')]
+        belt_mass: Option<Vec<f64>>,
+        /// Heel restitution coefficients [default: the paper's, 0.8 ground, 0.68 treadmill].
+        #[arg(long, value_delimiter = ',')]
+        restitution: Option<Vec<f64>>,
+        /// Simulated time per run, s.
+        #[arg(long, default_value_t = 60.0)]
+        duration: f64,
+        /// Runs at a time [default: the number of cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only shard K of N of the grid (runs with index % N = K − 1), e.g. 3/8.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Output folder (a restart with the same arguments resumes it).
+        #[arg(long, default_value = "output/sweep")]
+        out: PathBuf,
+        /// Heel-strike posture for the closed-form runs.
+        #[arg(long, default_value = "gaits/default_strike.toml")]
+        scenario: PathBuf,
+        /// Testing only: sleep this long in each run, ms.
+        #[arg(long, hide = true, default_value_t = 0)]
+        delay_ms: u64,
+    },
+    /// Joins the summaries of sweep folders (shards of one grid) into one.
+    Merge {
+        /// Sweep folders, e.g. sweep/shard-*.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
         out: PathBuf,
     },
 }
@@ -117,6 +168,87 @@ fn run(cli: Cli) -> Result<()> {
                 &analyse(&treadmill),
             )?;
             eprintln!("wrote {}", out.display());
+            Ok(())
+        }
+        Command::Sweep {
+            speeds,
+            surfaces,
+            belt_mass,
+            restitution,
+            duration,
+            jobs,
+            shard,
+            out,
+            scenario,
+            delay_ms,
+        } => {
+            let surfaces = surfaces
+                .iter()
+                .map(|name| {
+                    SurfaceKind::from_name(name).ok_or_else(|| Error::Argument {
+                        argument: "surfaces".into(),
+                        value: name.clone(),
+                        reason: "must be ground, belt_kinematic or belt_inertial".into(),
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let belt_masses_kg = match belt_mass {
+                Some(m) => m,
+                None if surfaces.contains(&SurfaceKind::BeltInertial) => {
+                    vec![5.0, 20.0, 50.0, 200.0]
+                }
+                None => Vec::new(),
+            };
+            let grid = SweepGrid {
+                speeds_m_per_s: speeds,
+                surfaces,
+                belt_masses_kg,
+                restitutions: restitution,
+                duration_s: duration,
+            };
+            let shard = shard.as_deref().map(Shard::parse).transpose()?;
+            let jobs = jobs.unwrap_or_else(|| {
+                std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+            });
+            grid.validate()?;
+            let runner = ClosedFormRunner::load(&scenario)?
+                .with_delay(std::time::Duration::from_millis(delay_ms));
+            eprintln!(
+                "sweep: closed-form analysis only (status closed_form_only): no walking is \
+                 simulated yet"
+            );
+            let report = run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?;
+            eprintln!(
+                "sweep: {} runs ({} resumed, {} run now) in {:.2} s, {} failed, {} fell; {}",
+                report.runs,
+                report.resumed,
+                report.ran,
+                report.wall_s,
+                report.failed.len(),
+                report.fell.len(),
+                out.join("summary.csv").display()
+            );
+            for (id, message) in &report.failed {
+                eprintln!("  failed {id}: {message}");
+            }
+            Ok(())
+        }
+        Command::Merge { dirs, out } => {
+            let report = merge(&dirs, &out)?;
+            eprintln!(
+                "merge: {} of {} runs from {} folders into {}",
+                report.present,
+                report.runs,
+                dirs.len(),
+                out.join("summary.csv").display()
+            );
+            if !report.missing.is_empty() {
+                eprintln!(
+                    "merge: {} missing (status `missing` in the summary): {}",
+                    report.missing.len(),
+                    report.missing.join(", ")
+                );
+            }
             Ok(())
         }
     }

@@ -1,0 +1,248 @@
+//! The sweep grid: lists of speeds, surfaces, belt masses and restitutions, expanded into an
+//! ordered list of runs.
+
+use crate::error::{Error, Result};
+use crate::scenario::Surface;
+use serde::{Deserialize, Serialize};
+
+/// The paper's coefficient of restitution on the ground (So, Yi & Han 2008, §5).
+pub const GROUND_RESTITUTION: f64 = 0.8;
+/// The paper's coefficient of restitution on the treadmill, used for every belt model.
+pub const TREADMILL_RESTITUTION: f64 = 0.68;
+
+/// A surface kind as named on the command line; an inertial belt gets its mass from the grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceKind {
+    /// Fixed ground.
+    Ground,
+    /// A belt driven at constant velocity (infinite inertia).
+    BeltKinematic,
+    /// A belt body of finite mass on a free prismatic DoF (masses from `belt_masses_kg`).
+    BeltInertial,
+}
+
+impl SurfaceKind {
+    /// Every kind, in the default order.
+    pub const ALL: [SurfaceKind; 3] = [
+        SurfaceKind::Ground,
+        SurfaceKind::BeltKinematic,
+        SurfaceKind::BeltInertial,
+    ];
+
+    /// The command-line name (the same as [`Surface::name`]).
+    pub fn name(self) -> &'static str {
+        match self {
+            SurfaceKind::Ground => "ground",
+            SurfaceKind::BeltKinematic => "belt_kinematic",
+            SurfaceKind::BeltInertial => "belt_inertial",
+        }
+    }
+
+    /// Parses a command-line name.
+    pub fn from_name(name: &str) -> Option<SurfaceKind> {
+        SurfaceKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The paper's restitution on this surface: 0.8 on the ground, 0.68 on any belt.
+    pub fn default_restitution(self) -> f64 {
+        match self {
+            SurfaceKind::Ground => GROUND_RESTITUTION,
+            _ => TREADMILL_RESTITUTION,
+        }
+    }
+}
+
+/// What to sweep. [`SweepGrid::runs`] expands it into runs, in this order: surfaces as listed;
+/// within `belt_inertial`, belt masses as listed; then speeds as listed; then restitutions as
+/// listed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepGrid {
+    /// Walking (ground) or belt speeds, m/s, each finite and > 0.
+    pub speeds_m_per_s: Vec<f64>,
+    /// Surface kinds, no duplicates.
+    pub surfaces: Vec<SurfaceKind>,
+    /// Belt masses for `belt_inertial`, kg, each finite and > 0. Must be non-empty exactly when
+    /// `surfaces` holds `belt_inertial`.
+    pub belt_masses_kg: Vec<f64>,
+    /// Heel restitution coefficients, each in [0, 1]; `None` = the paper's per surface
+    /// ([`SurfaceKind::default_restitution`]).
+    pub restitutions: Option<Vec<f64>>,
+    /// Simulated time per run, s, finite and > 0.
+    pub duration_s: f64,
+}
+
+/// One run of a sweep: everything a [`super::Runner`] needs to know.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSpec {
+    /// Position in the grid's run list (0-based); shards and summaries use this order.
+    pub index: usize,
+    /// Stable, human-readable, filesystem-safe name, e.g. `belt_inertial-m20kg-v1.20-e0.68`:
+    /// only `[a-z0-9._-]`; distinct values always give distinct ids.
+    pub id: String,
+    /// The surface, with the belt mass for an inertial belt.
+    pub surface: Surface,
+    /// Walking speed on the ground, or belt speed on a treadmill, m/s.
+    pub speed_m_per_s: f64,
+    /// Heel restitution coefficient.
+    pub restitution: f64,
+    /// Simulated time, s.
+    pub duration_s: f64,
+}
+
+impl RunSpec {
+    /// The surface kind of this run.
+    pub fn surface_kind(&self) -> SurfaceKind {
+        match self.surface {
+            Surface::Ground => SurfaceKind::Ground,
+            Surface::BeltKinematic => SurfaceKind::BeltKinematic,
+            Surface::BeltInertial { .. } => SurfaceKind::BeltInertial,
+        }
+    }
+
+    /// The belt mass, kg, for an inertial belt; `None` otherwise.
+    pub fn belt_mass_kg(&self) -> Option<f64> {
+        match self.surface {
+            Surface::BeltInertial { mass_kg } => Some(mass_kg),
+            _ => None,
+        }
+    }
+}
+
+/// `x` with at least `decimals` decimals, or with as many as it takes to read back as `x`.
+/// Injective on finite values: the label always parses back to exactly `x`.
+fn label(x: f64, decimals: usize) -> String {
+    let short = format!("{x:.decimals$}");
+    if short.parse::<f64>() == Ok(x) {
+        short
+    } else {
+        format!("{x}")
+    }
+}
+
+pub(crate) fn argument(argument: &str, value: impl ToString, reason: impl Into<String>) -> Error {
+    Error::Argument {
+        argument: argument.to_string(),
+        value: value.to_string(),
+        reason: reason.into(),
+    }
+}
+
+fn list_text(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| v.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// Checks a list of numbers: non-empty, each finite and within `ok`, no duplicates.
+fn check_list(name: &str, values: &[f64], ok: impl Fn(f64) -> bool, range: &str) -> Result<()> {
+    if values.is_empty() {
+        return Err(argument(name, "(empty)", "list at least one value"));
+    }
+    for (i, &v) in values.iter().enumerate() {
+        if !v.is_finite() || !ok(v) {
+            return Err(argument(name, v, format!("each value must be {range}")));
+        }
+        if values[..i].contains(&v) {
+            return Err(argument(
+                name,
+                list_text(values),
+                format!("{v} is listed twice"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl SweepGrid {
+    /// Checks every argument; errors are [`Error::Argument`] naming the argument and the value.
+    pub fn validate(&self) -> Result<()> {
+        check_list(
+            "speeds",
+            &self.speeds_m_per_s,
+            |v| v > 0.0,
+            "finite and > 0 m/s",
+        )?;
+        if self.surfaces.is_empty() {
+            return Err(argument("surfaces", "(empty)", "list at least one surface"));
+        }
+        for (i, s) in self.surfaces.iter().enumerate() {
+            if self.surfaces[..i].contains(s) {
+                return Err(argument(
+                    "surfaces",
+                    s.name(),
+                    format!("{} is listed twice", s.name()),
+                ));
+            }
+        }
+        if self.surfaces.contains(&SurfaceKind::BeltInertial) {
+            check_list(
+                "belt-mass",
+                &self.belt_masses_kg,
+                |v| v > 0.0,
+                "finite and > 0 kg (belt_kinematic is the infinite mass)",
+            )?;
+        } else if !self.belt_masses_kg.is_empty() {
+            return Err(argument(
+                "belt-mass",
+                list_text(&self.belt_masses_kg),
+                "belt masses apply only to belt_inertial, which is not among the surfaces",
+            ));
+        }
+        if let Some(es) = &self.restitutions {
+            check_list("restitution", es, |v| (0.0..=1.0).contains(&v), "in [0, 1]")?;
+        }
+        if !self.duration_s.is_finite() || self.duration_s <= 0.0 {
+            return Err(argument(
+                "duration",
+                self.duration_s,
+                "must be finite and > 0 s",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The runs, validated, in grid order (see [`SweepGrid`]). Deterministic: the same grid always
+    /// gives the same list.
+    pub fn runs(&self) -> Result<Vec<RunSpec>> {
+        self.validate()?;
+        let mut runs = Vec::new();
+        for &kind in &self.surfaces {
+            let surfaces: Vec<(Surface, String)> = match kind {
+                SurfaceKind::Ground => vec![(Surface::Ground, kind.name().to_string())],
+                SurfaceKind::BeltKinematic => {
+                    vec![(Surface::BeltKinematic, kind.name().to_string())]
+                }
+                SurfaceKind::BeltInertial => self
+                    .belt_masses_kg
+                    .iter()
+                    .map(|&m| {
+                        (
+                            Surface::BeltInertial { mass_kg: m },
+                            format!("{}-m{}kg", kind.name(), label(m, 0)),
+                        )
+                    })
+                    .collect(),
+            };
+            let default_e = [kind.default_restitution()];
+            let es: &[f64] = self.restitutions.as_deref().unwrap_or(&default_e);
+            for (surface, prefix) in surfaces {
+                for &v in &self.speeds_m_per_s {
+                    for &e in es {
+                        runs.push(RunSpec {
+                            index: runs.len(),
+                            id: format!("{prefix}-v{}-e{}", label(v, 2), label(e, 2)),
+                            surface,
+                            speed_m_per_s: v,
+                            restitution: e,
+                            duration_s: self.duration_s,
+                        });
+                    }
+                }
+            }
+        }
+        Ok(runs)
+    }
+}

@@ -1,0 +1,130 @@
+//! The summary files: `summary.csv` and `summary.json` from rows, written atomically, and CSV
+//! rows read back.
+//!
+//! The CSV record (a list of cells) is the one representation rows travel in: a run's
+//! `rows.csv`, the sweep's `summary.csv` and the merged one are concatenations of the same cells,
+//! and `summary.json` is rendered from those cells, so resumed, merged and fresh summaries are
+//! byte-for-byte the same.
+
+use super::row::{ColumnKind, columns, header};
+use crate::error::{Error, Result, read_text};
+use std::path::Path;
+
+/// The summary table's file name, in the sweep folder.
+pub const SUMMARY_CSV: &str = "summary.csv";
+/// The same rows as a JSON array of objects (column → value; empty cells are `null`).
+pub const SUMMARY_JSON: &str = "summary.json";
+/// Each run folder's own rows (same columns as the summary).
+pub const ROWS_CSV: &str = "rows.csv";
+
+/// One row as CSV cells, in [`columns`] order.
+pub type Record = Vec<String>;
+
+/// CSV text: the header line, then `records`; `\n` line ends, fields quoted only when needed.
+pub fn csv_text<'a>(records: impl IntoIterator<Item = &'a Record>) -> Vec<u8> {
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    w.write_record(header())
+        .expect("writing CSV to memory cannot fail");
+    for r in records {
+        w.write_record(r)
+            .expect("writing CSV to memory cannot fail");
+    }
+    w.into_inner().expect("writing CSV to memory cannot fail")
+}
+
+/// JSON text: an array with one object per record, keys in column order, text cells as strings,
+/// number cells as the CSV's digits, empty cells as `null`. One row per line.
+pub fn json_text<'a>(records: impl IntoIterator<Item = &'a Record>) -> Vec<u8> {
+    let cols = columns();
+    let mut out = String::from("[");
+    let mut first = true;
+    for r in records {
+        out.push_str(if first { "\n  {" } else { ",\n  {" });
+        first = false;
+        for (i, ((name, kind), value)) in cols.iter().zip(r).enumerate() {
+            if i > 0 {
+                out.push_str(", ");
+            }
+            out.push_str(&serde_json::to_string(name).expect("a string serialises"));
+            out.push_str(": ");
+            match kind {
+                _ if value.is_empty() && *kind == ColumnKind::Number => out.push_str("null"),
+                ColumnKind::Number => out.push_str(value),
+                ColumnKind::Text => {
+                    out.push_str(&serde_json::to_string(value).expect("a string serialises"))
+                }
+            }
+        }
+        out.push('}');
+    }
+    out.push_str(if first { "]\n" } else { "\n]\n" });
+    out.into_bytes()
+}
+
+/// Writes `bytes` to `file` atomically: to a temporary file beside it, then renamed over it, so a
+/// reader (or a kill) never sees a half-written file.
+pub fn write_atomic(file: &Path, bytes: &[u8]) -> Result<()> {
+    let mut tmp = file.as_os_str().to_owned();
+    tmp.push(format!(".tmp-{}", std::process::id()));
+    let tmp = std::path::PathBuf::from(tmp);
+    let err = |source| Error::Write {
+        file: file.to_path_buf(),
+        source,
+    };
+    std::fs::write(&tmp, bytes).map_err(err)?;
+    std::fs::rename(&tmp, file).map_err(err)
+}
+
+/// Writes `summary.csv` and `summary.json` in `dir`, atomically, from `records` in order.
+pub fn write_summary<'a>(
+    dir: &Path,
+    records: impl IntoIterator<Item = &'a Record> + Clone,
+) -> Result<()> {
+    write_atomic(&dir.join(SUMMARY_CSV), &csv_text(records.clone()))?;
+    write_atomic(&dir.join(SUMMARY_JSON), &json_text(records))
+}
+
+/// Reads a summary-style CSV file: checks the header and the cell count of every row.
+pub fn read_records(file: &Path) -> Result<Vec<Record>> {
+    let text = read_text(file)?;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(text.as_bytes());
+    let mut records = Vec::new();
+    let expected = header();
+    let mut saw_header = false;
+    for (i, r) in reader.records().enumerate() {
+        let r = r.map_err(|e| Error::Parse {
+            file: file.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let cells: Record = r.iter().map(str::to_string).collect();
+        if i == 0 {
+            if cells != expected {
+                return Err(Error::invalid(
+                    file,
+                    "header",
+                    cells.join(","),
+                    format!("expected {}", expected.join(",")),
+                ));
+            }
+            saw_header = true;
+            continue;
+        }
+        if cells.len() != expected.len() {
+            return Err(Error::invalid(
+                file,
+                format!("row {i}"),
+                cells.join(","),
+                format!("has {} cells, expected {}", cells.len(), expected.len()),
+            ));
+        }
+        records.push(cells);
+    }
+    if !saw_header {
+        return Err(Error::invalid(file, "header", "(none)", "empty file"));
+    }
+    Ok(records)
+}
