@@ -63,7 +63,12 @@ enum Command {
     /// closed-form analysis of one heel strike (status `closed_form_only`), not a walking run.
     Sweep {
         /// Speeds, m/s (walking speed on the ground, belt speed on a treadmill).
-        #[arg(long, value_delimiter = ',', default_values_t = [0.8, 1.0, 1.2, 1.4, 1.6])]
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_negative_numbers = true,
+            default_values_t = [0.8, 1.0, 1.2, 1.4, 1.6]
+        )]
         speeds: Vec<f64>,
         /// Surfaces: ground, belt_kinematic, belt_inertial.
         #[arg(
@@ -73,13 +78,17 @@ enum Command {
         )]
         surfaces: Vec<String>,
         /// Belt masses for belt_inertial, kg [default: 5,20,50,200 when belt_inertial is swept].
-        #[arg(long = "belt-mass", value_delimiter = ',')]
+        #[arg(
+            long = "belt-mass",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
         belt_mass: Option<Vec<f64>>,
         /// Heel restitution coefficients [default: the paper's, 0.8 ground, 0.68 treadmill].
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
         restitution: Option<Vec<f64>>,
         /// Simulated time per run, s.
-        #[arg(long, default_value_t = 60.0)]
+        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
         duration: f64,
         /// Runs at a time [default: the number of cores].
         #[arg(long)]
