@@ -14,8 +14,14 @@
 //!
 //! Crash safety: a run is written into `runs/<id>.partial/` and renamed to `runs/<id>/` only after
 //! its `rows.csv` is written, and the summary files are replaced by rename, so a killed sweep
-//! leaves finished runs whole and no unfinished folder under a finished name. (Guarded against a
-//! killed process, not against power loss: nothing is fsynced.) One sweep process per folder.
+//! leaves finished runs whole and no unfinished folder under a finished name. The summary is
+//! rewritten after each run is renamed, so at a kill it may lack the run(s) being recorded at
+//! that instant (and `summary.json`, replaced just after `summary.csv`, one run more); their
+//! rows are in their folders and a restart puts them back. Summaries over
+//! [`SUMMARY_ALWAYS_BYTES`] are rewritten less often, at most about 5 % of the wall time (a
+//! sweep of thousands of runs would otherwise spend its time rewriting them); the final one is
+//! always written. Guarded against a killed process, not against power loss (nothing is
+//! fsynced). One sweep process per folder at a time.
 
 use super::grid::{RunSpec, SweepGrid};
 use super::manifest::Manifest;
@@ -145,15 +151,47 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
+/// Summaries up to this size (bytes, CSV + JSON) are rewritten after every run.
+pub const SUMMARY_ALWAYS_BYTES: usize = 1 << 20;
+/// Larger ones are rewritten after a run only if at least this many times the last rewrite's
+/// duration has passed since it, which keeps rewriting under about 5 % of the wall time.
+pub const SUMMARY_PACING: u32 = 20;
+
 struct State {
     records: BTreeMap<usize, Vec<Record>>,
     reporter: Reporter,
     error: Option<Error>,
+    /// Size of the last summary written, bytes; its duration; when it ended; whether rows have
+    /// been added since.
+    last_bytes: usize,
+    last_cost: Duration,
+    last_end: Instant,
+    dirty: bool,
+}
+
+impl State {
+    /// Rewrites the summary if it is small or enough time has passed (see
+    /// [`SUMMARY_ALWAYS_BYTES`]); always if `force`.
+    fn write_summary(&mut self, out_dir: &Path, force: bool) -> Result<()> {
+        let due = self.last_bytes <= SUMMARY_ALWAYS_BYTES
+            || self.last_end.elapsed() >= self.last_cost * SUMMARY_PACING;
+        if !(force || due) {
+            self.dirty = true;
+            return Ok(());
+        }
+        let start = Instant::now();
+        self.last_bytes = write_summary(out_dir, self.records.values().flatten())?;
+        self.last_end = Instant::now();
+        self.last_cost = self.last_end - start;
+        self.dirty = false;
+        Ok(())
+    }
 }
 
 /// Runs a sweep into `out_dir`: every run of `grid` (or of `shard`), `jobs` at a time on a
 /// rayon pool, each into its own folder, rewriting `summary.csv` and `summary.json` after each
-/// run from all rows so far, in grid order (so the summary does not depend on completion order or
+/// run (paced for very large summaries, see [`SUMMARY_ALWAYS_BYTES`]) from all rows so far, in
+/// grid order (so the summary does not depend on completion order or
 /// thread count).
 ///
 /// **Resume:** runs whose folder is complete (see [`complete_rows`]) are skipped; failed runs and
@@ -209,13 +247,17 @@ pub fn run_sweep<R: Runner + ?Sized>(
         }
     }
     let resumed = mine.len() - todo.len();
-    write_summary(out_dir, records.values().flatten())?;
-
-    let state = Mutex::new(State {
+    let mut state = State {
         records,
         reporter: Reporter::new(progress, mine.len(), resumed),
         error: None,
-    });
+        last_bytes: 0,
+        last_cost: Duration::ZERO,
+        last_end: Instant::now(),
+        dirty: false,
+    };
+    state.write_summary(out_dir, true)?;
+    let state = Mutex::new(state);
     let new_walls = Mutex::new(BTreeMap::new());
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
@@ -238,7 +280,7 @@ pub fn run_sweep<R: Runner + ?Sized>(
                 lock(&new_walls).insert(spec.index, (wall.as_secs_f64(), false));
                 let mut s = lock(&state);
                 s.records.insert(spec.index, rows);
-                write_summary(out_dir, s.records.values().flatten())?;
+                s.write_summary(out_dir, false)?;
                 s.reporter.finished(&spec.id, &status, wall);
                 Ok(())
             });
@@ -248,8 +290,11 @@ pub fn run_sweep<R: Runner + ?Sized>(
             }
         }
     });
-    let state = state.into_inner().unwrap_or_else(|p| p.into_inner());
+    let mut state = state.into_inner().unwrap_or_else(|p| p.into_inner());
     state.reporter.close();
+    if state.dirty {
+        state.write_summary(out_dir, true)?;
+    }
     let new_walls = new_walls.into_inner().unwrap_or_else(|p| p.into_inner());
     let ran = new_walls.len();
     walls.extend(new_walls);

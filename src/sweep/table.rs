@@ -78,12 +78,16 @@ pub fn write_atomic(file: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 /// Writes `summary.csv` and `summary.json` in `dir`, atomically, from `records` in order.
+/// Returns the bytes written.
 pub fn write_summary<'a>(
     dir: &Path,
     records: impl IntoIterator<Item = &'a Record> + Clone,
-) -> Result<()> {
-    write_atomic(&dir.join(SUMMARY_CSV), &csv_text(records.clone()))?;
-    write_atomic(&dir.join(SUMMARY_JSON), &json_text(records))
+) -> Result<usize> {
+    let csv = csv_text(records.clone());
+    let json = json_text(records);
+    write_atomic(&dir.join(SUMMARY_CSV), &csv)?;
+    write_atomic(&dir.join(SUMMARY_JSON), &json)?;
+    Ok(csv.len() + json.len())
 }
 
 /// Reads a summary-style CSV file: checks the header and the cell count of every row.
