@@ -51,7 +51,7 @@ impl Reporter {
                     ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
                 bar.set_style(
                     ProgressStyle::with_template(
-                        "{bar:40} {pos}/{len} runs  {elapsed_precise} elapsed, ETA {eta}  {msg}",
+                        "{bar:30} {pos}/{len} runs {elapsed_precise} ETA {eta} {wide_msg}",
                     )
                     .expect("a valid template"),
                 );
@@ -98,7 +98,7 @@ impl Reporter {
     /// The sweep is over.
     pub(crate) fn close(&self) {
         if let Mode::Bar(bar) = &self.mode {
-            bar.finish();
+            bar.finish_and_clear();
         }
     }
 }
