@@ -47,7 +47,7 @@ fn merged_shards_equal_the_unsharded_sweep() {
         Progress::Quiet,
     )
     .unwrap();
-    for n in [1, 3, 5] {
+    for n in [1, 3, 5, 20] {
         let (root, shards) = sharded(&grid, n, "shards");
         // Shards given in any order.
         let mut dirs = shards.clone();

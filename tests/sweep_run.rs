@@ -52,6 +52,10 @@ fn csv_rows(dir: &Path) -> Vec<csv::StringRecord> {
     let mut reader = csv::Reader::from_path(dir.join("summary.csv")).expect("summary.csv");
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(header, documented_columns());
+    assert_eq!(heelstrike::sweep::row::header(), documented_columns());
+    assert_eq!(header[heelstrike::sweep::row::ID_COLUMN], "id");
+    assert_eq!(header[heelstrike::sweep::row::STATUS_COLUMN], "status");
+    assert_eq!(header[heelstrike::sweep::row::CAUSE_COLUMN], "cause");
     reader.records().map(|r| r.expect("a CSV row")).collect()
 }
 
@@ -218,6 +222,8 @@ fn resume_skips_finished_runs_and_reruns_the_rest() {
     let interrupted = runs.join(format!("{}.partial", specs[12].id));
     std::fs::rename(runs.join(&specs[12].id), &interrupted).unwrap();
     assert!(interrupted.join("rows.csv").exists());
+    // A temporary summary a kill left behind is cleared.
+    std::fs::write(dir.join("summary.csv.tmp-1"), "half a summary").unwrap();
     // A folder without its rows is not finished either.
     std::fs::remove_file(runs.join(&specs[14].id).join("rows.csv")).unwrap();
 
@@ -234,6 +240,7 @@ fn resume_skips_finished_runs_and_reruns_the_rest() {
     assert_eq!((report.resumed, report.ran), (12, 4));
     assert!(report.failed.is_empty());
     assert!(!interrupted.exists());
+    assert!(!dir.join("summary.csv.tmp-1").exists());
     assert_same_summary(&full, &dir);
 
     // Once complete, a restart runs nothing and changes nothing.

@@ -10,7 +10,7 @@
 //! - [`manifest`]: `sweep.json`, what a sweep folder holds;
 //! - [`progress`]: bar or plain lines on stderr;
 //! - [`run`]: [`run_sweep`], with resume;
-//! - [`merge`]: [`merge()`], joining shard folders;
+//! - [`mod@merge`]: [`merge()`], joining shard folders;
 //! - [`closed_form`]: [`ClosedFormRunner`], the stand-in runner until walking exists.
 //!
 //! `docs/sweeps.md` describes the folder layout, the columns and running on a cluster.

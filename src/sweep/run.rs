@@ -98,6 +98,20 @@ fn remove_dir_if_present(dir: &Path) -> Result<()> {
     }
 }
 
+/// Removes temporary files a killed sweep left in `out_dir` (`*.tmp-<pid>`, see
+/// [`write_atomic`]); those inside run folders go with their `.partial` folder.
+fn remove_stale_temporaries(out_dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(out_dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        if name.to_string_lossy().contains(".tmp-") && entry.path().is_file() {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
         s.to_string()
@@ -224,6 +238,7 @@ pub fn run_sweep<R: Runner + ?Sized>(
         .collect();
     let runs_dir = out_dir.join(RUNS_DIR);
     std::fs::create_dir_all(&runs_dir).map_err(io_error(&runs_dir))?;
+    remove_stale_temporaries(out_dir);
     Manifest {
         runner: runner.describe(),
         grid: grid.clone(),
