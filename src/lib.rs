@@ -14,6 +14,7 @@ pub mod realism;
 pub mod report;
 pub mod scenario;
 pub mod study;
+pub mod sweep;
 pub mod tree;
 
 pub use error::{Error, Result};
