@@ -3,6 +3,8 @@
 //! The closed-form model of So, Yi & Han (2008) ([`impulse`]) on a planar 7-link body
 //! ([`model`], [`posture`]), for impact scenarios read from files ([`scenario`]).
 
+pub mod crosscheck;
+pub mod engine;
 pub mod error;
 pub mod impulse;
 pub mod model;

@@ -1,6 +1,8 @@
 //! The `heelstrike` command line: parses arguments and calls into the library.
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
+use heelstrike::crosscheck::{CrossCheckOptions, crosscheck, crosscheck_table};
+use heelstrike::engine::SupportHold;
 use heelstrike::error::{Error, Result};
 use heelstrike::impulse::analyse;
 use heelstrike::model::winter_model;
@@ -31,6 +33,29 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Cross-checks one heel strike in the physics engine against the closed form.
+    Crosscheck {
+        /// Scenario file (gaits/*.toml).
+        scenario: PathBuf,
+        /// Time steps, s (comma-separated).
+        #[arg(long, value_delimiter = ',', default_values_t = [1e-3, 5e-4, 2.5e-4, 1e-4])]
+        dt: Vec<f64>,
+        /// How the support ball is held.
+        #[arg(long, value_enum, default_value_t = Support::Pin)]
+        support: Support,
+        /// Impact window, steps from the impact step on.
+        #[arg(long, default_value_t = 2)]
+        window_steps: usize,
+        /// Solver substeps per step.
+        #[arg(long)]
+        substeps: Option<usize>,
+        /// Relax (unbiased) sweeps per substep.
+        #[arg(long)]
+        relax: Option<usize>,
+        /// Also write the cross-check as JSON to this file.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Writes a body model generated from Winter's anthropometric table (TOML, to stdout or --out).
     WinterModel {
         /// Standing height, m.
@@ -57,6 +82,15 @@ enum Command {
     },
 }
 
+/// Support hold of the cross-check.
+#[derive(Clone, Copy, ValueEnum)]
+enum Support {
+    /// A revolute joint at the ball (bilateral, as the closed form).
+    Pin,
+    /// A unilateral contact with the surface's friction.
+    Contact,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
@@ -80,6 +114,38 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", analysis_table(&analysis));
             if let Some(file) = json {
                 write_json(&file, &analysis)?;
+            }
+            Ok(())
+        }
+        Command::Crosscheck {
+            scenario,
+            dt,
+            support,
+            window_steps,
+            substeps,
+            relax,
+            json,
+        } => {
+            let scenario = Scenario::load(&scenario)?;
+            let mut options = CrossCheckOptions {
+                dts_s: dt,
+                window_steps,
+                ..Default::default()
+            };
+            if let Some(n) = substeps {
+                options.settings.substeps = n;
+            }
+            if let Some(n) = relax {
+                options.settings.relax_iterations = n;
+            }
+            options.settings.support = match support {
+                Support::Pin => SupportHold::Pin,
+                Support::Contact => SupportHold::Surface,
+            };
+            let check = crosscheck(&scenario, &options)?;
+            print!("{}", crosscheck_table(&check));
+            if let Some(file) = json {
+                write_json(&file, &check)?;
             }
             Ok(())
         }

@@ -1,0 +1,272 @@
+//! The whole cross-check of one scenario over a list of time steps.
+
+use super::compare::{Row, rows};
+use super::experiment::{EngineMeasurement, Xy, measure};
+use crate::engine::{EngineSettings, SupportHold};
+use crate::error::{Error, Result};
+use crate::impulse::analysis::LawResult;
+use crate::impulse::{Law, analyse};
+use crate::scenario::{Scenario, Surface};
+use nalgebra::Vector2;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// A support ball moving off (or along) its surface faster than this fraction of the heel's
+/// approach speed just after the impact has lifted (slid).
+pub const LIFT_FRACTION: f64 = 1e-3;
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossCheckOptions {
+    /// Time steps, s.
+    pub dts_s: Vec<f64>,
+    /// Impact window, steps from the impact step on.
+    pub window_steps: usize,
+    /// Engine settings (the time step is taken from `dts_s`, gravity is forced off).
+    pub settings: EngineSettings,
+}
+
+impl Default for CrossCheckOptions {
+    /// 1, 0.5, 0.25 and 0.1 ms; a two-step window (the impact step, then the step in which the
+    /// support hold absorbs the restitution pass's effect on the support ball); pinned support.
+    fn default() -> Self {
+        CrossCheckOptions {
+            dts_s: vec![1e-3, 5e-4, 2.5e-4, 1e-4],
+            window_steps: 2,
+            settings: EngineSettings {
+                gravity_m_per_s2: Vector2::zeros(),
+                support: SupportHold::Pin,
+                ..Default::default()
+            },
+        }
+    }
+}
+
+/// How the experiment was run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Method {
+    pub gravity: String,
+    pub support_hold: String,
+    pub window_steps: usize,
+    pub substeps: usize,
+    pub pgs_iterations: usize,
+    pub relax_iterations: usize,
+    pub contact_radius_m: f64,
+    pub velocity_initialisation: String,
+    pub reference_run: String,
+}
+
+/// The support ball on a unilateral contact with the surface's friction instead of the pin, for
+/// comparison with the bilateral hold of the main run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Unilateral {
+    pub support_friction: f64,
+    pub heel_impulse: Xy,
+    pub support_impulse: Xy,
+    pub support_ball_velocity_after_relative: Xy,
+    /// The ball left its surface.
+    pub lifts: bool,
+    /// The ball slid along its surface.
+    pub slides: bool,
+}
+
+/// The cross-check at one time step.
+#[derive(Debug, Clone, Serialize)]
+pub struct Entry {
+    pub dt_s: f64,
+    /// Every closed-form law, laid out as the `impulse` command's `laws`.
+    pub closed_form: BTreeMap<String, LawResult>,
+    pub engine: EngineMeasurement,
+    /// The same impact with a unilateral support contact instead of the pin, when the main run
+    /// pins the support.
+    pub unilateral_support: Option<Unilateral>,
+    pub comparison: Vec<Row>,
+}
+
+/// The cross-check of one scenario.
+#[derive(Debug, Clone, Serialize)]
+pub struct CrossCheck {
+    pub scenario: String,
+    pub surface: Surface,
+    pub restitution: f64,
+    pub friction: f64,
+    pub heel_velocity_relative_m_per_s: Xy,
+    pub method: Method,
+    /// The closed form's support impulse under the `engine` law, N·s, and whether it pulls the
+    /// ball down (negative normal part), which a unilateral contact cannot do.
+    pub closed_form_support_impulse: Xy,
+    pub closed_form_support_pulls: bool,
+    /// Notes for the reader: the paper law's difference, the support hold, the regime.
+    pub notes: Vec<String>,
+    pub entries: Vec<Entry>,
+}
+
+/// Runs the cross-check of `scenario` for every time step of `options`.
+pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<CrossCheck> {
+    if options.dts_s.is_empty() {
+        return Err(Error::Argument {
+            argument: "dt".into(),
+            value: "[]".into(),
+            reason: "give at least one time step".into(),
+        });
+    }
+    for &dt in &options.dts_s {
+        if !dt.is_finite() || dt <= 0.0 || dt > 0.01 {
+            return Err(Error::Argument {
+                argument: "dt".into(),
+                value: dt.to_string(),
+                reason: "a time step in (0, 0.01] s".into(),
+            });
+        }
+    }
+    let mut closed_scenario = scenario.clone();
+    closed_scenario.laws = Law::ALL.to_vec();
+    let analysis = analyse(&closed_scenario);
+    let laws = analysis.laws;
+    let v_rel = scenario.relative_heel_velocity();
+    let frictionless = scenario.friction == 0.0;
+    let support_cf = laws["engine"].internal["support_contact"].vector;
+    let pulls = support_cf[1] < 0.0;
+    let settings = EngineSettings {
+        gravity_m_per_s2: Vector2::zeros(),
+        ..options.settings
+    };
+
+    let mut entries = Vec::new();
+    for &dt in &options.dts_s {
+        let run_settings = EngineSettings {
+            dt_s: dt,
+            ..settings
+        };
+        let engine = measure(scenario, &run_settings, options.window_steps)?;
+        let unilateral = match settings.support {
+            SupportHold::Pin => {
+                let side = EngineSettings {
+                    support: SupportHold::Surface,
+                    ..run_settings
+                };
+                let m = measure(scenario, &side, options.window_steps)?;
+                Some(Unilateral {
+                    support_friction: scenario.friction,
+                    heel_impulse: m.heel_impulse,
+                    support_impulse: m.support_impulse,
+                    support_ball_velocity_after_relative: m.support_ball_velocity_after_relative,
+                    lifts: lifts(&m, v_rel),
+                    slides: slides(&m, v_rel),
+                })
+            }
+            SupportHold::Surface | SupportHold::Friction(_) => None,
+        };
+        let comparison = rows(&laws, &engine, v_rel.y, scenario.restitution, frictionless);
+        entries.push(Entry {
+            dt_s: dt,
+            closed_form: laws.clone(),
+            engine,
+            unilateral_support: unilateral,
+            comparison,
+        });
+    }
+
+    let mut notes = Vec::new();
+    let paper = &laws["paper"].external;
+    let eng = &laws["engine"].external;
+    notes.push(format!(
+        "paper law (eq 10 normal, eq 12 tangential with (1+e), solved separately): ({:.4}, {:.4}) \
+         N·s against the engine law's ({:.4}, {:.4}): the engine resolves a coupled inelastic \
+         Coulomb impulse from the 2×2 heel matrix, then a normal-only restitution impulse; eq 12 \
+         ignores the normal–tangential coupling and puts (1+e) on a no-slip tangential impulse, so \
+         the paper's tangential impulse is not what any time-stepped contact produces",
+        paper.tangential, paper.normal, eng.tangential, eng.normal
+    ));
+    notes.push(format!(
+        "engine law regime at μ = {}: {:?}",
+        scenario.friction, laws["engine"].regime
+    ));
+    match settings.support {
+        SupportHold::Pin => notes.push(format!(
+            "support ball pinned (revolute joint to the surface body), as the closed form holds it; \
+             the pin's impulse is the body's total momentum change minus the heel impulse{}",
+            if pulls {
+                format!(
+                    ". The closed form's support impulse pulls the ball down ({:.4} N·s normal): a \
+                     unilateral contact cannot, see `unilateral_support`",
+                    support_cf[1]
+                )
+            } else {
+                String::new()
+            }
+        )),
+        SupportHold::Surface | SupportHold::Friction(_) => {
+            let lifted = entries.iter().any(|e| lifts(&e.engine, v_rel));
+            let slid = entries.iter().any(|e| slides(&e.engine, v_rel));
+            notes.push(format!(
+                "support ball on a unilateral contact{}{}",
+                if lifted {
+                    format!(
+                        ": it lifted (the closed form's pinned support pulls it down by {:.4} \
+                         N·s)",
+                        support_cf[1]
+                    )
+                } else {
+                    String::new()
+                },
+                if slid {
+                    ": it slid; the comparison then holds for a different support than the closed \
+                     form's pin"
+                } else {
+                    ""
+                }
+            ));
+        }
+    }
+    notes.push(
+        "rapier's end-of-step restitution pass drives only the bouncing contacts: the support is \
+         not re-solved in it, so the restitution impulse uses the heel's normal mobility with the \
+         support free, and the support hold takes up the ball's resulting velocity in the next \
+         step (hence the two-step window)"
+            .into(),
+    );
+
+    let hold = match settings.support {
+        SupportHold::Pin => "pin (revolute joint)".to_string(),
+        SupportHold::Surface => format!("contact, μ = {}", scenario.friction),
+        SupportHold::Friction(mu) => format!("contact, μ = {mu}"),
+    };
+    Ok(CrossCheck {
+        scenario: scenario.file.display().to_string(),
+        surface: scenario.surface,
+        restitution: scenario.restitution,
+        friction: scenario.friction,
+        heel_velocity_relative_m_per_s: [v_rel.x, v_rel.y],
+        method: Method {
+            gravity: "off (no weight in the window; the body starts in free flight at the \
+                      scenario's velocity)"
+                .into(),
+            support_hold: hold,
+            window_steps: options.window_steps,
+            substeps: settings.substeps,
+            pgs_iterations: settings.pgs_iterations,
+            relax_iterations: settings.relax_iterations,
+            contact_radius_m: settings.contact_radius_m,
+            velocity_initialisation: "minimum kinetic energy in the surface frame with the heel's \
+                                      relative velocity and the support ball at rest on the \
+                                      surface, recomputed in engine coordinates"
+                .into(),
+            reference_run: "the same world with the striking heel's contact disabled, stepped \
+                            alongside; its changes (non-impulsive dynamics) are subtracted"
+                .into(),
+        },
+        closed_form_support_impulse: support_cf,
+        closed_form_support_pulls: pulls,
+        notes,
+        entries,
+    })
+}
+
+fn lifts(m: &EngineMeasurement, v_rel: Vector2<f64>) -> bool {
+    m.support_ball_velocity_after_relative[1] > LIFT_FRACTION * v_rel.y.abs()
+}
+
+fn slides(m: &EngineMeasurement, v_rel: Vector2<f64>) -> bool {
+    m.support_ball_velocity_after_relative[0].abs() > LIFT_FRACTION * v_rel.y.abs()
+}

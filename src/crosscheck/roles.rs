@@ -1,0 +1,32 @@
+//! Which segments lie outboard of each internal-impulse site in the support-rooted chain of the
+//! closed form (support foot → support shank → support thigh → trunk → front thigh → front shank
+//! → front foot; the trunk and both thighs meet at the hip).
+
+use crate::engine::SegmentId;
+use crate::impulse::JOINTS;
+use crate::posture::Side;
+
+/// The seven segments in the chain order of the closed form, for a striking leg `front`.
+pub fn chain(front: Side) -> [SegmentId; 7] {
+    let support = front.other();
+    [
+        SegmentId::Foot(support),
+        SegmentId::Shank(support),
+        SegmentId::Thigh(support),
+        SegmentId::Trunk,
+        SegmentId::Thigh(front),
+        SegmentId::Shank(front),
+        SegmentId::Foot(front),
+    ]
+}
+
+/// The segments outboard of a site (the segment it carries and everything beyond it). Site `i`
+/// of [`JOINTS`] is the inboard joint of chain segment `i`, so the outboard set is the chain from
+/// `i` on.
+pub fn outboard_segments(joint: &str, front: Side) -> Vec<SegmentId> {
+    let index = JOINTS
+        .iter()
+        .position(|j| *j == joint)
+        .expect("a known internal-impulse site");
+    chain(front)[index..].to_vec()
+}

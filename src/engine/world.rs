@@ -1,0 +1,526 @@
+//! The engine world: the body of a [`Model`] placed at a posture on a surface, stepped by rapier.
+//! Everything it returns is nalgebra and SI; no rapier type leaves the engine module.
+
+use super::body::{ContactMaterial, HumanBody};
+use super::contact::{ContactImpulse, contact_impulse};
+use super::convert::{to_glam, to_na};
+use super::conveyor::ConveyorHooks;
+use super::drive::BeltDrive;
+use super::jacobian;
+use super::layout::Layout;
+use super::placement::Placement;
+use super::segment::{FootPoint, SegmentId};
+use super::settings::{EngineSettings, SupportHold};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::posture::{Posture, SURFACE_TOLERANCE_M, Side};
+use crate::scenario::{Scenario, Surface};
+use nalgebra::{DMatrix, DVector, Vector2};
+use rapier2d_f64::prelude::*;
+
+/// The surface and the heel contact's material.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceSpec {
+    /// Surface model.
+    pub kind: Surface,
+    /// Belt velocity along x (0 for the ground), m/s.
+    pub belt_speed_m_per_s: f64,
+    /// Coefficient of restitution of the foot contacts.
+    pub restitution: f64,
+    /// Coulomb friction coefficient of the foot contacts.
+    pub friction: f64,
+}
+
+impl SurfaceSpec {
+    /// The surface of a scenario.
+    pub fn of(scenario: &Scenario) -> SurfaceSpec {
+        SurfaceSpec {
+            kind: scenario.surface,
+            belt_speed_m_per_s: scenario.belt_velocity.x,
+            restitution: scenario.restitution,
+            friction: scenario.friction,
+        }
+    }
+}
+
+/// A body on a surface in rapier.
+pub struct World {
+    physics: PhysicsWorld,
+    hooks: ConveyorHooks,
+    body: HumanBody,
+    surface: SurfaceBodies,
+    drive: Option<BeltDrive>,
+    pin: Option<ImpulseJointHandle>,
+    layout: Layout,
+    model: Model,
+    front: Side,
+    settings: EngineSettings,
+    time_s: f64,
+    last_drive_impulse: f64,
+}
+
+use super::surface::SurfaceBodies;
+
+impl World {
+    /// Builds the world of a scenario (posture, front leg and surface), at rest.
+    pub fn from_scenario(scenario: &Scenario, settings: &EngineSettings) -> Result<World> {
+        World::new(
+            &scenario.model,
+            &scenario.posture,
+            scenario.front,
+            &SurfaceSpec::of(scenario),
+            settings,
+        )
+    }
+
+    /// Builds the body at `posture` (support ball at the world origin, the surface the line
+    /// y = 0) with `front` as the striking leg, at rest.
+    ///
+    /// Errors: a posture with any joint, foot point or the trunk top below the surface (a segment
+    /// through it), a joint outside its anatomical range, or settings and surfaces the engine
+    /// cannot run.
+    pub fn new(
+        model: &Model,
+        posture: &Posture,
+        front: Side,
+        surface: &SurfaceSpec,
+        settings: &EngineSettings,
+    ) -> Result<World> {
+        check_settings(settings)?;
+        check_posture(model, posture, front)?;
+        if !(0.0..=1.0).contains(&surface.restitution) || !surface.friction.is_finite() {
+            return Err(Error::Engine(format!(
+                "contact material e = {}, μ = {}: need 0 ≤ e ≤ 1 and a finite μ ≥ 0",
+                surface.restitution, surface.friction
+            )));
+        }
+        if surface.friction < 0.0 {
+            return Err(Error::Engine(format!(
+                "friction μ = {} must be ≥ 0",
+                surface.friction
+            )));
+        }
+        let support = front.other();
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = to_glam(settings.gravity_m_per_s2);
+        let params = &mut physics.integration_parameters;
+        params.dt = settings.dt_s;
+        params.num_solver_iterations = settings.substeps;
+        params.num_internal_pgs_iterations = settings.pgs_iterations;
+        params.num_internal_stabilization_iterations = settings.relax_iterations;
+        params.friction_in_bias_pass = settings.friction_in_bias_pass;
+        params.contact_recycling = settings.contact_recycling;
+
+        let placement = Placement::new(model, posture, front);
+        let surface_material = ContactMaterial {
+            friction: surface.friction,
+            restitution: surface.restitution,
+        };
+        let material = |side: Side, point: FootPoint| match (settings.support, side, point) {
+            (SupportHold::Friction(mu), s, FootPoint::Ball) if s == support => ContactMaterial {
+                friction: mu,
+                restitution: surface.restitution,
+            },
+            _ => surface_material,
+        };
+        let body = HumanBody::build(
+            &mut physics,
+            model,
+            &placement,
+            settings.contact_radius_m,
+            material,
+        )?;
+        let surface_bodies =
+            SurfaceBodies::build(&mut physics, surface.kind, surface.belt_speed_m_per_s)?;
+        let hooks = match surface.kind {
+            Surface::BeltKinematic => ConveyorHooks {
+                belt: Some(surface_bodies.collider),
+                velocity: Vector::new(surface.belt_speed_m_per_s, 0.0),
+            },
+            _ => ConveyorHooks::none(),
+        };
+        let drive = match surface.kind {
+            Surface::BeltInertial { mass_kg } => Some(BeltDrive::new(
+                settings.drive,
+                mass_kg,
+                surface.belt_speed_m_per_s,
+            )),
+            _ => None,
+        };
+
+        let pin = match settings.support {
+            SupportHold::Pin => {
+                let ball_world =
+                    body.point_world(&physics, SegmentId::Foot(support), model.ball_local());
+                let (anchor_body, anchor_local) = match surface.kind {
+                    Surface::Ground => (surface_bodies.fixed, ball_world),
+                    Surface::BeltKinematic => {
+                        let carrier = physics.bodies.insert(
+                            RigidBodyBuilder::kinematic_velocity_based()
+                                .translation(to_glam(ball_world))
+                                .linvel(Vector::new(surface.belt_speed_m_per_s, 0.0))
+                                .build(),
+                        );
+                        (carrier, Vector2::zeros())
+                    }
+                    Surface::BeltInertial { .. } => (
+                        surface_bodies.belt.expect("an inertial belt has a body"),
+                        ball_world,
+                    ),
+                };
+                let joint = RevoluteJointBuilder::new()
+                    .local_anchor1(to_glam(anchor_local))
+                    .local_anchor2(to_glam(model.ball_local()))
+                    .contacts_enabled(false)
+                    .build();
+                body.set_contact_enabled(&mut physics, support, FootPoint::Ball, false);
+                Some(physics.impulse_joints.insert(
+                    anchor_body,
+                    body.bodies[SegmentId::Foot(support).index()],
+                    joint,
+                    true,
+                ))
+            }
+            SupportHold::Surface | SupportHold::Friction(_) => None,
+        };
+
+        let mb = body.multibody(&physics);
+        let mut names = vec!["trunk_vx".to_string(), "trunk_vy".into(), "trunk_w".into()];
+        names.resize(mb.ndofs(), String::new());
+        let mut joint = [None; 7];
+        for segment in SegmentId::ALL {
+            if let Some(name) = segment.joint_name() {
+                let link = mb.link(body.links[segment.index()]).expect("link exists");
+                names[link.assembly_id()] = name;
+                joint[segment.index()] = Some(link.assembly_id());
+            }
+        }
+        let human_dof = names.len();
+        let belt = surface_bodies.belt.map(|_| {
+            names.push("belt_x".into());
+            human_dof
+        });
+        let layout = Layout {
+            names,
+            joint,
+            belt,
+            human_dof,
+        };
+        let mut world = World {
+            physics,
+            hooks,
+            body,
+            surface: surface_bodies,
+            drive,
+            pin,
+            layout,
+            model: model.clone(),
+            front,
+            settings: *settings,
+            time_s: 0.0,
+            last_drive_impulse: 0.0,
+        };
+        world.refresh();
+        Ok(world)
+    }
+
+    /// Recomputes link poses and body Jacobians from the multibody coordinates.
+    fn refresh(&mut self) {
+        let PhysicsWorld {
+            bodies,
+            multibody_joints,
+            ..
+        } = &mut self.physics;
+        for handle in [Some(self.body.bodies[0]), self.surface.belt]
+            .into_iter()
+            .flatten()
+        {
+            let link = *multibody_joints
+                .rigid_body_link(handle)
+                .expect("a multibody link");
+            multibody_joints
+                .get_multibody_mut(link.multibody)
+                .expect("a multibody")
+                .forward_kinematics(bodies, false);
+        }
+    }
+
+    /// Advances one step of `dt_s`: belt drive force from the current belt velocity, then
+    /// rapier's step.
+    pub fn step(&mut self) {
+        let dt = self.settings.dt_s;
+        self.last_drive_impulse = 0.0;
+        if let (Some(drive), Some(belt)) = (self.drive.as_mut(), self.surface.belt) {
+            let v = self
+                .surface
+                .belt_multibody(&self.physics)
+                .map(|mb| mb.generalized_velocity()[0])
+                .unwrap_or(0.0);
+            let force = drive.force(v, dt);
+            let rb = &mut self.physics.bodies[belt];
+            rb.reset_forces(false);
+            rb.add_force(Vector::new(force, 0.0), true);
+            self.last_drive_impulse = force * dt;
+        }
+        self.physics.step_with_events(&self.hooks, &());
+        self.refresh();
+        self.time_s += dt;
+    }
+
+    /// Simulated time, s.
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// The settings the world was built with.
+    pub fn settings(&self) -> &EngineSettings {
+        &self.settings
+    }
+
+    /// The striking leg.
+    pub fn front(&self) -> Side {
+        self.front
+    }
+
+    /// The model of the body.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The generalized coordinate layout.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// Whether the support ball is pinned.
+    pub fn support_pinned(&self) -> bool {
+        self.pin.is_some()
+    }
+
+    /// Generalized velocity (see [`Layout`]).
+    pub fn generalized_velocity(&self) -> DVector<f64> {
+        let mut qd = DVector::zeros(self.layout.dof());
+        let human = self.body.multibody(&self.physics).generalized_velocity();
+        qd.rows_mut(0, self.layout.human_dof).copy_from(&human);
+        if let (Some(i), Some(mb)) = (self.layout.belt, self.surface.belt_multibody(&self.physics))
+        {
+            qd[i] = mb.generalized_velocity()[0];
+        }
+        qd
+    }
+
+    /// Sets the generalized velocity (see [`Layout`]).
+    pub fn set_generalized_velocity(&mut self, qd: &DVector<f64>) -> Result<()> {
+        if qd.len() != self.layout.dof() || !qd.iter().all(|v| v.is_finite()) {
+            return Err(Error::Engine(format!(
+                "generalized velocity: need {} finite values, got {}",
+                self.layout.dof(),
+                qd.len()
+            )));
+        }
+        let human_dof = self.layout.human_dof;
+        self.body
+            .multibody_mut(&mut self.physics)
+            .generalized_velocity_mut()
+            .copy_from(&qd.rows(0, human_dof));
+        if let (Some(i), Some(mb)) = (
+            self.layout.belt,
+            self.surface.belt_multibody_mut(&mut self.physics),
+        ) {
+            mb.generalized_velocity_mut()[0] = qd[i];
+        }
+        Ok(())
+    }
+
+    /// Joint-space inertia matrix in the engine's coordinates (block diagonal: body, belt),
+    /// kg, kg·m, kg·m².
+    pub fn mass_matrix(&self) -> DMatrix<f64> {
+        let n = self.layout.dof();
+        let mut m = DMatrix::zeros(n, n);
+        let mb = self.body.multibody(&self.physics);
+        let links = SegmentId::ALL.map(|s| {
+            let inertial = self.model.inertial(s.kind());
+            (self.body.links[s.index()], inertial.mass, inertial.inertia)
+        });
+        let h = self.layout.human_dof;
+        m.view_mut((0, 0), (h, h))
+            .copy_from(&jacobian::mass_matrix(mb, links));
+        if let (Some(i), Some(mb), Some(link), Surface::BeltInertial { mass_kg }) = (
+            self.layout.belt,
+            self.surface.belt_multibody(&self.physics),
+            self.surface.belt_link(&self.physics),
+            self.surface.kind,
+        ) {
+            m[(i, i)] = jacobian::mass_matrix(mb, [(link, mass_kg, mass_kg)])[(0, 0)];
+        }
+        m
+    }
+
+    /// COM velocity (rows x, y, m/s) and angular velocity (row ω, rad/s) Jacobian of a segment,
+    /// 3 × dof, world frame.
+    pub fn com_jacobian(&self, segment: SegmentId) -> DMatrix<f64> {
+        let mut out = DMatrix::zeros(3, self.layout.dof());
+        let j = jacobian::com_jacobian(
+            self.body.multibody(&self.physics),
+            self.body.links[segment.index()],
+        );
+        out.view_mut((0, 0), (3, self.layout.human_dof))
+            .copy_from(&j);
+        out
+    }
+
+    /// Velocity Jacobian (2 × dof, world frame) of a point given in a segment's model frame.
+    pub fn point_jacobian(&self, segment: SegmentId, local: Vector2<f64>) -> DMatrix<f64> {
+        let mut out = DMatrix::zeros(2, self.layout.dof());
+        let j = jacobian::point_jacobian(
+            self.body.multibody(&self.physics),
+            self.body.links[segment.index()],
+            self.com_world(segment),
+            self.point_world(segment, local),
+        );
+        out.view_mut((0, 0), (2, self.layout.human_dof))
+            .copy_from(&j);
+        out
+    }
+
+    /// Velocity Jacobian (2 × dof) of the surface material under a foot: zero for the ground and
+    /// for the driven belt (its velocity is a constant, not a coordinate), the belt coordinate
+    /// along x for an inertial belt.
+    pub fn surface_jacobian(&self) -> DMatrix<f64> {
+        let mut out = DMatrix::zeros(2, self.layout.dof());
+        if let Some(i) = self.layout.belt {
+            out[(0, i)] = 1.0;
+        }
+        out
+    }
+
+    /// Velocity of the surface material, world frame, m/s.
+    pub fn surface_velocity(&self) -> Vector2<f64> {
+        match self.surface.kind {
+            Surface::Ground => Vector2::zeros(),
+            Surface::BeltKinematic => Vector2::new(self.surface.belt_speed, 0.0),
+            Surface::BeltInertial { .. } => {
+                let v = &self.surface_jacobian() * self.generalized_velocity();
+                Vector2::new(v[0], v[1])
+            }
+        }
+    }
+
+    /// World position of a point given in a segment's model frame, m.
+    pub fn point_world(&self, segment: SegmentId, local: Vector2<f64>) -> Vector2<f64> {
+        self.body.point_world(&self.physics, segment, local)
+    }
+
+    /// World position of a segment's COM, m.
+    pub fn com_world(&self, segment: SegmentId) -> Vector2<f64> {
+        to_na(self.physics.bodies[self.body.bodies[segment.index()]].center_of_mass())
+    }
+
+    /// Segment angle, rad (CCW from upright).
+    pub fn segment_angle(&self, segment: SegmentId) -> f64 {
+        self.physics.bodies[self.body.bodies[segment.index()]]
+            .rotation()
+            .angle()
+    }
+
+    /// World position of a foot point (the model's heel or ball), m.
+    pub fn foot_point_world(&self, side: Side, point: FootPoint) -> Vector2<f64> {
+        let local = match point {
+            FootPoint::Heel => self.model.heel_local(),
+            FootPoint::Ball => self.model.ball_local(),
+        };
+        self.point_world(SegmentId::Foot(side), local)
+    }
+
+    /// Lowest point of a foot point's contact sphere, m (equals the model point at the posture
+    /// the world was built at).
+    pub fn contact_sphere_lowest_point(&self, side: Side, point: FootPoint) -> Vector2<f64> {
+        self.body.contact_lowest_point(&self.physics, side, point)
+    }
+
+    /// Contact impulse of the last step between a foot point's sphere and the surface, on the
+    /// body, world frame.
+    pub fn contact_impulse(&self, side: Side, point: FootPoint) -> ContactImpulse {
+        contact_impulse(
+            &self.physics.narrow_phase,
+            self.body.contact(side, point),
+            self.surface.collider,
+        )
+    }
+
+    /// Drive impulse applied to the belt over the last step (N·s along x; 0 without a belt body).
+    pub fn last_drive_impulse(&self) -> f64 {
+        self.last_drive_impulse
+    }
+
+    /// Enables or disables a foot point's contact sphere.
+    pub fn set_contact_enabled(&mut self, side: Side, point: FootPoint, enabled: bool) {
+        self.body
+            .set_contact_enabled(&mut self.physics, side, point, enabled);
+    }
+}
+
+fn check_settings(settings: &EngineSettings) -> Result<()> {
+    if !settings.dt_s.is_finite() || settings.dt_s <= 0.0 {
+        return Err(Error::Engine(format!(
+            "time step {} s must be a finite number > 0",
+            settings.dt_s
+        )));
+    }
+    if settings.substeps == 0 || settings.pgs_iterations == 0 {
+        return Err(Error::Engine(
+            "at least one solver substep and one PGS sweep are needed".into(),
+        ));
+    }
+    if !settings.contact_radius_m.is_finite() || settings.contact_radius_m <= 0.0 {
+        return Err(Error::Engine(format!(
+            "contact sphere radius {} m must be a finite number > 0",
+            settings.contact_radius_m
+        )));
+    }
+    if !settings.gravity_m_per_s2.iter().all(|g| g.is_finite()) {
+        return Err(Error::Engine("gravity must be finite".into()));
+    }
+    if let SupportHold::Friction(mu) = settings.support
+        && (!mu.is_finite() || mu < 0.0)
+    {
+        return Err(Error::Engine(format!(
+            "support friction μ = {mu} must be a finite number ≥ 0"
+        )));
+    }
+    Ok(())
+}
+
+/// Every posture point above the surface (within [`SURFACE_TOLERANCE_M`]) and every joint inside
+/// its anatomical range.
+fn check_posture(model: &Model, posture: &Posture, _front: Side) -> Result<()> {
+    for (name, p) in posture.points(model).named() {
+        if !p.iter().all(|v| v.is_finite()) {
+            return Err(Error::Engine(format!("posture: {name} is not finite")));
+        }
+        if p.y < -SURFACE_TOLERANCE_M {
+            return Err(Error::Engine(format!(
+                "posture puts {name} {:.4} m below the surface: a segment would start inside it",
+                -p.y
+            )));
+        }
+    }
+    let limits = model.joint_limits;
+    let checks = [
+        ("front_hip_deg", posture.front_hip, limits.hip_deg),
+        ("support_hip_deg", posture.support_hip, limits.hip_deg),
+        ("front_knee_deg", posture.front_knee, limits.knee_deg),
+        ("support_knee_deg", posture.support_knee, limits.knee_deg),
+        ("front_ankle_deg", posture.front_ankle, limits.ankle_deg),
+        ("support_ankle_deg", posture.support_ankle, limits.ankle_deg),
+    ];
+    for (field, angle, [lo, hi]) in checks {
+        let deg = angle.to_degrees();
+        if deg < lo || deg > hi {
+            return Err(Error::Engine(format!(
+                "posture: {field} = {deg:.2}° is outside the model's range [{lo}°, {hi}°]"
+            )));
+        }
+    }
+    Ok(())
+}
