@@ -244,3 +244,47 @@ fn contact_spheres_touch_at_the_model_points() {
         }
     }
 }
+
+/// The pre-impact velocity recomputed in engine coordinates is the closed form's: every segment's
+/// COM and angular velocity agree (the closed form's are in the surface frame, so the belt
+/// velocity is added).
+#[test]
+fn pre_impact_velocity_is_the_closed_forms() {
+    for (file, surface) in [
+        ("gaits/paper_ground.toml", None),
+        ("gaits/paper_treadmill.toml", None),
+        (
+            "gaits/paper_treadmill.toml",
+            Some(Surface::BeltInertial { mass_kg: 20.0 }),
+        ),
+    ] {
+        let mut sc = scenario(file);
+        if let Some(s) = surface {
+            sc.surface = s;
+        }
+        let world = World::from_scenario(&sc, &settings()).expect("world builds");
+        let qd = heelstrike::crosscheck::initial::pre_impact_velocity(
+            &world,
+            sc.relative_heel_velocity(),
+            sc.belt_velocity,
+        )
+        .expect("velocity");
+        let system = ImpactSystem::new(&sc.model, &sc.posture, sc.surface);
+        let qd_closed = system.pre_impact_velocity(sc.relative_heel_velocity());
+        for (i, role) in heelstrike::impulse::Role::ALL.into_iter().enumerate() {
+            let segment = heelstrike::crosscheck::roles::chain(sc.front)[i];
+            let closed_v = &system.com_jacobian[i] * &qd_closed;
+            let closed_w = (&system.angular_jacobian[i] * &qd_closed)[0];
+            let engine = world.com_jacobian(segment) * &qd;
+            let dv = Vector2::new(engine[0], engine[1])
+                - (Vector2::new(closed_v[0], closed_v[1]) + sc.belt_velocity);
+            assert!(
+                dv.amax() <= TOL && (engine[2] - closed_w).abs() <= TOL,
+                "{file}: {} ({}) velocity differs: {dv:?}, ω {} vs {closed_w}",
+                role.name(),
+                segment.name(),
+                engine[2]
+            );
+        }
+    }
+}

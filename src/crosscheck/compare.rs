@@ -16,9 +16,9 @@ pub struct Row {
     pub closed_form: f64,
     /// Engine value (for vector rows the magnitude).
     pub engine: f64,
-    /// (engine − closed form) / |closed form| for scalar rows (for velocities the denominator is
-    /// at least the heel's approach speed); |engine − closed form| / |closed form| (vector
-    /// difference) for vector rows.
+    /// (engine − closed form) / |closed form| for scalar rows (for a velocity whose closed-form
+    /// value is zero, / the heel's approach speed); |engine − closed form| / |closed form|
+    /// (vector difference) for vector rows.
     pub relative_error: f64,
 }
 
@@ -31,14 +31,19 @@ fn scalar(quantity: impl Into<String>, closed_form: f64, engine: f64) -> Row {
     }
 }
 
-/// A velocity row: the error is relative to the heel's approach speed `scale` (the closed-form
-/// value itself can be 0, e.g. −e·v_n for e = 0).
+/// A velocity row: the error is relative to the closed-form value, or to the heel's approach
+/// speed `scale` where that value is (nearly) zero (e.g. −e·v_n for e = 0).
 fn velocity(quantity: impl Into<String>, closed_form: f64, engine: f64, scale: f64) -> Row {
+    let denominator = if closed_form.abs() > 1e-3 * scale {
+        closed_form.abs()
+    } else {
+        scale
+    };
     Row {
         quantity: quantity.into(),
         closed_form,
         engine,
-        relative_error: (engine - closed_form) / closed_form.abs().max(scale),
+        relative_error: (engine - closed_form) / denominator,
     }
 }
 
