@@ -68,6 +68,9 @@ pub struct Unilateral {
     pub lifts: bool,
     /// The ball slid along its surface.
     pub slides: bool,
+    /// The ball moved into its surface: the solver found no consistent unilateral contact
+    /// solution (seen with high support friction, where holding the ball would need a pull).
+    pub sinks: bool,
 }
 
 /// The cross-check at one time step.
@@ -153,6 +156,7 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
                     support_ball_velocity_after_relative: m.support_ball_velocity_after_relative,
                     lifts: lifts(&m, v_rel),
                     slides: slides(&m, v_rel),
+                    sinks: sinks(&m, v_rel),
                 })
             }
             SupportHold::Surface | SupportHold::Friction(_) => None,
@@ -265,6 +269,10 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
 
 fn lifts(m: &EngineMeasurement, v_rel: Vector2<f64>) -> bool {
     m.support_ball_velocity_after_relative[1] > LIFT_FRACTION * v_rel.y.abs()
+}
+
+fn sinks(m: &EngineMeasurement, v_rel: Vector2<f64>) -> bool {
+    m.support_ball_velocity_after_relative[1] < -LIFT_FRACTION * v_rel.y.abs()
 }
 
 fn slides(m: &EngineMeasurement, v_rel: Vector2<f64>) -> bool {

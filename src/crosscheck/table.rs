@@ -52,7 +52,7 @@ pub fn crosscheck_table(c: &CrossCheck) -> String {
             let _ = writeln!(
                 out,
                 "unilateral support (μ = {}): heel [{:.5}, {:.5}] N·s, support [{:.5}, {:.5}] \
-                 N·s, ball v after [{:.5}, {:.5}] m/s{}{}",
+                 N·s, ball v after [{:.5}, {:.5}] m/s{}{}{}",
                 u.support_friction,
                 u.heel_impulse[0],
                 u.heel_impulse[1],
@@ -61,7 +61,12 @@ pub fn crosscheck_table(c: &CrossCheck) -> String {
                 u.support_ball_velocity_after_relative[0],
                 u.support_ball_velocity_after_relative[1],
                 if u.lifts { " — the ball lifts" } else { "" },
-                if u.slides { " — the ball slides" } else { "" }
+                if u.slides { " — the ball slides" } else { "" },
+                if u.sinks {
+                    " — the ball sinks (no consistent contact solution)"
+                } else {
+                    ""
+                }
             );
         }
         if e.engine.drive_impulse != 0.0 {

@@ -7,23 +7,16 @@
 //! relative angles, child minus parent, rad.
 
 use super::convert::{to_glam, to_na};
+use super::foot_point::FootPoint;
+use super::material::ContactMaterial;
 use super::placement::Placement;
-use super::segment::{FootPoint, SegmentId};
+use super::segment::SegmentId;
 use crate::error::{Error, Result};
 use crate::model::{Model, SegmentKind};
 use crate::posture::Side;
 use crate::tree::rotation;
 use nalgebra::Vector2;
 use rapier2d_f64::prelude::*;
-
-/// Material of one contact sphere.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactMaterial {
-    /// Coulomb friction coefficient.
-    pub friction: f64,
-    /// Coefficient of restitution.
-    pub restitution: f64,
-}
 
 /// Handles of the body's rapier objects.
 #[derive(Debug, Clone)]

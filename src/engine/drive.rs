@@ -1,8 +1,28 @@
 //! The belt drive of an inertial belt: a PI speed servo acting on the belt body as an external
-//! force, evaluated once per step from the belt velocity at the step's start (see
-//! [`super::settings::DriveSettings`]).
+//! force, evaluated once per step from the belt velocity at the step's start, and its parameters.
 
-use super::settings::DriveSettings;
+/// The belt speed servo of a `belt_inertial` surface: a PI drive on the belt velocity,
+/// F = c·(v_set − v) + k·∫(v_set − v) dt, with c = 2ζω·m_B and k = ω²·m_B (a critically damped
+/// speed loop for ζ = 1). It is evaluated once per step from the state at the step's start and
+/// applied as a constant force over the step: its impulse over a step is at most
+/// c·|v_set − v|·dt, which vanishes with dt, so it cannot act impulsively.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveSettings {
+    /// Natural frequency of the speed loop, Hz.
+    pub bandwidth_hz: f64,
+    /// Damping ratio of the speed loop.
+    pub damping_ratio: f64,
+}
+
+impl Default for DriveSettings {
+    /// 2 Hz, critically damped: a belt speed dip recovers in roughly 0.1–0.2 s, within a stance.
+    fn default() -> Self {
+        DriveSettings {
+            bandwidth_hz: 2.0,
+            damping_ratio: 1.0,
+        }
+    }
+}
 
 /// A PI belt speed servo.
 #[derive(Debug, Clone, Copy, PartialEq)]

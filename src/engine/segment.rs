@@ -1,5 +1,5 @@
-//! Names of the seven body segments and of the two contact points of a foot, as the engine
-//! addresses them (no role: `front`/`support` belong to an impact, not to the body).
+//! Names of the seven body segments as the engine addresses them (no role: `front`/`support`
+//! belong to an impact, not to the body).
 
 use crate::model::SegmentKind;
 use crate::posture::Side;
@@ -70,26 +70,6 @@ impl SegmentId {
             SegmentId::Thigh(side) => Some(format!("hip{}", side.suffix())),
             SegmentId::Shank(side) => Some(format!("knee{}", side.suffix())),
             SegmentId::Foot(side) => Some(format!("ankle{}", side.suffix())),
-        }
-    }
-}
-
-/// One of the two contact points of a foot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum FootPoint {
-    Heel,
-    Ball,
-}
-
-impl FootPoint {
-    /// Both points.
-    pub const ALL: [FootPoint; 2] = [FootPoint::Heel, FootPoint::Ball];
-
-    /// Report name.
-    pub fn name(self) -> &'static str {
-        match self {
-            FootPoint::Heel => "heel",
-            FootPoint::Ball => "ball",
         }
     }
 }

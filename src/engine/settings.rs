@@ -1,45 +1,9 @@
 //! How the engine world is set up: time step, solver, contact geometry, gravity, how the support
 //! foot is held, and the belt drive.
 
+use super::drive::DriveSettings;
+use super::support_hold::SupportHold;
 use nalgebra::Vector2;
-
-/// How the support (rear) foot's ball is held on the surface.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SupportHold {
-    /// An ordinary unilateral contact with the surface's friction coefficient.
-    Surface,
-    /// An ordinary unilateral contact with its own friction coefficient (e.g. large enough that
-    /// the ball cannot slide). It cannot pull: where the closed form's bilateral pin pulls the
-    /// ball down, this contact lets it lift.
-    Friction(f64),
-    /// A revolute joint at the ball to the surface body (or to a body moving with a driven
-    /// belt): bilateral, as the closed form holds it. The ball's collider is disabled, so the
-    /// pin alone carries the support impulse.
-    Pin,
-}
-
-/// The belt speed servo of a `belt_inertial` surface: a PI drive on the belt velocity,
-/// F = c·(v_set − v) + k·∫(v_set − v) dt, with c = 2ζω·m_B and k = ω²·m_B (a critically damped
-/// speed loop for ζ = 1). It is evaluated once per step from the state at the step's start and
-/// applied as a constant force over the step: its impulse over a step is at most
-/// c·|v_set − v|·dt, which vanishes with dt, so it cannot act impulsively.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DriveSettings {
-    /// Natural frequency of the speed loop, Hz.
-    pub bandwidth_hz: f64,
-    /// Damping ratio of the speed loop.
-    pub damping_ratio: f64,
-}
-
-impl Default for DriveSettings {
-    /// 2 Hz, critically damped: a belt speed dip recovers in roughly 0.1–0.2 s, within a stance.
-    fn default() -> Self {
-        DriveSettings {
-            bandwidth_hz: 2.0,
-            damping_ratio: 1.0,
-        }
-    }
-}
 
 /// Engine parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,47 +1,28 @@
 //! The engine world: the body of a [`Model`] placed at a posture on a surface, stepped by rapier.
 //! Everything it returns is nalgebra and SI; no rapier type leaves the engine module.
 
-use super::body::{ContactMaterial, HumanBody};
+use super::body::HumanBody;
 use super::contact::{ContactImpulse, contact_impulse};
 use super::convert::{to_glam, to_na};
 use super::conveyor::ConveyorHooks;
 use super::drive::BeltDrive;
+use super::foot_point::FootPoint;
 use super::jacobian;
 use super::layout::Layout;
+use super::material::ContactMaterial;
 use super::placement::Placement;
-use super::segment::{FootPoint, SegmentId};
-use super::settings::{EngineSettings, SupportHold};
+use super::segment::SegmentId;
+use super::settings::EngineSettings;
+use super::spec::SurfaceSpec;
+use super::support_hold::SupportHold;
+use super::surface::SurfaceBodies;
+use super::validate::{check_posture, check_settings};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::posture::{Posture, SURFACE_TOLERANCE_M, Side};
+use crate::posture::{Posture, Side};
 use crate::scenario::{Scenario, Surface};
 use nalgebra::{DMatrix, DVector, Vector2};
 use rapier2d_f64::prelude::*;
-
-/// The surface and the heel contact's material.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SurfaceSpec {
-    /// Surface model.
-    pub kind: Surface,
-    /// Belt velocity along x (0 for the ground), m/s.
-    pub belt_speed_m_per_s: f64,
-    /// Coefficient of restitution of the foot contacts.
-    pub restitution: f64,
-    /// Coulomb friction coefficient of the foot contacts.
-    pub friction: f64,
-}
-
-impl SurfaceSpec {
-    /// The surface of a scenario.
-    pub fn of(scenario: &Scenario) -> SurfaceSpec {
-        SurfaceSpec {
-            kind: scenario.surface,
-            belt_speed_m_per_s: scenario.belt_velocity.x,
-            restitution: scenario.restitution,
-            friction: scenario.friction,
-        }
-    }
-}
 
 /// A body on a surface in rapier.
 pub struct World {
@@ -58,8 +39,6 @@ pub struct World {
     time_s: f64,
     last_drive_impulse: f64,
 }
-
-use super::surface::SurfaceBodies;
 
 impl World {
     /// Builds the world of a scenario (posture, front leg and surface), at rest.
@@ -87,7 +66,7 @@ impl World {
         settings: &EngineSettings,
     ) -> Result<World> {
         check_settings(settings)?;
-        check_posture(model, posture, front)?;
+        check_posture(model, posture)?;
         if !(0.0..=1.0).contains(&surface.restitution) || !surface.friction.is_finite() {
             return Err(Error::Engine(format!(
                 "contact material e = {}, μ = {}: need 0 ≤ e ≤ 1 and a finite μ ≥ 0",
@@ -458,69 +437,4 @@ impl World {
         self.body
             .set_contact_enabled(&mut self.physics, side, point, enabled);
     }
-}
-
-fn check_settings(settings: &EngineSettings) -> Result<()> {
-    if !settings.dt_s.is_finite() || settings.dt_s <= 0.0 {
-        return Err(Error::Engine(format!(
-            "time step {} s must be a finite number > 0",
-            settings.dt_s
-        )));
-    }
-    if settings.substeps == 0 || settings.pgs_iterations == 0 {
-        return Err(Error::Engine(
-            "at least one solver substep and one PGS sweep are needed".into(),
-        ));
-    }
-    if !settings.contact_radius_m.is_finite() || settings.contact_radius_m <= 0.0 {
-        return Err(Error::Engine(format!(
-            "contact sphere radius {} m must be a finite number > 0",
-            settings.contact_radius_m
-        )));
-    }
-    if !settings.gravity_m_per_s2.iter().all(|g| g.is_finite()) {
-        return Err(Error::Engine("gravity must be finite".into()));
-    }
-    if let SupportHold::Friction(mu) = settings.support
-        && (!mu.is_finite() || mu < 0.0)
-    {
-        return Err(Error::Engine(format!(
-            "support friction μ = {mu} must be a finite number ≥ 0"
-        )));
-    }
-    Ok(())
-}
-
-/// Every posture point above the surface (within [`SURFACE_TOLERANCE_M`]) and every joint inside
-/// its anatomical range.
-fn check_posture(model: &Model, posture: &Posture, _front: Side) -> Result<()> {
-    for (name, p) in posture.points(model).named() {
-        if !p.iter().all(|v| v.is_finite()) {
-            return Err(Error::Engine(format!("posture: {name} is not finite")));
-        }
-        if p.y < -SURFACE_TOLERANCE_M {
-            return Err(Error::Engine(format!(
-                "posture puts {name} {:.4} m below the surface: a segment would start inside it",
-                -p.y
-            )));
-        }
-    }
-    let limits = model.joint_limits;
-    let checks = [
-        ("front_hip_deg", posture.front_hip, limits.hip_deg),
-        ("support_hip_deg", posture.support_hip, limits.hip_deg),
-        ("front_knee_deg", posture.front_knee, limits.knee_deg),
-        ("support_knee_deg", posture.support_knee, limits.knee_deg),
-        ("front_ankle_deg", posture.front_ankle, limits.ankle_deg),
-        ("support_ankle_deg", posture.support_ankle, limits.ankle_deg),
-    ];
-    for (field, angle, [lo, hi]) in checks {
-        let deg = angle.to_degrees();
-        if deg < lo || deg > hi {
-            return Err(Error::Engine(format!(
-                "posture: {field} = {deg:.2}° is outside the model's range [{lo}°, {hi}°]"
-            )));
-        }
-    }
-    Ok(())
 }
