@@ -53,7 +53,7 @@ pub struct Method {
     pub relax_iterations: usize,
     pub contact_radius_m: f64,
     pub velocity_initialisation: String,
-    pub reference_run: String,
+    pub drift_correction: String,
 }
 
 /// The support ball on a unilateral contact with the surface's friction instead of the pin, for
@@ -256,8 +256,9 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
                                       relative velocity and the support ball at rest on the \
                                       surface, recomputed in engine coordinates"
                 .into(),
-            reference_run: "the same world with the striking heel's contact disabled, stepped \
-                            alongside; its changes (non-impulsive dynamics) are subtracted"
+            drift_correction: "every quantity read after the window (n steps) and after n + 1 \
+                               steps and extrapolated back to the impact instant with its own \
+                               post-impact rate: Q(0+) = Q(n) - n (Q(n+1) - Q(n))"
                 .into(),
         },
         closed_form_support_impulse: support_cf,

@@ -35,7 +35,7 @@ fn xy(v: Vector2<f64>) -> Xy {
 /// What the engine did over the impact window, world frame, impulses on the body.
 #[derive(Debug, Clone, Serialize)]
 pub struct EngineMeasurement {
-    /// Heel contact impulse integrated over the window, N·s.
+    /// Heel contact impulse of the impact, N·s.
     pub heel_impulse: Xy,
     /// Impulse on the support ball, N·s.
     pub support_impulse: Xy,

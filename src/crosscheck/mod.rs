@@ -2,7 +2,7 @@
 //!
 //! - [`initial`]: the pre-impact velocity field in engine coordinates;
 //! - [`roles`]: which segments lie outboard of each internal-impulse site;
-//! - [`experiment`]: one impact in the engine, measured (impact run − reference run);
+//! - [`experiment`]: one impact in the engine, measured, post-impact drift extrapolated out;
 //! - [`compare`]: engine against closed form, row by row;
 //! - [`check`]: the whole cross-check over a list of time steps;
 //! - [`table`]: the terminal table.
