@@ -1,0 +1,33 @@
+//! The physics engine boundary: the body of a [`crate::model::Model`] as one rapier2d-f64
+//! multibody on a ground or belt surface. This module is the only place with rapier types and
+//! with glam ⇄ nalgebra conversion; its public API is nalgebra and SI units.
+
+pub mod body;
+pub mod contact;
+pub mod convert;
+pub mod conveyor;
+pub mod drive;
+pub mod foot_point;
+pub mod jacobian;
+pub mod layout;
+pub mod material;
+pub mod placement;
+pub mod segment;
+pub mod settings;
+pub mod spec;
+pub mod support_hold;
+pub mod surface;
+pub mod validate;
+pub mod world;
+
+pub use contact::ContactImpulse;
+pub use drive::DriveSettings;
+pub use foot_point::FootPoint;
+pub use layout::Layout;
+pub use material::ContactMaterial;
+pub use placement::{Placement, SegmentPose};
+pub use segment::SegmentId;
+pub use settings::EngineSettings;
+pub use spec::SurfaceSpec;
+pub use support_hold::SupportHold;
+pub use world::World;
