@@ -15,6 +15,7 @@ pub mod posture;
 pub mod realism;
 pub mod report;
 pub mod scenario;
+pub mod sim;
 pub mod study;
 pub mod sweep;
 pub mod tree;

@@ -9,6 +9,8 @@ use heelstrike::impulse::analyse;
 use heelstrike::model::winter_model;
 use heelstrike::report::{analysis_table, paper_comparison};
 use heelstrike::scenario::Scenario;
+use heelstrike::sim::setup::{WalkArgs, surface_named, walk_options};
+use heelstrike::sim::{walk, walk_report};
 use heelstrike::sweep::{
     ClosedFormRunner, Progress, Shard, SurfaceKind, SweepGrid, merge, run_sweep,
 };
@@ -29,6 +31,48 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Walks the body for a while on a surface; analyses every heel strike.
+    Simulate {
+        /// Walking controller parameters.
+        #[arg(long, default_value = "gaits/walk.toml")]
+        gait: PathBuf,
+        /// Body model.
+        #[arg(long, default_value = "models/so2008.toml")]
+        model: PathBuf,
+        /// ground, belt_kinematic or belt_inertial.
+        #[arg(long, default_value = "ground")]
+        surface: String,
+        /// Walking speed relative to the surface (the belt runs at −speed), m/s [default: the gait's].
+        #[arg(long)]
+        speed: Option<f64>,
+        /// Simulated time, s.
+        #[arg(long, default_value_t = 10.0)]
+        duration: f64,
+        /// Belt mass for belt_inertial, kg.
+        #[arg(long, default_value_t = 20.0)]
+        belt_mass: f64,
+        /// Heel restitution [default: 0.8 ground, 0.68 treadmill].
+        #[arg(long)]
+        restitution: Option<f64>,
+        /// Coulomb friction of the foot contacts.
+        #[arg(long, default_value_t = 0.8)]
+        friction: f64,
+        /// Time step, s.
+        #[arg(long, default_value_t = 5e-4)]
+        dt: f64,
+        /// Solver substeps per step.
+        #[arg(long, default_value_t = 4)]
+        substeps: usize,
+        /// Steps over which the engine's heel impulse is integrated at a strike.
+        #[arg(long, default_value_t = 1)]
+        window_steps: usize,
+        /// Output folder (run.json, strikes.jsonl).
+        #[arg(long, default_value = "output/simulate")]
+        out: PathBuf,
+        /// Print the controller's state every 20 ms to stderr.
+        #[arg(long)]
+        trace: bool,
+    },
     /// Closed-form impulse analysis of one heel-strike scenario.
     Impulse {
         /// Scenario file (gaits/*.toml).
@@ -181,6 +225,39 @@ fn run(cli: Cli) -> Result<()> {
         treadmill: "gaits/paper_treadmill.toml".into(),
         out: "output/paper".into(),
     }) {
+        Command::Simulate {
+            gait,
+            model,
+            surface,
+            speed,
+            duration,
+            belt_mass,
+            restitution,
+            friction,
+            dt,
+            substeps,
+            window_steps,
+            out,
+            trace,
+        } => {
+            let options = walk_options(&WalkArgs {
+                gait: &gait,
+                model: &model,
+                surface: surface_named(&surface, belt_mass)?,
+                speed_m_per_s: speed,
+                duration_s: duration,
+                restitution,
+                friction,
+                dt_s: dt,
+                substeps,
+                window_steps,
+                trace,
+            })?;
+            let outcome = walk(&options, Some(&out))?;
+            print!("{}", walk_report(&outcome));
+            eprintln!("wrote {}", out.display());
+            Ok(())
+        }
         Command::Impulse { scenario, json } => {
             let scenario = Scenario::load(&scenario)?;
             let analysis = analyse(&scenario);

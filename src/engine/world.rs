@@ -38,6 +38,9 @@ pub struct World {
     settings: EngineSettings,
     time_s: f64,
     last_drive_impulse: f64,
+    /// Torque on each segment about its proximal joint (−τ on the parent), N·m, [`SegmentId::ALL`]
+    /// order (the trunk's entry is unused); held until changed.
+    joint_torques: [f64; 7],
 }
 
 impl World {
@@ -198,6 +201,7 @@ impl World {
             settings: *settings,
             time_s: 0.0,
             last_drive_impulse: 0.0,
+            joint_torques: [0.0; 7],
         };
         world.refresh();
         Ok(world)
@@ -241,9 +245,36 @@ impl World {
             rb.add_force(Vector::new(force, 0.0), true);
             self.last_drive_impulse = force * dt;
         }
+        for handle in self.body.bodies {
+            self.physics.bodies[handle].reset_torques(false);
+        }
+        for segment in SegmentId::ALL {
+            let tau = self.joint_torques[segment.index()];
+            if let (Some(parent), true) = (segment.parent(), tau != 0.0) {
+                self.physics.bodies[self.body.bodies[segment.index()]].add_torque(tau, true);
+                self.physics.bodies[self.body.bodies[parent.index()]].add_torque(-tau, true);
+            }
+        }
         self.physics.step_with_events(&self.hooks, &());
         self.refresh();
         self.time_s += dt;
+    }
+
+    /// Sets the joint torques applied from the next step on: τ (N·m, CCW +) on the segment about
+    /// its proximal joint and −τ on its parent, as an explicit, exactly known actuation.
+    pub fn set_joint_torque(&mut self, segment: SegmentId, torque_n_m: f64) {
+        self.joint_torques[segment.index()] = torque_n_m;
+    }
+
+    /// The joint torque currently applied at a segment's proximal joint, N·m.
+    pub fn joint_torque(&self, segment: SegmentId) -> f64 {
+        self.joint_torques[segment.index()]
+    }
+
+    /// COM velocity (m/s) and angular velocity (rad/s) of a segment, world frame.
+    pub fn segment_velocity(&self, segment: SegmentId) -> (Vector2<f64>, f64) {
+        let rb = &self.physics.bodies[self.body.bodies[segment.index()]];
+        (to_na(rb.linvel()), rb.angvel())
     }
 
     /// Simulated time, s.

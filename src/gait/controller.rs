@@ -132,7 +132,9 @@ impl Controller {
                 LegMode::Swing => {
                     if s.legs[leg].touchdown && pct >= self.gait.min_strike_percent {
                         self.mode[leg] = LegMode::Stance;
+                        // The legs stay half a cycle apart: a strike restarts both clocks.
                         self.cycle_start[leg] = s.time;
+                        self.cycle_start[other] = s.time - 0.5 * self.period;
                         strike = Some(Strike { leg, time: s.time });
                     }
                 }

@@ -1,0 +1,10 @@
+//! Walking simulation: the controller drives the engine body; every heel strike is analysed with
+//! the closed form as it happens ([`walk`], [`strike`], [`state`]).
+
+pub mod setup;
+pub mod state;
+pub mod strike;
+pub mod walk;
+
+pub use strike::StrikeRecord;
+pub use walk::{RunSummary, Status, WalkOptions, WalkOutcome, walk, walk_report};

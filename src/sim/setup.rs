@@ -1,0 +1,137 @@
+//! Building a walk's options from files and command-line values, with the argument checks.
+
+use super::walk::WalkOptions;
+use crate::engine::EngineSettings;
+use crate::error::{Error, Result};
+use crate::gait::Gait;
+use crate::impulse::Law;
+use crate::model::Model;
+use crate::posture::close_posture;
+use crate::scenario::{Scenario, Surface};
+use std::path::Path;
+
+/// The starting posture of every walk: the default heel strike (double support, right heel down).
+pub const START_POSTURE: &str = "gaits/default_strike.toml";
+
+/// The paper's restitution: 0.8 on the ground, 0.68 on a treadmill.
+pub fn default_restitution(surface: Surface) -> f64 {
+    match surface {
+        Surface::Ground => 0.8,
+        Surface::BeltKinematic | Surface::BeltInertial { .. } => 0.68,
+    }
+}
+
+/// A surface from its command-line name.
+pub fn surface_named(name: &str, belt_mass_kg: f64) -> Result<Surface> {
+    match name {
+        "ground" => Ok(Surface::Ground),
+        "belt_kinematic" => Ok(Surface::BeltKinematic),
+        "belt_inertial" => {
+            positive("belt-mass", belt_mass_kg)?;
+            Ok(Surface::BeltInertial {
+                mass_kg: belt_mass_kg,
+            })
+        }
+        other => Err(Error::Argument {
+            argument: "surface".into(),
+            value: other.into(),
+            reason: "must be ground, belt_kinematic or belt_inertial".into(),
+        }),
+    }
+}
+
+fn positive(argument: &str, v: f64) -> Result<()> {
+    if !v.is_finite() || v <= 0.0 {
+        return Err(Error::Argument {
+            argument: argument.into(),
+            value: v.to_string(),
+            reason: "must be a finite number > 0".into(),
+        });
+    }
+    Ok(())
+}
+
+/// Command-line values of `heelstrike simulate`.
+#[derive(Debug, Clone)]
+pub struct WalkArgs<'a> {
+    pub gait: &'a Path,
+    pub model: &'a Path,
+    pub surface: Surface,
+    /// None: the gait's own speed.
+    pub speed_m_per_s: Option<f64>,
+    pub duration_s: f64,
+    /// None: the paper's value for the surface.
+    pub restitution: Option<f64>,
+    pub friction: f64,
+    pub dt_s: f64,
+    pub substeps: usize,
+    pub window_steps: usize,
+    /// Print the controller's state every 20 ms.
+    pub trace: bool,
+}
+
+/// Loads and checks everything a walk needs.
+pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
+    let gait = Gait::load(a.gait)?;
+    let model = Model::load(a.model)?;
+    let speed = a.speed_m_per_s.unwrap_or(gait.speed_m_per_s);
+    positive("speed", speed)?;
+    positive("duration", a.duration_s)?;
+    positive("dt", a.dt_s)?;
+    if a.dt_s > 0.005 {
+        return Err(Error::Argument {
+            argument: "dt".into(),
+            value: a.dt_s.to_string(),
+            reason: "explicit joint torques on the light foot need dt ≤ 5 ms (≤ 0.5 ms advised)"
+                .into(),
+        });
+    }
+    let restitution = a.restitution.unwrap_or(default_restitution(a.surface));
+    if !(0.0..=1.0).contains(&restitution) {
+        return Err(Error::Argument {
+            argument: "restitution".into(),
+            value: restitution.to_string(),
+            reason: "must lie in [0, 1]".into(),
+        });
+    }
+    if !a.friction.is_finite() || a.friction < 0.0 {
+        return Err(Error::Argument {
+            argument: "friction".into(),
+            value: a.friction.to_string(),
+            reason: "must be a finite number >= 0".into(),
+        });
+    }
+    if a.substeps == 0 || a.window_steps == 0 {
+        return Err(Error::Argument {
+            argument: "substeps/window".into(),
+            value: format!("{}/{}", a.substeps, a.window_steps),
+            reason: "must be at least 1".into(),
+        });
+    }
+    let start = Scenario::load(Path::new(START_POSTURE))?;
+    // The start file is closed on its own body; close its angles again on this one.
+    let start_posture =
+        close_posture(&model, start.posture, start.solved).map_err(|p| Error::Posture {
+            file: START_POSTURE.into(),
+            reason: format!("on {}: {p}", a.model.display()),
+        })?;
+    let engine = EngineSettings {
+        dt_s: a.dt_s,
+        substeps: a.substeps,
+        ..EngineSettings::default()
+    };
+    Ok(WalkOptions {
+        model,
+        gait,
+        surface: a.surface,
+        speed_m_per_s: speed,
+        duration_s: a.duration_s,
+        restitution,
+        friction: a.friction,
+        engine,
+        start: start_posture,
+        laws: Law::ALL.to_vec(),
+        window_steps: a.window_steps,
+        trace: a.trace,
+    })
+}

@@ -1,0 +1,134 @@
+//! One heel strike of a walk: the closed-form analysis at the engine's pre-impact state and the
+//! engine's own impulse over the impact window, side by side.
+
+use crate::impulse::{ImpactSystem, JOINTS, Law, Regime, evaluate_law, measure::stack_measure};
+use crate::model::Model;
+use crate::posture::{Posture, PostureAngle, Side};
+use crate::scenario::Surface;
+use nalgebra::Vector2;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The engine's pre-impact state of a strike, taken before the step in which the heel first
+/// carried load.
+#[derive(Debug, Clone, Copy)]
+pub struct PreImpact {
+    /// s.
+    pub time_s: f64,
+    /// The striking leg.
+    pub front: Side,
+    /// Posture with `front` as the striking leg.
+    pub posture: Posture,
+    /// Striking heel velocity relative to the surface, m/s.
+    pub heel_velocity: Vector2<f64>,
+    /// Whether the support foot's heel and ball were loaded in the step before.
+    pub support_heel_loaded: bool,
+    pub support_ball_loaded: bool,
+}
+
+/// One law's prediction at a strike.
+#[derive(Debug, Clone, Serialize)]
+pub struct LawRecord {
+    /// External heel impulse on the body [x, y], N·s.
+    pub external: [f64; 2],
+    pub magnitude: f64,
+    pub regime: Regime,
+    /// Internal impulse magnitude per joint (`JOINTS` names), N·s.
+    pub internal: BTreeMap<String, f64>,
+}
+
+/// One line of `strikes.jsonl`.
+#[derive(Debug, Clone, Serialize)]
+pub struct StrikeRecord {
+    /// Index of the strike in the run.
+    pub index: usize,
+    /// Time of the pre-impact state, s.
+    pub time_s: f64,
+    /// `right` or `left`.
+    pub foot: Side,
+    pub surface: Surface,
+    /// Striking heel velocity relative to the surface before impact, m/s.
+    pub heel_velocity_m_per_s: [f64; 2],
+    /// Clinical angles at the pre-impact state, degrees.
+    pub posture_deg: BTreeMap<String, f64>,
+    /// Which support-foot points carried load just before (the closed form pins the ball).
+    pub support_heel_loaded: bool,
+    pub support_ball_loaded: bool,
+    /// Closed form, by law.
+    pub laws: BTreeMap<String, LawRecord>,
+    /// Which points of the striking foot carried load in the first step: `heel`, `ball` or
+    /// `both`. The closed form models a heel impact; a `ball` first contact is a toe strike.
+    pub first_contact: String,
+    /// Engine heel contact impulse over the impact window [x, y], N·s.
+    pub engine_heel_impulse: [f64; 2],
+    /// Steps in the impact window.
+    pub window_steps: usize,
+    /// |engine − `engine` law| / |`engine` law| of the heel impulse vector.
+    pub engine_law_error: f64,
+    /// Impulse measure of the whole stack (eq 25).
+    pub impulse_measure: f64,
+}
+
+/// The closed-form side of a strike record (the engine impulse is filled in when the window ends).
+pub fn analyse_strike(
+    index: usize,
+    pre: &PreImpact,
+    model: &Model,
+    surface: Surface,
+    restitution: f64,
+    friction: f64,
+    laws: &[Law],
+) -> StrikeRecord {
+    let system = ImpactSystem::new(model, &pre.posture, surface);
+    let mut records = BTreeMap::new();
+    for &law in laws {
+        let out = evaluate_law(&system, law, pre.heel_velocity, restitution, friction);
+        let f = out.external.vector;
+        records.insert(
+            law.name().to_string(),
+            LawRecord {
+                external: [f.x, f.y],
+                magnitude: f.norm(),
+                regime: out.external.regime,
+                internal: JOINTS
+                    .iter()
+                    .zip(&out.internal)
+                    .map(|(j, v)| (j.to_string(), v.norm()))
+                    .collect(),
+            },
+        );
+    }
+    let mut posture = pre.posture;
+    let posture_deg = PostureAngle::ALL
+        .into_iter()
+        .map(|a| (a.field().to_string(), posture.angle_mut(a).to_degrees()))
+        .collect();
+    StrikeRecord {
+        index,
+        time_s: pre.time_s,
+        foot: pre.front,
+        surface,
+        heel_velocity_m_per_s: [pre.heel_velocity.x, pre.heel_velocity.y],
+        posture_deg,
+        support_heel_loaded: pre.support_heel_loaded,
+        support_ball_loaded: pre.support_ball_loaded,
+        laws: records,
+        first_contact: String::new(),
+        engine_heel_impulse: [0.0, 0.0],
+        window_steps: 0,
+        engine_law_error: f64::NAN,
+        impulse_measure: stack_measure(&system.internal_map),
+    }
+}
+
+impl StrikeRecord {
+    /// Fills in the engine's impulse over the window and its error against the `engine` law.
+    pub fn finish(&mut self, engine_heel_impulse: Vector2<f64>, window_steps: usize) {
+        self.engine_heel_impulse = [engine_heel_impulse.x, engine_heel_impulse.y];
+        self.window_steps = window_steps;
+        if let Some(law) = self.laws.get(Law::Engine.name()) {
+            let c = Vector2::new(law.external[0], law.external[1]);
+            self.engine_law_error = (engine_heel_impulse - c).norm() / c.norm();
+        }
+    }
+}

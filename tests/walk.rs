@@ -1,0 +1,140 @@
+//! Walking runs end with a status (completed or fell, never a panic), every heel strike the run
+//! records carries the closed form of every law next to the engine's impulse, and bad arguments
+//! are errors naming the argument.
+
+use heelstrike::gait::params::Pd;
+use heelstrike::impulse::{JOINTS, Law};
+use heelstrike::scenario::Surface;
+use heelstrike::sim::setup::{WalkArgs, walk_options};
+use heelstrike::sim::{Status, walk};
+use std::path::Path;
+
+fn args(surface: Surface, duration_s: f64) -> WalkArgs<'static> {
+    WalkArgs {
+        gait: Path::new("gaits/walk.toml"),
+        model: Path::new("models/so2008.toml"),
+        surface,
+        speed_m_per_s: None,
+        duration_s,
+        restitution: None,
+        friction: 0.8,
+        dt_s: 5e-4,
+        substeps: 4,
+        window_steps: 1,
+        trace: false,
+    }
+}
+
+fn out_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("heelstrike-walk-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn zero_gains_are_reported_as_a_fall_with_time_and_cause() {
+    let mut options = walk_options(&args(Surface::Ground, 5.0)).expect("options");
+    let zero = Pd { kp: 0.0, kd: 0.0 };
+    options.gait.gains.torso = zero;
+    options.gait.gains.swing_hip = zero;
+    options.gait.gains.knee = zero;
+    options.gait.gains.ankle = zero;
+    let dir = out_dir("fall");
+    let outcome = walk(&options, Some(&dir)).expect("a fall is a result");
+    match &outcome.summary.status {
+        Status::Fell { time_s, cause } => {
+            assert!(*time_s > 0.0 && *time_s < 5.0, "fell at {time_s} s");
+            assert!(!cause.is_empty());
+        }
+        Status::Completed => panic!("a body without joint torques cannot stay up for 5 s"),
+    }
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["status"], "fell");
+    assert!(run["time_s"].as_f64().unwrap() > 0.0);
+    assert!(dir.join("strikes.jsonl").exists());
+}
+
+#[test]
+fn every_recorded_strike_is_complete() {
+    for surface in [Surface::Ground, Surface::BeltKinematic] {
+        let options = walk_options(&args(surface, 2.0)).expect("options");
+        let dir = out_dir(surface.name());
+        let outcome = walk(&options, Some(&dir)).expect("runs");
+        assert!(
+            !outcome.strikes.is_empty(),
+            "{}: no heel strike in 2 s",
+            surface.name()
+        );
+        let lines = std::fs::read_to_string(dir.join("strikes.jsonl")).unwrap();
+        assert_eq!(lines.lines().count(), outcome.strikes.len());
+        for s in &outcome.strikes {
+            assert_eq!(s.laws.len(), Law::ALL.len());
+            for (law, r) in &s.laws {
+                assert!(r.magnitude.is_finite() && r.magnitude > 0.0, "{law}");
+                for j in JOINTS {
+                    assert!(r.internal[j].is_finite(), "{law} {j}");
+                }
+            }
+            assert!(s.window_steps >= 1);
+            assert!(["heel", "ball", "both"].contains(&s.first_contact.as_str()));
+            if s.first_contact != "ball" {
+                assert!(
+                    s.heel_velocity_m_per_s[1] < 0.0,
+                    "the heel approaches the surface"
+                );
+                assert!(
+                    s.engine_heel_impulse[1] > 0.0,
+                    "the engine pushed the heel up"
+                );
+                assert!(s.engine_law_error.is_finite());
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_walk_arguments_name_the_argument() {
+    use heelstrike::error::Error;
+    let cases: [(&str, WalkArgs); 4] = [
+        (
+            "speed",
+            WalkArgs {
+                speed_m_per_s: Some(-1.0),
+                ..args(Surface::Ground, 1.0)
+            },
+        ),
+        ("duration", args(Surface::Ground, 0.0)),
+        (
+            "restitution",
+            WalkArgs {
+                restitution: Some(1.5),
+                ..args(Surface::Ground, 1.0)
+            },
+        ),
+        (
+            "dt",
+            WalkArgs {
+                dt_s: 0.1,
+                ..args(Surface::Ground, 1.0)
+            },
+        ),
+    ];
+    for (name, a) in cases {
+        match walk_options(&a) {
+            Err(Error::Argument { argument, .. }) => assert_eq!(argument, name),
+            other => panic!("{name}: expected an argument error, got {other:?}"),
+        }
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_heelstrike"))
+        .args(["simulate", "--surface", "lava", "--duration", "1"])
+        .output()
+        .expect("binary runs");
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("surface") && stderr.contains("lava"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"));
+}
