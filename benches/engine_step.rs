@@ -1,6 +1,7 @@
 //! Cost of one engine step: the 7-link body standing on the ground (default heel-strike posture,
 //! support ball and front heel on the surface, gravity on, no joint torques), after 20 steps of
-//! settling, at the default settings and with rapier's default single relax sweep.
+//! settling, at the default settings (4 substeps, 8 relax sweeps), with 4 relax sweeps and with
+//! rapier's default single relax sweep.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use heelstrike::engine::{EngineSettings, World};
@@ -22,8 +23,15 @@ fn engine_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("engine_step");
     for (name, settings) in [
         (
-            "default (4 substeps, 4 relax sweeps)",
+            "default (4 substeps, 8 relax sweeps)",
             EngineSettings::default(),
+        ),
+        (
+            "4 substeps, 4 relax sweeps",
+            EngineSettings {
+                relax_iterations: 4,
+                ..Default::default()
+            },
         ),
         (
             "4 substeps, 1 relax sweep",

@@ -312,7 +312,11 @@ fn leaning_trunk_keeps_its_angle_through_steps() {
     }
     for (g, a0) in SegmentId::ALL.iter().zip(before) {
         let a = w.segment_angle(*g);
-        assert!((a - a0).abs() < 1e-9, "{} turned from {a0} to {a}", g.name());
+        assert!(
+            (a - a0).abs() < 1e-9,
+            "{} turned from {a0} to {a}",
+            g.name()
+        );
     }
     assert!(w.generalized_velocity().amax() < 1e-9);
 }

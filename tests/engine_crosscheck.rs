@@ -1,13 +1,20 @@
 //! The single-impact cross-check targets: the engine's heel strike against the closed form on the
-//! default posture (gaits/paper_ground.toml and gaits/paper_treadmill.toml), at 0.5 ms unless a
-//! test says otherwise. Where a target is missed at 0.5 ms the test that asserts it is ignored
-//! with the measured figure, and a companion test asserts what does hold (the dt at which the
-//! target is met, the order of convergence, the cause). docs/engine.md has the figures.
+//! default posture (gaits/paper_ground.toml and gaits/paper_treadmill.toml: Winter's six joint
+//! angles, trunk lean solved to 5.82°), at 0.5 ms unless a test says otherwise. Where a target is
+//! missed at 0.5 ms the test that asserts it is ignored with the measured figure, and a companion
+//! test asserts what does hold (the dt at which the target is met, the order of convergence, the
+//! cause). docs/engine.md has the figures.
+//!
+//! On this posture the paper's heel velocity (1.2, −0.15) m/s cannot stick under the engine's
+//! law at any μ (the inelastic no-slip impulse would have to pull the heel down), so the sticking
+//! cases give the heel (0.3, −0.15) m/s relative to its surface, where it sticks for μ ≥ 0.50.
 
 use heelstrike::crosscheck::check::Entry;
-use heelstrike::crosscheck::{CrossCheckOptions, crosscheck};
-use heelstrike::engine::{EngineSettings, SegmentId, World};
-use heelstrike::impulse::{ImpactSystem, JOINTS, Regime};
+use heelstrike::crosscheck::initial::pre_impact_velocity;
+use heelstrike::crosscheck::{CrossCheckOptions, crosscheck, measure};
+use heelstrike::engine::{EngineSettings, FootPoint, SegmentId, SupportHold, World};
+use heelstrike::impulse::laws::{external_impulse, stick_impulse};
+use heelstrike::impulse::{ImpactSystem, JOINTS, Law, Regime};
 use heelstrike::scenario::{Scenario, Surface};
 use nalgebra::Vector2;
 use std::path::Path;
@@ -23,6 +30,24 @@ fn scenario(file: &str, friction: f64, restitution: f64, surface: Option<Surface
         s.surface = surface;
     }
     s
+}
+
+/// The heel velocity relative to the surface at which the heel sticks on the default posture.
+const STICKING_HEEL: [f64; 2] = [0.3, -0.15];
+
+/// `scenario` with the heel arriving at [`STICKING_HEEL`] relative to its surface.
+fn sticking(file: &str, friction: f64, restitution: f64, surface: Option<Surface>) -> Scenario {
+    let mut s = scenario(file, friction, restitution, surface);
+    s.heel_velocity = s.belt_velocity + v(STICKING_HEEL);
+    s
+}
+
+/// The default cross-check settings with `relax` relax sweeps.
+fn with_relax(relax: usize) -> EngineSettings {
+    EngineSettings {
+        relax_iterations: relax,
+        ..CrossCheckOptions::default().settings
+    }
 }
 
 fn entries_with(sc: &Scenario, dts: &[f64], settings: Option<EngineSettings>) -> Vec<Entry> {
@@ -63,6 +88,24 @@ fn internal_error(e: &Entry, joint: &str) -> f64 {
 
 const FRONT_JOINTS: [&str; 3] = ["front_hip", "front_knee", "front_ankle"];
 
+/// The three impacts most targets are checked on: frictionless, the paper's sliding case and the
+/// sticking case (ground, e = 0.8), with the law each is compared with.
+fn ground_cases() -> [(&'static str, Scenario, &'static str); 3] {
+    [
+        ("μ = 0", scenario(GROUND, 0.0, 0.8, None), "normal"),
+        (
+            "sliding μ = 0.8",
+            scenario(GROUND, 0.8, 0.8, None),
+            "engine",
+        ),
+        (
+            "sticking μ = 0.8",
+            sticking(GROUND, 0.8, 0.8, None),
+            "engine",
+        ),
+    ]
+}
+
 #[test]
 fn frictionless_heel_normal_impulse_matches_eq_10_at_0_1_ms() {
     let e = entry(&scenario(GROUND, 0.0, 0.8, None), 1e-4);
@@ -75,7 +118,8 @@ fn frictionless_heel_normal_impulse_matches_eq_10_at_0_1_ms() {
 }
 
 #[test]
-#[ignore = "target missed at 0.5 ms: −0.27 % (first order in dt, see docs/engine.md)"]
+#[ignore = "target missed at 0.5 ms: −0.23 % (first order in dt, −0.095 % at 0.1 ms; see \
+            docs/engine.md)"]
 fn frictionless_heel_normal_impulse_matches_eq_10_at_0_5_ms() {
     let e = entry(&scenario(GROUND, 0.0, 0.8, None), 5e-4);
     let err = normal_error(&e, "normal");
@@ -133,16 +177,68 @@ fn frictionless_heel_normal_impulse_converges_at_first_order_to_the_engine_model
     );
 }
 
-/// Where the 0.5 ms miss sits: without restitution (e = 0) the inelastic stage alone meets
-/// 0.1 % once its substep error is small (16 substeps; the default 4 give −0.13 %), while the
-/// e = 0.8 impact at the same settings still misses — the restitution stage carries the
-/// first-order error.
+/// The impact step of a frictionless run (pinned support, gravity off) at `dt` and restitution
+/// `e`: the heel's normal impulse, and the heel's normal velocity after the step as the
+/// start-of-step Jacobian J(q₀) sees it; with the heel's free-support K_nn at q₀.
+fn impact_step(dt: f64, e: f64) -> (f64, f64, f64) {
+    let sc = scenario(GROUND, 0.0, e, None);
+    let settings = EngineSettings {
+        dt_s: dt,
+        ..CrossCheckOptions::default().settings
+    };
+    let mut world = World::from_scenario(&sc, &settings).expect("world");
+    let qd = pre_impact_velocity(&world, sc.relative_heel_velocity(), sc.belt_velocity)
+        .expect("velocity");
+    world.set_generalized_velocity(&qd).expect("set");
+    let j0 = world.point_jacobian(SegmentId::Foot(sc.front), sc.model.heel_local());
+    let minv = world.mass_matrix().try_inverse().expect("M invertible");
+    let k_free = (&j0 * minv * j0.transpose())[(1, 1)];
+    world.step();
+    let impulse = world.contact_impulse(sc.front, FootPoint::Heel).on_body.y;
+    let v_n = (&j0 * world.generalized_velocity())[1];
+    (impulse, v_n, k_free)
+}
+
+/// Where the 0.5 ms miss comes from. Rapier keeps a multibody contact's start-of-step Jacobian
+/// J(q₀) through the substeps and its end-of-step restitution pass. The pass drives J(q₀)·q̇ to
+/// exactly e × approach. Before it, the inelastic substeps leave J(q₀)·q̇ slightly positive: the
+/// body's non-impulsive (velocity-product) forces keep moving the heel after the first substep
+/// stopped it, by an amount proportional to dt. The pass takes that drift out of the
+/// restitution impulse: the e = 0.8 impulse is the e = 0 impulse plus
+/// (e·approach − drift)/K_nn(free), and the drift halves with dt.
+#[test]
+fn the_0_5_ms_miss_is_heel_drift_taken_out_of_the_restitution_pass() {
+    let approach = 0.15;
+    let (inelastic, drift, k_free) = impact_step(5e-4, 0.0);
+    let (bouncing, v_after, _) = impact_step(5e-4, 0.8);
+    assert!(
+        (v_after - 0.8 * approach).abs() < 1e-9,
+        "the pass drives J(q₀)·q̇ to e·approach: {v_after}"
+    );
+    let predicted = inelastic + (0.8 * approach - drift) / k_free;
+    assert!(
+        (bouncing - predicted).abs() < 1e-4 * bouncing,
+        "e = 0.8 impulse {bouncing} vs inelastic + restitution less the drift {predicted}"
+    );
+    // The drift is a first-order effect: 0.32 mm/s at 0.5 ms; its share of the restitution
+    // impulse is −0.27 % of it here, the largest part of the −0.23 % total.
+    assert!(drift > 0.0, "drift {drift}");
+    let (_, drift_half, _) = impact_step(2.5e-4, 0.0);
+    let ratio = drift_half / drift;
+    assert!(
+        (0.45..0.55).contains(&ratio),
+        "drift at 0.25 ms / at 0.5 ms = {ratio}"
+    );
+}
+
+/// Without restitution (e = 0) the inelastic stage alone meets 0.1 % at 0.5 ms once its substep
+/// error is small (16 substeps: −0.025 %; the default 4: −0.093 %), while the e = 0.8 impact at
+/// the same settings still misses — the restitution stage carries the first-order error.
 #[test]
 fn at_0_5_ms_the_inelastic_stage_meets_0_1_percent_and_the_restitution_stage_does_not() {
     let fine = EngineSettings {
         substeps: 16,
-        support: heelstrike::engine::SupportHold::Pin,
-        ..Default::default()
+        ..CrossCheckOptions::default().settings
     };
     let inelastic = entries_with(&scenario(GROUND, 0.0, 0.0, None), &[5e-4], Some(fine)).remove(0);
     let err = normal_error(&inelastic, "normal");
@@ -151,31 +247,92 @@ fn at_0_5_ms_the_inelastic_stage_meets_0_1_percent_and_the_restitution_stage_doe
     assert!(normal_error(&bouncing, "normal").abs() > 1e-3);
 }
 
+/// On the default posture the paper's heel velocity cannot stick under the engine's law at any
+/// μ: its inelastic stage would need a no-slip impulse whose normal part pulls (−0.47 N·s), so
+/// the contact slides however large μ is. At (0.3, −0.15) m/s the no-slip impulse lies inside
+/// the cone for μ ≥ 0.50 (|F_t|/F_n = 0.504).
+#[test]
+fn the_paper_heel_velocity_cannot_stick_on_this_posture() {
+    let sc = scenario(GROUND, 0.8, 0.8, None);
+    let k = ImpactSystem::new(&sc.model, &sc.posture, sc.surface).delassus;
+    let paper = sc.relative_heel_velocity();
+    let no_slip = stick_impulse(&k, paper, 0.0);
+    assert!(no_slip.y < -0.4, "inelastic no-slip impulse {no_slip:?}");
+    for mu in [0.8, 20.0, 1e6] {
+        assert_eq!(
+            external_impulse(Law::Engine, &k, paper, 0.8, mu).regime,
+            Regime::Slide,
+            "μ = {mu}"
+        );
+    }
+    let slow = stick_impulse(&k, v(STICKING_HEEL), 0.0);
+    let ratio = slow.x.abs() / slow.y;
+    assert!(slow.y > 0.0 && (0.45..0.55).contains(&ratio), "{slow:?}");
+    assert_eq!(
+        external_impulse(Law::Engine, &k, v(STICKING_HEEL), 0.8, 0.8).regime,
+        Regime::Stick
+    );
+}
+
 #[test]
 fn sticking_heel_matches_the_engine_law_at_0_5_ms() {
-    let e = entry(&scenario(GROUND, 20.0, 0.8, None), 5e-4);
-    assert_eq!(e.closed_form["engine"].regime, Regime::Stick);
-    let err = heel_error(&e, "engine");
-    assert!(err <= 5e-3, "sticking heel impulse: {:.3}%", 100.0 * err);
+    for friction in [0.8, 20.0] {
+        let e = entry(&sticking(GROUND, friction, 0.8, None), 5e-4);
+        assert_eq!(e.closed_form["engine"].regime, Regime::Stick);
+        let err = heel_error(&e, "engine");
+        assert!(
+            err <= 5e-3,
+            "μ = {friction}: sticking heel impulse {:.3}%",
+            100.0 * err
+        );
+    }
+}
+
+/// The sticking case does stick in the engine: without restitution the heel leaves the impact
+/// with no tangential velocity, and with e = 0.8 its tangential velocity is the one the
+/// restitution impulse gives it through the coupling (the `engine` law's).
+#[test]
+fn the_sticking_heel_sticks_in_the_engine() {
+    for restitution in [0.0, 0.8] {
+        let sc = sticking(GROUND, 0.8, restitution, None);
+        let e = entry(&sc, 5e-4);
+        let want = e.closed_form["engine"].heel_velocity_after_relative[0];
+        let got = e.engine.heel_velocity_after_relative[0];
+        let approach = sc.relative_heel_velocity().y.abs();
+        assert!(
+            (got - want).abs() <= 5e-3 * approach,
+            "e = {restitution}: heel v_t after {got} vs {want} m/s"
+        );
+        if restitution == 0.0 {
+            assert!(want.abs() < 1e-12, "the law leaves no slip: {want}");
+        }
+    }
 }
 
 #[test]
 fn driven_belt_agrees_as_well_as_the_ground() {
-    for friction in [0.0, 20.0] {
-        let ground = entry(&scenario(GROUND, friction, 0.8, None), 5e-4);
-        let belt = entry(
-            &scenario(TREADMILL, friction, 0.8, Some(Surface::BeltKinematic)),
-            5e-4,
-        );
+    for (name, ground, law) in ground_cases() {
+        let mut belt = if name.starts_with("sticking") {
+            sticking(TREADMILL, 0.8, 0.8, Some(Surface::BeltKinematic))
+        } else {
+            scenario(
+                TREADMILL,
+                ground.friction,
+                0.8,
+                Some(Surface::BeltKinematic),
+            )
+        };
+        belt.restitution = ground.restitution;
+        let (g, b) = (entry(&ground, 5e-4), entry(&belt, 5e-4));
         // Same relative heel velocity, so the same closed form and the same engine behaviour.
-        let (g, b) = (heel_error(&ground, "engine"), heel_error(&belt, "engine"));
+        let (g, b) = (heel_error(&g, law), heel_error(&b, law));
         assert!(
             (g - b).abs() < 5e-4,
-            "μ = {friction}: ground {:.3}% vs driven belt {:.3}%",
+            "{name}: ground {:.3}% vs driven belt {:.3}%",
             100.0 * g,
             100.0 * b
         );
-        if friction > 0.0 {
+        if name.starts_with("sticking") {
             assert!(b <= 5e-3, "sticking on the driven belt: {:.3}%", 100.0 * b);
         }
     }
@@ -183,55 +340,51 @@ fn driven_belt_agrees_as_well_as_the_ground() {
 
 #[test]
 fn inertial_belt_of_20_kg_within_1_percent() {
-    for friction in [0.0, 0.8, 20.0] {
-        let e = entry(
-            &scenario(
-                TREADMILL,
-                friction,
-                0.68,
-                Some(Surface::BeltInertial { mass_kg: 20.0 }),
-            ),
-            5e-4,
-        );
+    let belt = Some(Surface::BeltInertial { mass_kg: 20.0 });
+    for (name, sc) in [
+        ("μ = 0", scenario(TREADMILL, 0.0, 0.68, belt)),
+        ("sliding μ = 0.8", scenario(TREADMILL, 0.8, 0.68, belt)),
+        ("sticking μ = 0.8", sticking(TREADMILL, 0.8, 0.68, belt)),
+    ] {
+        let e = entry(&sc, 5e-4);
         let err = heel_error(&e, "engine");
-        assert!(
-            err <= 1e-2,
-            "20 kg belt, μ = {friction}: {:.3}%",
-            100.0 * err
-        );
+        assert!(err <= 1e-2, "20 kg belt, {name}: {:.3}%", 100.0 * err);
     }
 }
 
 #[test]
 fn front_leg_internal_impulses_within_1_percent_at_0_5_ms() {
-    for (friction, restitution) in [(0.0, 0.8), (0.8, 0.8), (20.0, 0.8)] {
-        let e = entry(&scenario(GROUND, friction, restitution, None), 5e-4);
+    for (name, sc, _) in ground_cases() {
+        let e = entry(&sc, 5e-4);
         for joint in FRONT_JOINTS {
             let err = internal_error(&e, joint);
-            assert!(err <= 1e-2, "μ = {friction}: {joint} {:.3}%", 100.0 * err);
+            assert!(err <= 1e-2, "{name}: {joint} {:.3}%", 100.0 * err);
         }
     }
 }
 
 #[test]
-#[ignore = "target missed at 0.5 ms on the support side: support_contact/ankle 4–9 %, \
-            support_knee 2–4 % (see docs/engine.md)"]
+#[ignore = "target missed at 0.5 ms on the support side: support_contact/ankle 2.9 % (μ = 0) and \
+            3.3 % (sliding), support_knee 1.3–1.5 %; the sticking case meets it (0.96 %); see \
+            docs/engine.md"]
 fn every_internal_impulse_within_1_percent_at_0_5_ms() {
-    for friction in [0.0, 0.8, 20.0] {
-        let e = entry(&scenario(GROUND, friction, 0.8, None), 5e-4);
+    for (name, sc, _) in ground_cases() {
+        let e = entry(&sc, 5e-4);
         for joint in JOINTS {
             let err = internal_error(&e, joint);
-            assert!(err <= 1e-2, "μ = {friction}: {joint} {:.3}%", 100.0 * err);
+            assert!(err <= 1e-2, "{name}: {joint} {:.3}%", 100.0 * err);
         }
     }
 }
 
 #[test]
-fn every_internal_impulse_within_1_percent_at_0_1_ms_frictionless() {
-    let e = entry(&scenario(GROUND, 0.0, 0.8, None), 1e-4);
-    for joint in JOINTS {
-        let err = internal_error(&e, joint);
-        assert!(err <= 1e-2, "{joint} {:.3}%", 100.0 * err);
+fn every_internal_impulse_within_1_percent_at_0_1_ms() {
+    for (name, sc, _) in ground_cases() {
+        let e = entry(&sc, 1e-4);
+        for joint in JOINTS {
+            let err = internal_error(&e, joint);
+            assert!(err <= 1e-2, "{name}: {joint} {:.3}%", 100.0 * err);
+        }
     }
 }
 
@@ -247,10 +400,10 @@ fn support_side_discrepancy_is_the_engines_momentum_error() {
     let discrepancy = (v(e.engine.support_impulse) - closed).norm();
     let settings = EngineSettings {
         gravity_m_per_s2: Vector2::zeros(),
-        support: heelstrike::engine::SupportHold::Surface,
+        support: SupportHold::Surface,
         ..Default::default()
     };
-    let contact = heelstrike::crosscheck::measure(&sc, &settings, 2).expect("runs");
+    let contact = measure(&sc, &settings, 2).expect("runs");
     let residual = v(contact.momentum_residual.expect("contact support")).norm();
     assert!(
         discrepancy <= 1.25 * residual + 0.01 * closed.norm(),
@@ -264,16 +417,12 @@ fn support_side_discrepancy_is_the_engines_momentum_error() {
 
 #[test]
 fn heel_rebounds_at_e_times_approach_at_0_5_ms() {
-    for friction in [0.0, 0.8, 20.0] {
-        let sc = scenario(GROUND, friction, 0.8, None);
+    for (name, sc, _) in ground_cases() {
         let e = entry(&sc, 5e-4);
         let want = -sc.restitution * sc.relative_heel_velocity().y;
         let got = e.engine.heel_velocity_after_relative[1];
         let err = (got - want) / want;
-        assert!(
-            err.abs() <= 5e-3,
-            "μ = {friction}: v_n after {got} vs {want}"
-        );
+        assert!(err.abs() <= 5e-3, "{name}: v_n after {got} vs {want}");
     }
 }
 
@@ -296,24 +445,101 @@ fn sliding_paper_case_follows_the_engine_law_not_coulomb_or_paper() {
     );
 }
 
+/// Why 8 relax sweeps: on a sliding heel rapier's normal-then-friction sweep converges by the
+/// factor μ·|K_nt|/K_nn = 0.62 per sweep on this posture (0.41 on the earlier upright-trunk
+/// one). With 4 sweeps the sliding case is 1.5 % off at every time step — a solver error, not a
+/// time-step error — and from 8 sweeps on the count no longer matters and the error converges
+/// with dt.
+#[test]
+fn sliding_error_at_4_relax_sweeps_is_the_solver_not_the_time_step() {
+    let sc = scenario(GROUND, 0.8, 0.8, None);
+    let check = crosscheck(
+        &sc,
+        &CrossCheckOptions {
+            dts_s: vec![5e-4],
+            ..Default::default()
+        },
+    )
+    .expect("runs");
+    assert!(
+        (check.friction_sweep_ratio - 0.616).abs() < 1e-3,
+        "μ·|K_nt|/K_nn = {}",
+        check.friction_sweep_ratio
+    );
+    let four = entries_with(&sc, &[1e-3, 1e-4], Some(with_relax(4)));
+    let (coarse, fine) = (
+        heel_error(&four[0], "engine"),
+        heel_error(&four[1], "engine"),
+    );
+    assert!(coarse > 1e-2 && fine > 1e-2, "4 sweeps: {coarse}, {fine}");
+    assert!(
+        (coarse - fine).abs() < 1e-3,
+        "4 sweeps: 1 ms {:.3}% vs 0.1 ms {:.3}%: not dt-independent",
+        100.0 * coarse,
+        100.0 * fine
+    );
+    let eight = heel_error(
+        &entries_with(&sc, &[5e-4], Some(with_relax(8)))[0],
+        "engine",
+    );
+    let sixteen = heel_error(
+        &entries_with(&sc, &[5e-4], Some(with_relax(16)))[0],
+        "engine",
+    );
+    assert!(
+        (eight - sixteen).abs() < 2e-4 && eight < 2.5e-3,
+        "8 sweeps {:.3}% vs 16 sweeps {:.3}%",
+        100.0 * eight,
+        100.0 * sixteen
+    );
+}
+
 /// Rapier's default of one relax sweep per substep does not converge this contact: the friction
-/// impulse of the sliding paper case ends far from every law. The engine default is 4 sweeps.
+/// impulse of the sliding paper case ends far from every law.
 #[test]
 fn one_relax_sweep_leaves_the_sliding_impact_unconverged() {
     let sc = scenario(GROUND, 0.8, 0.8, None);
-    let one = EngineSettings {
-        relax_iterations: 1,
-        support: heelstrike::engine::SupportHold::Pin,
-        ..Default::default()
-    };
-    let e = entries_with(&sc, &[5e-4], Some(one)).remove(0);
+    let e = entries_with(&sc, &[5e-4], Some(with_relax(1))).remove(0);
     assert!(heel_error(&e, "engine") > 0.05);
+}
+
+/// Above μ = K_nn/|K_nt| (1.30 on this posture) the normal-then-friction sweep diverges on the
+/// sliding heel: with an even sweep count the impact step ends with no heel impulse at all (the
+/// heel sinks into the surface), with an odd one with the inelastic normal impulse and far too
+/// much friction. Just below it the impact is resolved. The cross-check says why.
+#[test]
+fn above_k_nn_over_k_nt_friction_the_engine_cannot_resolve_the_sliding_heel() {
+    let base = scenario(GROUND, 0.8, 0.8, None);
+    let k = ImpactSystem::new(&base.model, &base.posture, base.surface).delassus;
+    let critical = k[(1, 1)] / k[(1, 0)].abs();
+    assert!((critical - 1.2987).abs() < 1e-3, "K_nn/|K_nt| = {critical}");
+    let at = |mu: f64, relax: usize| {
+        let sc = scenario(GROUND, mu, 0.8, None);
+        crosscheck(
+            &sc,
+            &CrossCheckOptions {
+                dts_s: vec![5e-4],
+                settings: with_relax(relax),
+                ..Default::default()
+            },
+        )
+    };
+    for relax in [4, 8, 16] {
+        let lost = at(1.02 * critical, relax).expect_err("the heel impact is lost");
+        let message = lost.to_string();
+        assert!(
+            message.contains("no impact") && message.contains("diverges"),
+            "{relax} sweeps: {message}"
+        );
+        assert!(at(0.9 * critical, relax).is_ok(), "{relax} sweeps below");
+    }
+    let odd = at(20.0, 9).expect("an odd sweep count leaves an impulse");
+    assert!(heel_error(&odd.entries[0], "engine") > 0.2);
 }
 
 #[test]
 fn support_pull_is_detected_and_a_unilateral_ball_is_not_held() {
-    for friction in [0.0, 0.8] {
-        let sc = scenario(GROUND, friction, 0.8, None);
+    for (name, sc, _) in ground_cases() {
         let check = crosscheck(
             &sc,
             &CrossCheckOptions {
@@ -325,15 +551,14 @@ fn support_pull_is_detected_and_a_unilateral_ball_is_not_held() {
         assert!(check.closed_form_support_pulls, "the pinned support pulls");
         let e = &check.entries[0];
         let u = e.unilateral_support.as_ref().expect("side experiment");
-        assert!(
-            u.lifts || u.slides,
-            "μ = {friction}: unilateral ball held: {u:?}"
-        );
+        // On this posture the unilateral ball carries no impulse: it lifts and slides back.
+        assert!(u.lifts && u.slides, "{name}: unilateral ball held: {u:?}");
+        assert!(v(u.support_impulse).norm() < 1e-9, "{name}: {u:?}");
         // The pin holds it.
         let ball = v(e.engine.support_ball_velocity_after_relative).norm();
         assert!(
             ball < 1e-3 * sc.relative_heel_velocity().y.abs(),
-            "pinned ball moves {ball}"
+            "{name}: pinned ball moves {ball}"
         );
     }
 }

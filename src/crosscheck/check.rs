@@ -5,7 +5,7 @@ use super::experiment::{EngineMeasurement, Xy, measure};
 use crate::engine::{EngineSettings, SupportHold};
 use crate::error::{Error, Result};
 use crate::impulse::analysis::LawResult;
-use crate::impulse::{Law, analyse};
+use crate::impulse::{Law, Regime, analyse};
 use crate::scenario::{Scenario, Surface};
 use nalgebra::Vector2;
 use serde::Serialize;
@@ -99,9 +99,28 @@ pub struct CrossCheck {
     /// ball down (negative normal part), which a unilateral contact cannot do.
     pub closed_form_support_impulse: Xy,
     pub closed_form_support_pulls: bool,
+    /// μ·|K_nt|/K_nn of the heel's Delassus matrix K: how much of the normal impulse a sliding
+    /// friction impulse undoes through the normal–tangential coupling, the factor by which
+    /// rapier's normal-then-friction sweep contracts per relax sweep on a sliding contact
+    /// (alternating). At 1 or above the sweep diverges: see [`friction_sweep_ratio`].
+    pub friction_sweep_ratio: f64,
     /// Notes for the reader: the paper law's difference, the support hold, the regime.
     pub notes: Vec<String>,
     pub entries: Vec<Entry>,
+}
+
+/// μ·|K_nt|/K_nn for a heel Delassus matrix `k` (rows and columns t, n) and friction `mu`.
+///
+/// Rapier solves a contact's normal row, then its friction row clamped to μ times the normal
+/// impulse just found. On a sliding contact (F_t = σμF_n on the cone) the friction impulse
+/// changes the normal velocity by K_nt·F_t, which the next normal solve takes out of (or adds
+/// to) F_n: the error of F_n is multiplied by μ·|K_nt|/K_nn per sweep, alternating in sign when
+/// the friction lifts the heel (σ·K_nt > 0, the heel-strike case: friction backwards, heel
+/// pushed up). Below 1 the sweeps converge; at 1 or above they diverge and end on a clamp —
+/// zero impulse, or the inelastic normal impulse with the friction that stops the heel —
+/// depending on the sweep count's parity.
+pub fn friction_sweep_ratio(k: &[[f64; 2]; 2], mu: f64) -> f64 {
+    mu * k[1][0].abs() / k[1][1]
 }
 
 /// Runs the cross-check of `scenario` for every time step of `options`.
@@ -126,6 +145,25 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
     closed_scenario.laws = Law::ALL.to_vec();
     let analysis = analyse(&closed_scenario);
     let laws = analysis.laws;
+    let sweep_ratio = friction_sweep_ratio(&analysis.delassus, scenario.friction);
+    let sliding = laws["engine"].regime == Regime::Slide && scenario.friction > 0.0;
+    let diagnose = |error: Error| match error {
+        Error::Engine(message)
+            if sliding && sweep_ratio >= 1.0 && message.starts_with("no impact") =>
+        {
+            Error::Engine(format!(
+                "no impact: the heel touches the surface but carried no impulse in the first \
+                 step. The engine law slides here and μ·|K_nt|/K_nn = {sweep_ratio:.3} ≥ 1: \
+                 rapier's normal-then-friction sweep diverges on this contact (each friction \
+                 solve undoes more normal impulse than the normal solve put in), so no sweep \
+                 count resolves the impact, and an even count ends it with no heel impulse at \
+                 all. Lower μ below K_nn/|K_nt| = {:.3}, or give the heel a velocity at which it \
+                 sticks",
+                analysis.delassus[1][1] / analysis.delassus[1][0].abs()
+            ))
+        }
+        other => other,
+    };
     let v_rel = scenario.relative_heel_velocity();
     let frictionless = scenario.friction == 0.0;
     let support_cf = laws["engine"].internal["support_contact"].vector;
@@ -141,14 +179,14 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
             dt_s: dt,
             ..settings
         };
-        let engine = measure(scenario, &run_settings, options.window_steps)?;
+        let engine = measure(scenario, &run_settings, options.window_steps).map_err(diagnose)?;
         let unilateral = match settings.support {
             SupportHold::Pin => {
                 let side = EngineSettings {
                     support: SupportHold::Surface,
                     ..run_settings
                 };
-                let m = measure(scenario, &side, options.window_steps)?;
+                let m = measure(scenario, &side, options.window_steps).map_err(diagnose)?;
                 Some(Unilateral {
                     support_friction: scenario.friction,
                     heel_impulse: m.heel_impulse,
@@ -186,6 +224,22 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         "engine law regime at μ = {}: {:?}",
         scenario.friction, laws["engine"].regime
     ));
+    if sliding {
+        notes.push(format!(
+            "the heel slides: rapier's normal-then-friction sweep converges on a sliding contact by \
+             the factor μ·|K_nt|/K_nn = {sweep_ratio:.3} per relax sweep, alternating{}",
+            if sweep_ratio >= 1.0 {
+                " — at 1 or above it diverges and the engine cannot resolve this impact"
+                    .to_string()
+            } else {
+                format!(
+                    " ({} relax sweeps per substep here; on the default posture at μ = 0.8, \
+                     ratio 0.62, 4 sweeps leave 1.5 % and 8 or more 0.2 %)",
+                    settings.relax_iterations
+                )
+            }
+        ));
+    }
     match settings.support {
         SupportHold::Pin => notes.push(format!(
             "support ball pinned (revolute joint to the surface body), as the closed form holds it; \
@@ -263,6 +317,7 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         },
         closed_form_support_impulse: support_cf,
         closed_form_support_pulls: pulls,
+        friction_sweep_ratio: sweep_ratio,
         notes,
         entries,
     })

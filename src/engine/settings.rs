@@ -32,16 +32,22 @@ pub struct EngineSettings {
 }
 
 impl Default for EngineSettings {
-    /// 0.5 ms, 4 substeps of 1 biased and 4 relax sweeps (rapier's default of 1 relax sweep
-    /// leaves a heel impact with |v_t| ≫ |v_n| unconverged: the friction impulse ends up far from
-    /// any contact law), 5 mm contact spheres, standard gravity, ordinary support contact,
-    /// default drive, recycling off.
+    /// 0.5 ms, 4 substeps of 1 biased and 8 relax sweeps, 5 mm contact spheres, standard gravity,
+    /// ordinary support contact, default drive, recycling off.
+    ///
+    /// The relax sweeps decide a sliding heel impact: rapier solves the normal row, then the
+    /// friction row against the normal impulse just found, and on a sliding contact that
+    /// Gauss–Seidel pair contracts by r = μ·|K_nt|/K_nn per sweep, alternating (K: the heel's
+    /// Delassus matrix). On the default heel-strike posture at μ = 0.8, r = 0.62: 4 sweeps leave
+    /// the paper's sliding case 1.5 % off its law, 5 sweeps 3.8 %, 8 or more 0.2 % (rapier's
+    /// default of 1 sweep is far off). For r ≥ 1 (μ ≥ K_nn/|K_nt|, 1.30 there) the pair diverges
+    /// and no sweep count resolves the impact (docs/engine.md).
     fn default() -> Self {
         EngineSettings {
             dt_s: 5e-4,
             substeps: 4,
             pgs_iterations: 1,
-            relax_iterations: 4,
+            relax_iterations: 8,
             friction_in_bias_pass: false,
             contact_radius_m: 0.005,
             gravity_m_per_s2: Vector2::new(0.0, -9.81),
