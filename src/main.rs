@@ -11,6 +11,7 @@ use heelstrike::report::{analysis_table, paper_comparison};
 use heelstrike::scenario::Scenario;
 use heelstrike::sim::setup::{WalkArgs, surface_named, walk_options};
 use heelstrike::sim::{walk, walk_report};
+use heelstrike::sweep::walking::WalkRunner;
 use heelstrike::sweep::{
     ClosedFormRunner, Progress, Shard, SurfaceKind, SweepGrid, merge, run_sweep,
 };
@@ -187,6 +188,16 @@ enum Command {
         /// Testing only: sleep this long in each run, ms.
         #[arg(long, hide = true, default_value_t = 0)]
         delay_ms: u64,
+        /// What each run is: `walk` (a walking simulation, `simulate`'s defaults) or
+        /// `closed-form` (the closed-form analysis of one heel strike).
+        #[arg(long, default_value = "closed-form")]
+        runner: String,
+        /// Walking controller for `--runner walk`.
+        #[arg(long, default_value = "gaits/walk.toml")]
+        gait: PathBuf,
+        /// Body model for `--runner walk`.
+        #[arg(long, default_value = "models/so2008.toml")]
+        model: PathBuf,
     },
     /// Joins the summaries of sweep folders (shards of one grid) into one.
     Merge {
@@ -359,6 +370,9 @@ fn run(cli: Cli) -> Result<()> {
             out,
             scenario,
             delay_ms,
+            runner,
+            gait,
+            model,
         } => {
             let surfaces = surfaces
                 .iter()
@@ -389,13 +403,28 @@ fn run(cli: Cli) -> Result<()> {
                 std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
             });
             grid.validate()?;
-            let runner = ClosedFormRunner::load(&scenario)?
-                .with_delay(std::time::Duration::from_millis(delay_ms));
-            eprintln!(
-                "sweep: closed-form analysis only (status closed_form_only): no walking is \
-                 simulated yet"
-            );
-            let report = run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?;
+            let report = match runner.as_str() {
+                "closed-form" => {
+                    let runner = ClosedFormRunner::load(&scenario)?
+                        .with_delay(std::time::Duration::from_millis(delay_ms));
+                    eprintln!(
+                        "sweep: closed-form analysis of one heel strike per run (status \
+                         closed_form_only); `--runner walk` simulates walking"
+                    );
+                    run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?
+                }
+                "walk" => {
+                    let runner = WalkRunner::new(&gait, &model);
+                    run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?
+                }
+                other => {
+                    return Err(Error::Argument {
+                        argument: "runner".into(),
+                        value: other.into(),
+                        reason: "must be walk or closed-form".into(),
+                    });
+                }
+            };
             eprintln!(
                 "sweep: {} runs ({} resumed, {} run now) in {:.2} s, {} failed, {} fell; {}",
                 report.runs,

@@ -36,7 +36,8 @@ pub struct World {
     model: Model,
     front: Side,
     settings: EngineSettings,
-    time_s: f64,
+    /// Steps taken; the time is steps × dt (no accumulated rounding).
+    steps: u64,
     last_drive_impulse: f64,
     /// Torque on each segment about its proximal joint (−τ on the parent), N·m, [`SegmentId::ALL`]
     /// order (the trunk's entry is unused); held until changed.
@@ -199,7 +200,7 @@ impl World {
             model: model.clone(),
             front,
             settings: *settings,
-            time_s: 0.0,
+            steps: 0,
             last_drive_impulse: 0.0,
             joint_torques: [0.0; 7],
         };
@@ -257,7 +258,7 @@ impl World {
         }
         self.physics.step_with_events(&self.hooks, &());
         self.refresh();
-        self.time_s += dt;
+        self.steps += 1;
     }
 
     /// Sets the joint torques applied from the next step on: τ (N·m, CCW +) on the segment about
@@ -279,7 +280,7 @@ impl World {
 
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
-        self.time_s
+        self.steps as f64 * self.settings.dt_s
     }
 
     /// The settings the world was built with.

@@ -11,7 +11,8 @@
 //! - [`progress`]: bar or plain lines on stderr;
 //! - [`run`]: [`run_sweep`], with resume;
 //! - [`mod@merge`]: [`merge()`], joining shard folders;
-//! - [`closed_form`]: [`ClosedFormRunner`], the stand-in runner until walking exists.
+//! - [`closed_form`]: [`ClosedFormRunner`], one closed-form heel strike per run;
+//! - [`walking`]: [`walking::WalkRunner`], one walk per run.
 //!
 //! `docs/sweeps.md` describes the folder layout, the columns and running on a cluster.
 
@@ -25,6 +26,7 @@ pub mod run;
 pub mod runner;
 pub mod shard;
 pub mod table;
+pub mod walking;
 
 pub use closed_form::ClosedFormRunner;
 pub use grid::{RunSpec, SurfaceKind, SweepGrid};

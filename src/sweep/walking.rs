@@ -1,0 +1,114 @@
+//! The walking [`Runner`]: one walk per run (`heelstrike simulate` with the run's surface, speed,
+//! restitution and duration), summarised per law over the run's heel strikes.
+
+use super::grid::RunSpec;
+use super::runner::{LawSummary, RunOutcome, RunStatus, Runner, Stat};
+use crate::error::Result;
+use crate::impulse::{JOINTS, Law};
+use crate::sim::setup::{WalkArgs, walk_options};
+use crate::sim::{Status, StrikeRecord, walk};
+use std::path::{Path, PathBuf};
+
+/// Walks every run with one gait and body. Only heel strikes (first contact `heel` or `both`)
+/// are summarised; toe strikes are counted in `run.json` but not here.
+#[derive(Debug, Clone)]
+pub struct WalkRunner {
+    pub gait: PathBuf,
+    pub model: PathBuf,
+    pub friction: f64,
+    pub dt_s: f64,
+    pub substeps: usize,
+}
+
+impl WalkRunner {
+    /// The runner with the `simulate` defaults for this gait and model.
+    pub fn new(gait: &Path, model: &Path) -> WalkRunner {
+        WalkRunner {
+            gait: gait.to_path_buf(),
+            model: model.to_path_buf(),
+            friction: 0.8,
+            dt_s: 5e-4,
+            substeps: 4,
+        }
+    }
+}
+
+/// Per-law summary of heel strikes: mean and spread of the impulse magnitudes, and the largest
+/// relative difference between the engine's heel impulse and the law's.
+pub fn summarise(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
+    let heel: Vec<&StrikeRecord> = strikes
+        .iter()
+        .filter(|s| s.first_contact != "ball")
+        .collect();
+    if heel.is_empty() {
+        return Vec::new();
+    }
+    laws.iter()
+        .filter_map(|law| {
+            let rows: Vec<_> = heel
+                .iter()
+                .filter_map(|s| s.laws.get(law.name()).map(|r| (s, r)))
+                .collect();
+            let stat = |f: &dyn Fn(&crate::sim::strike::LawRecord) -> f64| {
+                Stat::of(&rows.iter().map(|(_, r)| f(r)).collect::<Vec<_>>())
+            };
+            let external = stat(&|r| r.magnitude)?;
+            let error = rows
+                .iter()
+                .map(|(s, r)| {
+                    let e = nalgebra::Vector2::from(s.engine_heel_impulse);
+                    let c = nalgebra::Vector2::from(r.external);
+                    (e - c).norm() / c.norm()
+                })
+                .fold(0.0_f64, f64::max);
+            Some(LawSummary {
+                law: law.name().to_string(),
+                strikes: rows.len(),
+                external,
+                external_normal: stat(&|r| r.external[1])?,
+                external_tangential: stat(&|r| r.external[0])?,
+                joints: JOINTS.map(|j| stat(&|r| r.internal[j]).unwrap_or(Stat::single(f64::NAN))),
+                cross_check_error: Some(error),
+            })
+        })
+        .collect()
+}
+
+impl Runner for WalkRunner {
+    fn describe(&self) -> String {
+        format!(
+            "walking gait={} model={} friction={} dt={} substeps={}",
+            self.gait.display(),
+            self.model.display(),
+            self.friction,
+            self.dt_s,
+            self.substeps
+        )
+    }
+
+    fn run(&self, spec: &RunSpec, dir: &Path) -> Result<RunOutcome> {
+        let options = walk_options(&WalkArgs {
+            gait: &self.gait,
+            model: &self.model,
+            surface: spec.surface,
+            speed_m_per_s: Some(spec.speed_m_per_s),
+            duration_s: spec.duration_s,
+            restitution: Some(spec.restitution),
+            friction: self.friction,
+            dt_s: self.dt_s,
+            substeps: self.substeps,
+            window_steps: 1,
+            trace: false,
+        })?;
+        let outcome = walk(&options, Some(dir))?;
+        let status = match outcome.summary.status {
+            Status::Completed => RunStatus::Completed,
+            Status::Fell { time_s, cause } => RunStatus::Fell { cause, time_s },
+        };
+        Ok(RunOutcome {
+            status,
+            laws: summarise(&outcome.strikes, &options.laws),
+            note: String::new(),
+        })
+    }
+}
