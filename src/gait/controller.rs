@@ -83,6 +83,8 @@ pub struct Controller {
     mode: [LegMode; 2],
     /// Time of the leg's last heel strike (start of its cycle), s.
     cycle_start: [f64; 2],
+    /// SIMBICON states: time of the last strike (start of the current swing), s.
+    last_strike: f64,
 }
 
 impl Controller {
@@ -98,6 +100,7 @@ impl Controller {
             hold_x,
             mode: [LegMode::Stance, LegMode::Stance],
             cycle_start: [0.0, -0.5 * period],
+            last_strike: 0.0,
         }
     }
 
@@ -120,10 +123,122 @@ impl Controller {
     pub fn set_phase(&mut self, leg: usize, time: f64, percent: f64, mode: LegMode) {
         self.cycle_start[leg] = time - percent / 100.0 * self.period;
         self.mode[leg] = mode;
+        if self.gait.states.is_some() {
+            // One leg swings at a time: the other takes the opposite mode.
+            self.mode[1 - leg] = match mode {
+                LegMode::Stance => LegMode::Swing,
+                LegMode::Swing => LegMode::Stance,
+            };
+            self.last_strike = time;
+        }
+    }
+
+    /// Whether the swing leg is in SIMBICON's late (foot-placement) state.
+    fn late(&self, time: f64) -> bool {
+        self.gait
+            .states
+            .is_some_and(|st| time - self.last_strike >= st.early_s)
+    }
+
+    /// SIMBICON transitions: the swing foot's touchdown (after `min_swing_s`) swaps the legs.
+    fn update_states(&mut self, s: &BodyState) -> Option<Strike> {
+        let st = self.gait.states?;
+        let swing = LEGS.into_iter().find(|&l| self.mode[l] == LegMode::Swing)?;
+        if s.legs[swing].touchdown && s.time - self.last_strike >= st.min_swing_s {
+            self.mode[swing] = LegMode::Stance;
+            self.mode[1 - swing] = LegMode::Swing;
+            self.cycle_start[swing] = s.time;
+            self.cycle_start[1 - swing] = s.time - 0.5 * self.period;
+            self.last_strike = s.time;
+            return Some(Strike {
+                leg: swing,
+                time: s.time,
+            });
+        }
+        None
+    }
+
+    /// Forward trunk lean target (rad, positive forward) with the speed regulation.
+    fn lean(&self, s: &BodyState) -> f64 {
+        let base = self.gait.trunk_lean_deg.to_radians();
+        match self.gait.states {
+            Some(st) => {
+                let max = st.max_lean_change_deg.to_radians();
+                base + (st.lean_gain * (self.desired_speed(s) - s.com_vx)).clamp(-max, max)
+            }
+            None => base,
+        }
+    }
+
+    /// SIMBICON torques: constant targets per state, swing hip in the world frame with balance
+    /// feedback, torso through the stance hip.
+    fn torques_states(&self, s: &BodyState) -> JointTorques {
+        let g = &self.gait;
+        let st = g.states.expect("states");
+        let lim = &g.torque_limits;
+        let t = if self.late(s.time) { st.late } else { st.early };
+        let trunk_target = -self.lean(s);
+        let torso =
+            g.gains.torso.kp * (trunk_target - s.trunk_angle) - g.gains.torso.kd * s.trunk_rate;
+        let swing = if self.mode[0] == LegMode::Swing { 0 } else { 1 };
+        let stance = 1 - swing;
+        let v_d = self.desired_speed(s);
+        let d = s.com_x - s.legs[stance].ankle_x;
+        let pd = |gains: super::params::Pd, target: f64, angle: f64, rate: f64, max: f64| {
+            (gains.kp * (target - angle) - gains.kd * rate).clamp(-max, max)
+        };
+        let mut out = JointTorques::default();
+        let sw = &s.legs[swing];
+        let hip_t = t.swing_hip_deg.to_radians()
+            + t.c_d * d
+            + t.c_v * s.com_vx
+            + st.speed_gain * (s.com_vx - v_d);
+        let swing_hip = pd(
+            g.gains.swing_hip,
+            hip_t,
+            sw.thigh_angle,
+            sw.thigh_rate,
+            lim.hip_n_m,
+        );
+        out.legs[swing][0] = swing_hip;
+        out.legs[swing][1] = pd(
+            g.gains.knee,
+            -t.swing_knee_deg.to_radians(),
+            sw.knee,
+            sw.knee_rate,
+            lim.knee_n_m,
+        );
+        out.legs[swing][2] = pd(
+            g.gains.ankle,
+            t.swing_ankle_deg.to_radians(),
+            sw.ankle,
+            sw.ankle_rate,
+            lim.ankle_n_m,
+        );
+        let sl = &s.legs[stance];
+        out.legs[stance][0] = (-torso - swing_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
+        out.legs[stance][1] = pd(
+            g.gains.knee,
+            -t.stance_knee_deg.to_radians(),
+            sl.knee,
+            sl.knee_rate,
+            lim.knee_n_m,
+        );
+        out.legs[stance][2] = pd(
+            g.gains.ankle,
+            t.stance_ankle_deg.to_radians(),
+            sl.ankle,
+            sl.ankle_rate,
+            lim.ankle_n_m,
+        );
+        out
     }
 
     /// Updates the state machine (touchdowns, lift-offs) and returns the accepted heel strike, if any.
     pub fn update(&mut self, s: &BodyState) -> Option<Strike> {
+        if self.gait.states.is_some() {
+            return self.update_states(s);
+        }
         let mut strike = None;
         for leg in LEGS {
             let other = 1 - leg;
@@ -165,6 +280,9 @@ impl Controller {
 
     /// Joint torques for the current state (call [`Controller::update`] first).
     pub fn torques(&self, s: &BodyState) -> JointTorques {
+        if self.gait.states.is_some() {
+            return self.torques_states(s);
+        }
         let g = &self.gait;
         let lim = &g.torque_limits;
         let trunk_target = -g.trunk_lean_deg.to_radians();

@@ -45,17 +45,63 @@ pub struct Gait {
     /// Forward lean of the trunk held by the torso controller, degrees.
     pub trunk_lean_deg: f64,
     /// Hip flexion target over the cycle (the swing hip tracks it in the world frame), degrees.
+    /// Unused (and may be empty) when `states` is given.
+    #[serde(default)]
     pub hip_deg: Curve,
     /// Knee flexion target over the cycle, degrees.
+    #[serde(default)]
     pub knee_deg: Curve,
     /// Ankle dorsiflexion target over the cycle, degrees.
+    #[serde(default)]
     pub ankle_deg: Curve,
+    /// SIMBICON constant-target states; when given they replace the curves.
+    #[serde(default)]
+    pub states: Option<States>,
     /// Gains.
     pub gains: Gains,
     /// Torque limits, N·m (symmetric).
     pub torque_limits: TorqueLimits,
     /// Balance feedback.
     pub balance: Balance,
+}
+
+/// SIMBICON's walking states: after a heel strike the new swing leg is in `early` for
+/// `early_s`, then in `late` until its foot touches down (no sooner than `min_swing_s` after the
+/// strike), which is the next strike. Angles are clinical degrees (hip flexion +, knee flexion +,
+/// ankle dorsiflexion +); the swing hip is a world-frame thigh angle, the others are relative.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct States {
+    /// Duration of the early-swing state, s.
+    pub early_s: f64,
+    /// A swing-foot contact counts as a strike only this long after the last strike, s.
+    pub min_swing_s: f64,
+    /// Speed regulation on the swing-hip target: + k·(v − v_d), rad per m/s.
+    #[serde(default)]
+    pub speed_gain: f64,
+    /// Speed regulation on the trunk lean: forward lean + k·(v_d − v), rad per m/s.
+    #[serde(default)]
+    pub lean_gain: f64,
+    /// Largest lean change from the speed regulation, degrees.
+    #[serde(default)]
+    pub max_lean_change_deg: f64,
+    pub early: StateTargets,
+    pub late: StateTargets,
+}
+
+/// Targets and balance gains of one SIMBICON state (degrees, clinical conventions).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateTargets {
+    /// rad/m.
+    pub c_d: f64,
+    /// rad per m/s.
+    pub c_v: f64,
+    pub swing_hip_deg: f64,
+    pub swing_knee_deg: f64,
+    pub swing_ankle_deg: f64,
+    pub stance_knee_deg: f64,
+    pub stance_ankle_deg: f64,
 }
 
 /// PD gains per joint and for the torso.
@@ -155,11 +201,49 @@ impl Gait {
                 "must be within ±45°",
             ));
         }
-        for (field, curve) in [
-            ("hip_deg", &self.hip_deg),
-            ("knee_deg", &self.knee_deg),
-            ("ankle_deg", &self.ankle_deg),
-        ] {
+        let curves: &[(&str, &Curve)] = if self.states.is_some() {
+            &[]
+        } else {
+            &[
+                ("hip_deg", &self.hip_deg),
+                ("knee_deg", &self.knee_deg),
+                ("ankle_deg", &self.ankle_deg),
+            ]
+        };
+        if let Some(st) = &self.states {
+            positive("states.early_s", st.early_s)?;
+            non_negative("states.min_swing_s", st.min_swing_s)?;
+            non_negative("states.max_lean_change_deg", st.max_lean_change_deg)?;
+            for (name, v) in [
+                ("states.speed_gain", st.speed_gain),
+                ("states.lean_gain", st.lean_gain),
+            ] {
+                if !v.is_finite() {
+                    return Err(Error::invalid(file, name, v, "must be finite"));
+                }
+            }
+            for (state, t) in [("early", st.early), ("late", st.late)] {
+                for (name, v) in [
+                    ("c_d", t.c_d),
+                    ("c_v", t.c_v),
+                    ("swing_hip_deg", t.swing_hip_deg),
+                    ("swing_knee_deg", t.swing_knee_deg),
+                    ("swing_ankle_deg", t.swing_ankle_deg),
+                    ("stance_knee_deg", t.stance_knee_deg),
+                    ("stance_ankle_deg", t.stance_ankle_deg),
+                ] {
+                    if !v.is_finite() || v.abs() > 180.0 {
+                        return Err(Error::invalid(
+                            file,
+                            format!("states.{state}.{name}"),
+                            v,
+                            "must be finite (and an angle within ±180°)",
+                        ));
+                    }
+                }
+            }
+        }
+        for &(field, curve) in curves {
             if curve.len() < 2 {
                 return Err(Error::invalid(
                     file,

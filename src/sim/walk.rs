@@ -191,8 +191,12 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         .point_world(SegmentId::Thigh(Side::Right), Vector2::zeros())
         .y;
     let mut controller = Controller::new(&o.gait, o.speed_m_per_s, Some(com0.x));
-    controller.set_phase(0, 0.0, 0.0, LegMode::Stance);
-    controller.set_phase(1, 0.0, 50.0, LegMode::Stance);
+    if o.gait.states.is_some() {
+        controller.set_phase(0, 0.0, 0.0, LegMode::Stance);
+    } else {
+        controller.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        controller.set_phase(1, 0.0, 50.0, LegMode::Stance);
+    }
 
     let dt = o.engine.dt_s;
     let steps = (o.duration_s / dt).round() as usize;
