@@ -138,3 +138,40 @@ fn bad_walk_arguments_name_the_argument() {
     );
     assert!(!stderr.contains("panicked"));
 }
+
+/// Steps per minute from a run's strike times (first to last strike).
+fn cadence(times: &[f64]) -> f64 {
+    60.0 * (times.len() - 1) as f64 / (times[times.len() - 1] - times[0])
+}
+
+/// Ten simulated seconds at the default gait and settings (1.2 m/s, dt 0.5 ms, 4 substeps,
+/// the paper's restitution): no fall; heel strikes alternate left/right; the cadence is that of
+/// a walk — between 60 and 200 steps/min, i.e. a step every 0.3–1.0 s (human walking is 90–140
+/// steps/min; below 60 the walker is stalling, above 200 it is stumbling or running); the heel
+/// (or heel and ball together) lands first on most strikes.
+#[test]
+fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
+    for surface in [Surface::Ground, Surface::BeltKinematic] {
+        let name = surface.name();
+        let options = walk_options(&args(surface, 10.0)).expect("options");
+        let outcome = walk(&options, None).expect("runs");
+        let s = &outcome.summary;
+        assert_eq!(s.status, Status::Completed, "{name}: {:?}", s.status);
+        assert!((s.simulated_s - 10.0).abs() < 1e-6, "{name}");
+        let strikes = &outcome.strikes;
+        assert!(strikes.len() >= 10, "{name}: {} strikes", strikes.len());
+        for w in strikes.windows(2) {
+            assert_ne!(w[0].foot, w[1].foot, "{name}: strikes alternate");
+        }
+        let times: Vec<f64> = strikes.iter().map(|s| s.time_s).collect();
+        let c = cadence(&times);
+        assert!((60.0..=200.0).contains(&c), "{name}: cadence {c:.0}");
+        let heel_first = strikes.iter().filter(|s| s.first_contact != "ball").count();
+        assert!(
+            heel_first * 10 >= strikes.len() * 9,
+            "{name}: {heel_first} of {} strikes heel first",
+            strikes.len()
+        );
+        assert!(s.mean_speed_m_per_s > 0.0, "{name}: walks forwards");
+    }
+}

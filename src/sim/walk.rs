@@ -190,7 +190,9 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let start_hip_height = world
         .point_world(SegmentId::Thigh(Side::Right), Vector2::zeros())
         .y;
-    let mut controller = Controller::new(&o.gait, o.speed_m_per_s, Some(com0.x));
+    // The position hold is for a treadmill deck only.
+    let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
+    let mut controller = Controller::new(&o.gait, o.speed_m_per_s, hold_x);
     if o.gait.states.is_some() {
         controller.set_phase(0, 0.0, 0.0, LegMode::Stance);
     } else {
