@@ -146,9 +146,9 @@ fn cadence(times: &[f64]) -> f64 {
 
 /// Ten simulated seconds at the default gait and settings (1.2 m/s, dt 0.5 ms, 4 substeps,
 /// the paper's restitution): no fall; heel strikes alternate left/right; the cadence is that of
-/// a walk — between 60 and 200 steps/min, i.e. a step every 0.3–1.0 s (human walking is 90–140
-/// steps/min; below 60 the walker is stalling, above 200 it is stumbling or running); the heel
-/// (or heel and ball together) lands first on most strikes.
+/// human walking — between 80 and 150 steps/min (slow to fast walking; the reference gait at
+/// 1.2–1.4 m/s is 105–120, running starts near 160); the heel (or heel and ball together) lands
+/// first on at least 90 % of strikes.
 #[test]
 fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
     for surface in [Surface::Ground, Surface::BeltKinematic] {
@@ -165,7 +165,7 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
         }
         let times: Vec<f64> = strikes.iter().map(|s| s.time_s).collect();
         let c = cadence(&times);
-        assert!((60.0..=200.0).contains(&c), "{name}: cadence {c:.0}");
+        assert!((80.0..=150.0).contains(&c), "{name}: cadence {c:.0}");
         let heel_first = strikes.iter().filter(|s| s.first_contact != "ball").count();
         assert!(
             heel_first * 10 >= strikes.len() * 9,
