@@ -148,7 +148,8 @@ fn cadence(times: &[f64]) -> f64 {
 /// the paper's restitution): no fall; heel strikes alternate left/right; the cadence is that of
 /// human walking — between 80 and 150 steps/min (slow to fast walking; the reference gait at
 /// 1.2–1.4 m/s is 105–120, running starts near 160); the heel (or heel and ball together) lands
-/// first on at least 90 % of strikes.
+/// first on at least 90 % of strikes; the speed is held within 3 % and the belt walker stays on
+/// its deck.
 #[test]
 fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
     for surface in [Surface::Ground, Surface::BeltKinematic] {
@@ -172,6 +173,16 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
             "{name}: {heel_first} of {} strikes heel first",
             strikes.len()
         );
-        assert!(s.mean_speed_m_per_s > 0.0, "{name}: walks forwards");
+        // The targets: speed within 3 % of the target (here over the second half of the
+        // run) and, on the belt, the walker's mean position within 0.3 m of where it started.
+        let target = options.speed_m_per_s;
+        assert!(
+            (s.mean_speed_m_per_s - target).abs() <= 0.03 * target,
+            "{name}: mean speed {:.3} m/s for {target} m/s",
+            s.mean_speed_m_per_s
+        );
+        if surface != Surface::Ground {
+            assert!(s.drift_m.abs() <= 0.3, "{name}: drift {:.3} m", s.drift_m);
+        }
     }
 }

@@ -85,6 +85,9 @@ pub struct Controller {
     cycle_start: [f64; 2],
     /// SIMBICON states: time of the last strike (start of the current swing), s.
     last_strike: f64,
+    /// ∫(v_d − v) dt of the integral speed regulation, m; and the time it was last updated, s.
+    speed_integral: f64,
+    last_time: Option<f64>,
 }
 
 impl Controller {
@@ -101,6 +104,8 @@ impl Controller {
             mode: [LegMode::Stance, LegMode::Stance],
             cycle_start: [0.0, -0.5 * period],
             last_strike: 0.0,
+            speed_integral: 0.0,
+            last_time: None,
         }
     }
 
@@ -143,6 +148,14 @@ impl Controller {
     /// SIMBICON transitions: the swing foot's touchdown (after `min_swing_s`) swaps the legs.
     fn update_states(&mut self, s: &BodyState) -> Option<Strike> {
         let st = self.gait.states?;
+        let dt = self.last_time.map_or(0.0, |t| s.time - t);
+        self.last_time = Some(s.time);
+        if st.lean_integral_gain != 0.0 {
+            // Anti-windup: the integral alone never asks for more than the largest lean change.
+            let bound = st.max_lean_change_deg.to_radians() / st.lean_integral_gain.abs();
+            self.speed_integral = (self.speed_integral + (self.desired_speed(s) - s.com_vx) * dt)
+                .clamp(-bound, bound);
+        }
         let swing = LEGS.into_iter().find(|&l| self.mode[l] == LegMode::Swing)?;
         if s.legs[swing].touchdown && s.time - self.last_strike >= st.min_swing_s {
             self.mode[swing] = LegMode::Stance;
@@ -164,7 +177,9 @@ impl Controller {
         match self.gait.states {
             Some(st) => {
                 let max = st.max_lean_change_deg.to_radians();
-                base + (st.lean_gain * (self.desired_speed(s) - s.com_vx)).clamp(-max, max)
+                base + (st.lean_gain * (self.desired_speed(s) - s.com_vx)
+                    + st.lean_integral_gain * self.speed_integral)
+                    .clamp(-max, max)
             }
             None => base,
         }

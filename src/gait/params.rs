@@ -82,6 +82,9 @@ pub struct States {
     /// Speed regulation on the trunk lean: forward lean + k·(v_d − v), rad per m/s.
     #[serde(default)]
     pub lean_gain: f64,
+    /// Integral speed regulation on the trunk lean: + k·∫(v_d − v) dt, rad per m.
+    #[serde(default)]
+    pub lean_integral_gain: f64,
     /// Largest lean change from the speed regulation, degrees.
     #[serde(default)]
     pub max_lean_change_deg: f64,
@@ -217,6 +220,7 @@ impl Gait {
             for (name, v) in [
                 ("states.speed_gain", st.speed_gain),
                 ("states.lean_gain", st.lean_gain),
+                ("states.lean_integral_gain", st.lean_integral_gain),
             ] {
                 if !v.is_finite() {
                     return Err(Error::invalid(file, name, v, "must be finite"));
