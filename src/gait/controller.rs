@@ -191,7 +191,12 @@ impl Controller {
         let g = &self.gait;
         let st = g.states.expect("states");
         let lim = &g.torque_limits;
-        let t = if self.late(s.time) { st.late } else { st.early };
+        let since = s.time - self.last_strike;
+        let t = match st.terminal {
+            Some(terminal) if since >= st.early_s + st.late_s => terminal,
+            _ if self.late(s.time) => st.late,
+            _ => st.early,
+        };
         let trunk_target = -self.lean(s);
         let torso =
             g.gains.torso.kp * (trunk_target - s.trunk_angle) - g.gains.torso.kd * s.trunk_rate;

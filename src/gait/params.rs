@@ -67,7 +67,8 @@ pub struct Gait {
 
 /// SIMBICON's walking states: after a heel strike the new swing leg is in `early` for
 /// `early_s`, then in `late` until its foot touches down (no sooner than `min_swing_s` after the
-/// strike), which is the next strike. Angles are clinical degrees (hip flexion +, knee flexion +,
+/// strike), which is the next strike; with a `terminal` state, `late` lasts `late_s` and
+/// `terminal` runs until the touchdown. Angles are clinical degrees (hip flexion +, knee flexion +,
 /// ankle dorsiflexion +); the swing hip is a world-frame thigh angle, the others are relative.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -90,6 +91,12 @@ pub struct States {
     pub max_lean_change_deg: f64,
     pub early: StateTargets,
     pub late: StateTargets,
+    /// Optional terminal swing: entered `late_s` after the early state ends, until touchdown.
+    #[serde(default)]
+    pub terminal: Option<StateTargets>,
+    /// Duration of the late state when a terminal state follows, s.
+    #[serde(default)]
+    pub late_s: f64,
 }
 
 /// Targets and balance gains of one SIMBICON state (degrees, clinical conventions).
@@ -226,7 +233,13 @@ impl Gait {
                     return Err(Error::invalid(file, name, v, "must be finite"));
                 }
             }
-            for (state, t) in [("early", st.early), ("late", st.late)] {
+            non_negative("states.late_s", st.late_s)?;
+            let mut states = vec![("early", st.early), ("late", st.late)];
+            if let Some(t) = st.terminal {
+                positive("states.late_s", st.late_s)?;
+                states.push(("terminal", t));
+            }
+            for (state, t) in states {
                 for (name, v) in [
                     ("c_d", t.c_d),
                     ("c_v", t.c_v),
