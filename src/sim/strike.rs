@@ -61,6 +61,9 @@ pub struct StrikeRecord {
     pub first_contact: String,
     /// Engine heel contact impulse over the impact window [x, y], N·s.
     pub engine_heel_impulse: [f64; 2],
+    /// Engine contact impulse on the support foot (heel + ball) over the same window [x, y], N·s.
+    /// The closed form pins the support point; this shows what the engine's support carried.
+    pub engine_support_impulse: [f64; 2],
     /// Steps in the impact window.
     pub window_steps: usize,
     /// |engine − `engine` law| / |`engine` law| of the heel impulse vector.
@@ -115,6 +118,7 @@ pub fn analyse_strike(
         laws: records,
         first_contact: String::new(),
         engine_heel_impulse: [0.0, 0.0],
+        engine_support_impulse: [0.0, 0.0],
         window_steps: 0,
         engine_law_error: f64::NAN,
         impulse_measure: stack_measure(&system.internal_map),

@@ -146,6 +146,14 @@ fn start_velocity(world: &World, speed: f64) -> Result<DVector<f64>> {
     Ok(qd)
 }
 
+/// Contact impulse of the last step on a foot's heel and ball together, on the body, N·s.
+fn support_impulse(world: &World, side: Side) -> Vector2<f64> {
+    FootPoint::ALL
+        .iter()
+        .map(|&p| world.contact_impulse(side, p).on_body)
+        .sum()
+}
+
 /// Why the body counts as fallen, if it does.
 fn fall_cause(world: &World, stalled_s: f64, start_hip_height: f64) -> Option<String> {
     let model = world.model();
@@ -203,7 +211,8 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let dt = o.engine.dt_s;
     let steps = (o.duration_s / dt).round() as usize;
     let mut strikes: Vec<StrikeRecord> = Vec::new();
-    let mut pending: Option<(usize, Vector2<f64>, usize)> = None; // (record, impulse, steps)
+    // (record, heel impulse, support-foot impulse, steps)
+    let mut pending: Option<(usize, Vector2<f64>, Vector2<f64>, usize)> = None;
     let mut previous: Option<[PreImpact; 2]> = None;
     let mut status = Status::Completed;
     let mut stalled_s = 0.0;
@@ -218,12 +227,14 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         for (leg, side) in SIDES.into_iter().enumerate() {
             state.legs[leg].touchdown = foot_normal_impulse(&world, side) > 0.0;
         }
-        if let Some((index, total, n)) = pending.as_mut() {
+        if let Some((index, total, support, n)) = pending.as_mut() {
             let front = strikes[*index].foot;
             *total += world.contact_impulse(front, FootPoint::Heel).on_body;
+            *support += support_impulse(&world, front.other());
             *n += 1;
             if *n >= o.window_steps {
                 let (index, total, n) = (*index, *total, *n);
+                strikes[index].engine_support_impulse = [support.x, support.y];
                 strikes[index].finish(total, n);
                 pending = None;
             }
@@ -252,10 +263,12 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 }
                 .into();
                 let first = world.contact_impulse(side, FootPoint::Heel).on_body;
+                let support = support_impulse(&world, side.other());
                 if o.window_steps <= 1 {
+                    strikes[index].engine_support_impulse = [support.x, support.y];
                     strikes[index].finish(first, 1);
                 } else {
-                    pending = Some((index, first, 1));
+                    pending = Some((index, first, support, 1));
                 }
             }
         }
@@ -332,7 +345,8 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             break;
         }
     }
-    if let Some((index, total, n)) = pending {
+    if let Some((index, total, support, n)) = pending {
+        strikes[index].engine_support_impulse = [support.x, support.y];
         strikes[index].finish(total, n);
     }
 
