@@ -45,17 +45,73 @@ pub struct Gait {
     /// Forward lean of the trunk held by the torso controller, degrees.
     pub trunk_lean_deg: f64,
     /// Hip flexion target over the cycle (the swing hip tracks it in the world frame), degrees.
+    /// Unused (and may be empty) when `states` is given.
+    #[serde(default)]
     pub hip_deg: Curve,
     /// Knee flexion target over the cycle, degrees.
+    #[serde(default)]
     pub knee_deg: Curve,
     /// Ankle dorsiflexion target over the cycle, degrees.
+    #[serde(default)]
     pub ankle_deg: Curve,
+    /// SIMBICON constant-target states; when given they replace the curves.
+    #[serde(default)]
+    pub states: Option<States>,
     /// Gains.
     pub gains: Gains,
     /// Torque limits, N·m (symmetric).
     pub torque_limits: TorqueLimits,
     /// Balance feedback.
     pub balance: Balance,
+}
+
+/// SIMBICON's walking states: after a heel strike the new swing leg is in `early` for
+/// `early_s`, then in `late` until its foot touches down (no sooner than `min_swing_s` after the
+/// strike), which is the next strike; with a `terminal` state, `late` lasts `late_s` and
+/// `terminal` runs until the touchdown. Angles are clinical degrees (hip flexion +, knee flexion +,
+/// ankle dorsiflexion +); the swing hip is a world-frame thigh angle, the others are relative.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct States {
+    /// Duration of the early-swing state, s.
+    pub early_s: f64,
+    /// A swing-foot contact counts as a strike only this long after the last strike, s.
+    pub min_swing_s: f64,
+    /// Speed regulation on the swing-hip target: + k·(v − v_d), rad per m/s.
+    #[serde(default)]
+    pub speed_gain: f64,
+    /// Speed regulation on the trunk lean: forward lean + k·(v_d − v), rad per m/s.
+    #[serde(default)]
+    pub lean_gain: f64,
+    /// Integral speed regulation on the trunk lean: + k·∫(v_d − v) dt, rad per m.
+    #[serde(default)]
+    pub lean_integral_gain: f64,
+    /// Largest lean change from the speed regulation, degrees.
+    #[serde(default)]
+    pub max_lean_change_deg: f64,
+    pub early: StateTargets,
+    pub late: StateTargets,
+    /// Optional terminal swing: entered `late_s` after the early state ends, until touchdown.
+    #[serde(default)]
+    pub terminal: Option<StateTargets>,
+    /// Duration of the late state when a terminal state follows, s.
+    #[serde(default)]
+    pub late_s: f64,
+}
+
+/// Targets and balance gains of one SIMBICON state (degrees, clinical conventions).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateTargets {
+    /// rad/m.
+    pub c_d: f64,
+    /// rad per m/s.
+    pub c_v: f64,
+    pub swing_hip_deg: f64,
+    pub swing_knee_deg: f64,
+    pub swing_ankle_deg: f64,
+    pub stance_knee_deg: f64,
+    pub stance_ankle_deg: f64,
 }
 
 /// PD gains per joint and for the torso.
@@ -155,11 +211,56 @@ impl Gait {
                 "must be within ±45°",
             ));
         }
-        for (field, curve) in [
-            ("hip_deg", &self.hip_deg),
-            ("knee_deg", &self.knee_deg),
-            ("ankle_deg", &self.ankle_deg),
-        ] {
+        let curves: &[(&str, &Curve)] = if self.states.is_some() {
+            &[]
+        } else {
+            &[
+                ("hip_deg", &self.hip_deg),
+                ("knee_deg", &self.knee_deg),
+                ("ankle_deg", &self.ankle_deg),
+            ]
+        };
+        if let Some(st) = &self.states {
+            positive("states.early_s", st.early_s)?;
+            non_negative("states.min_swing_s", st.min_swing_s)?;
+            non_negative("states.max_lean_change_deg", st.max_lean_change_deg)?;
+            for (name, v) in [
+                ("states.speed_gain", st.speed_gain),
+                ("states.lean_gain", st.lean_gain),
+                ("states.lean_integral_gain", st.lean_integral_gain),
+            ] {
+                if !v.is_finite() {
+                    return Err(Error::invalid(file, name, v, "must be finite"));
+                }
+            }
+            non_negative("states.late_s", st.late_s)?;
+            let mut states = vec![("early", st.early), ("late", st.late)];
+            if let Some(t) = st.terminal {
+                positive("states.late_s", st.late_s)?;
+                states.push(("terminal", t));
+            }
+            for (state, t) in states {
+                for (name, v) in [
+                    ("c_d", t.c_d),
+                    ("c_v", t.c_v),
+                    ("swing_hip_deg", t.swing_hip_deg),
+                    ("swing_knee_deg", t.swing_knee_deg),
+                    ("swing_ankle_deg", t.swing_ankle_deg),
+                    ("stance_knee_deg", t.stance_knee_deg),
+                    ("stance_ankle_deg", t.stance_ankle_deg),
+                ] {
+                    if !v.is_finite() || v.abs() > 180.0 {
+                        return Err(Error::invalid(
+                            file,
+                            format!("states.{state}.{name}"),
+                            v,
+                            "must be finite (and an angle within ±180°)",
+                        ));
+                    }
+                }
+            }
+        }
+        for &(field, curve) in curves {
             if curve.len() < 2 {
                 return Err(Error::invalid(
                     file,
