@@ -118,6 +118,11 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
     let engine = EngineSettings {
         dt_s: a.dt_s,
         substeps: a.substeps,
+        // A contact sphere's lowest point rolls with the foot by r·Δθ from the model point it was
+        // centred on at the start posture: with 5 mm spheres the left heel (centred at −23°,
+        // striking at +11°) touched 2.7 mm from the model heel and its strike impulse was 10–13 %
+        // off the closed form; 0.5 mm spheres leave 0.3 mm.
+        contact_radius_m: 0.0005,
         ..EngineSettings::default()
     };
     Ok(WalkOptions {
