@@ -11,6 +11,7 @@ use heelstrike::report::{analysis_table, paper_comparison};
 use heelstrike::scenario::Scenario;
 use heelstrike::sim::setup::{WalkArgs, surface_named, walk_options};
 use heelstrike::sim::{walk, walk_report};
+use heelstrike::sweep::paper::walking_comparison;
 use heelstrike::sweep::walking::WalkRunner;
 use heelstrike::sweep::{
     ClosedFormRunner, Progress, Shard, SurfaceKind, SweepGrid, merge, run_sweep,
@@ -356,6 +357,15 @@ fn run(cli: Cli) -> Result<()> {
                 &analyse(&treadmill),
             )?;
             figures::closed_form_figures(&ground, &treadmill, &out.join("figures"))?;
+            let jobs = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+            let walking = walking_comparison(
+                Path::new("gaits/walk.toml"),
+                Path::new("models/so2008.toml"),
+                &out.join("walking"),
+                jobs,
+            )?;
+            print!("\n{walking}");
+            write_text(&out.join("walking_comparison.txt"), &walking)?;
             eprintln!("wrote {}", out.display());
             Ok(())
         }

@@ -20,6 +20,7 @@ pub mod closed_form;
 pub mod grid;
 pub mod manifest;
 pub mod merge;
+pub mod paper;
 pub mod progress;
 pub mod row;
 pub mod run;

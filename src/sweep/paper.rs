@@ -1,0 +1,139 @@
+//! The main job's walking part: the paper's comparison from walks on the ground, the driven belt
+//! and inertial belts, every heel strike analysed, summarised per surface with the treadmill ÷
+//! ground ratios at the support knee and ankle.
+
+use super::grid::{SurfaceKind, SweepGrid};
+use super::progress::Progress;
+use super::run::run_sweep;
+use super::walking::WalkRunner;
+use crate::error::{Error, Result};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::path::Path;
+
+/// Speeds of the main job's walks, m/s (the default gait walks 0.8–1.4 m/s).
+pub const PAPER_SPEEDS_M_PER_S: [f64; 4] = [0.8, 1.0, 1.2, 1.4];
+/// Belt masses of the main job's inertial belts, kg.
+pub const PAPER_BELT_MASSES_KG: [f64; 2] = [20.0, 200.0];
+/// Simulated time of each walk, s.
+pub const PAPER_WALK_S: f64 = 20.0;
+
+/// Runs the walks into `out` (a sweep folder; resumable) and returns the comparison table.
+pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) -> Result<String> {
+    let grid = SweepGrid {
+        speeds_m_per_s: PAPER_SPEEDS_M_PER_S.to_vec(),
+        surfaces: vec![
+            SurfaceKind::Ground,
+            SurfaceKind::BeltKinematic,
+            SurfaceKind::BeltInertial,
+        ],
+        belt_masses_kg: PAPER_BELT_MASSES_KG.to_vec(),
+        restitutions: None,
+        duration_s: PAPER_WALK_S,
+    };
+    let runner = WalkRunner::new(gait, model);
+    let report = run_sweep(&grid, &runner, out, jobs, None, Progress::Auto)?;
+    let summary = out.join("summary.csv");
+    let mut reader = csv::Reader::from_path(&summary).map_err(|e| Error::Parse {
+        file: summary.clone(),
+        message: e.to_string(),
+    })?;
+    let headers = reader
+        .headers()
+        .map_err(|e| Error::Parse {
+            file: summary.clone(),
+            message: e.to_string(),
+        })?
+        .clone();
+    let col = |name: &str| headers.iter().position(|h| h == name);
+    let need = [
+        "surface",
+        "speed_m_per_s",
+        "belt_mass_kg",
+        "law",
+        "status",
+        "strikes",
+        "external_mean_n_s",
+        "support_knee_mean_n_s",
+        "support_ankle_mean_n_s",
+        "cross_check_error",
+    ];
+    let idx: Vec<usize> = need
+        .iter()
+        .map(|n| {
+            col(n).ok_or_else(|| Error::Parse {
+                file: summary.clone(),
+                message: format!("no column `{n}`"),
+            })
+        })
+        .collect::<Result<_>>()?;
+    // (surface label, speed) → (status, strikes, ext, knee, ankle, error) for the `engine` law.
+    let mut rows: BTreeMap<(String, String), [String; 6]> = BTreeMap::new();
+    for record in reader.records() {
+        let r = record.map_err(|e| Error::Parse {
+            file: summary.clone(),
+            message: e.to_string(),
+        })?;
+        let get = |k: usize| r.get(idx[k]).unwrap_or("").to_string();
+        if get(3) != "engine" && !get(3).is_empty() {
+            continue;
+        }
+        let surface = match get(2).as_str() {
+            "" => get(0),
+            mass => format!("{} {mass} kg", get(0)),
+        };
+        rows.insert((surface, get(1)), [4, 5, 6, 7, 8, 9].map(get));
+    }
+    let number = |s: &str| s.parse::<f64>().ok();
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "Walking, {PAPER_WALK_S} s per run, every heel strike analysed (law `engine`, the one the \
+         engine follows); impulse magnitudes are means over a run's heel strikes, N·s"
+    );
+    let _ = writeln!(
+        t,
+        "{:<24}{:>7}{:>10}{:>8}{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}",
+        "surface",
+        "speed",
+        "status",
+        "strikes",
+        "heel",
+        "s.knee",
+        "s.ankle",
+        "knee T/G",
+        "ankle T/G",
+        "max err"
+    );
+    for ((surface, speed), v) in &rows {
+        let ground = rows.get(&("ground".to_string(), speed.clone()));
+        let ratio = |k: usize| match (ground.and_then(|g| number(&g[k])), number(&v[k])) {
+            (Some(g), Some(x)) if g > 0.0 => format!("{:.3}", x / g),
+            _ => "–".into(),
+        };
+        let f = |k: usize| number(&v[k]).map_or("–".into(), |x| format!("{x:.4}"));
+        let _ = writeln!(
+            t,
+            "{:<24}{:>7}{:>10}{:>8}{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}",
+            surface,
+            speed,
+            v[0],
+            v[1],
+            f(2),
+            f(3),
+            f(4),
+            ratio(3),
+            ratio(4),
+            number(&v[5]).map_or("–".into(), |x| format!("{:.1}%", 100.0 * x))
+        );
+    }
+    let _ = writeln!(
+        t,
+        "{} runs, {} fell, {} failed; per-run, per-law rows in {}",
+        report.runs,
+        report.fell.len(),
+        report.failed.len(),
+        summary.display()
+    );
+    Ok(t)
+}
