@@ -173,7 +173,7 @@ fn binary_shards_and_merge() {
             .unwrap();
         let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
         assert!(output.status.success(), "{stderr}");
-        assert!(stderr.contains("closed-form analysis only"), "{stderr}");
+        assert!(stderr.contains("closed_form_only"), "{stderr}");
         stderr
     };
     let whole = root.join("whole");
