@@ -79,3 +79,29 @@ pub fn read_text(file: &std::path::Path) -> Result<String> {
         source,
     })
 }
+
+/// `Ok` if `value` is finite and > 0, else [`Error::Invalid`] naming the file and the field.
+pub fn require_positive(file: &std::path::Path, field: &str, value: f64) -> Result<()> {
+    if !value.is_finite() || value <= 0.0 {
+        return Err(Error::invalid(
+            file,
+            field,
+            value,
+            "must be a finite number > 0",
+        ));
+    }
+    Ok(())
+}
+
+/// `Ok` if `value` is finite and ≥ 0, else [`Error::Invalid`] naming the file and the field.
+pub fn require_non_negative(file: &std::path::Path, field: &str, value: f64) -> Result<()> {
+    if !value.is_finite() || value < 0.0 {
+        return Err(Error::invalid(
+            file,
+            field,
+            value,
+            "must be a finite number >= 0",
+        ));
+    }
+    Ok(())
+}

@@ -9,7 +9,7 @@
 //! angle of 0 the body stands upright: the trunk points up (+y), thigh and shank point down (−y),
 //! the foot's sole is horizontal, `ankle_height_m` below the ankle, toes towards +x.
 
-use crate::error::{Error, Result, read_text};
+use crate::error::{Error, Result, read_text, require_non_negative, require_positive};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -120,17 +120,7 @@ impl Model {
 
     /// Checks every value; the error names the field and the value.
     pub fn validate(&self, file: &Path) -> Result<()> {
-        let positive = |field: &str, v: f64| -> Result<()> {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(Error::invalid(
-                    file,
-                    field,
-                    v,
-                    "must be a finite number > 0",
-                ));
-            }
-            Ok(())
-        };
+        let positive = |field: &str, v: f64| require_positive(file, field, v);
         let fraction = |field: &str, v: f64| -> Result<()> {
             if !v.is_finite() || !(0.0..=1.0).contains(&v) {
                 return Err(Error::invalid(
@@ -170,14 +160,7 @@ impl Model {
                 ),
             ));
         }
-        if !f.heel_behind_ankle_m.is_finite() || f.heel_behind_ankle_m < 0.0 {
-            return Err(Error::invalid(
-                file,
-                "foot.heel_behind_ankle_m",
-                f.heel_behind_ankle_m,
-                "must be a finite number >= 0",
-            ));
-        }
+        require_non_negative(file, "foot.heel_behind_ankle_m", f.heel_behind_ankle_m)?;
         let l = &self.joint_limits;
         for (name, [lo, hi]) in [
             ("joint_limits.hip_deg", l.hip_deg),

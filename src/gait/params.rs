@@ -6,7 +6,7 @@
 //! over the gait cycle (percent of the cycle → clinical degrees), so that a human reference
 //! (Winter's normal gait) is tracked; constant SIMBICON targets are the special case of flat curves.
 
-use crate::error::{Error, Result, read_text};
+use crate::error::{Error, Result, read_text, require_non_negative, require_positive};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -164,28 +164,8 @@ impl Gait {
 
     /// Checks every value; the error names the field and the value.
     pub fn validate(&self, file: &Path) -> Result<()> {
-        let positive = |field: &str, v: f64| -> Result<()> {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(Error::invalid(
-                    file,
-                    field,
-                    v,
-                    "must be a finite number > 0",
-                ));
-            }
-            Ok(())
-        };
-        let non_negative = |field: &str, v: f64| -> Result<()> {
-            if !v.is_finite() || v < 0.0 {
-                return Err(Error::invalid(
-                    file,
-                    field,
-                    v,
-                    "must be a finite number >= 0",
-                ));
-            }
-            Ok(())
-        };
+        let positive = |field: &str, v: f64| require_positive(file, field, v);
+        let non_negative = |field: &str, v: f64| require_non_negative(file, field, v);
         let percent = |field: &str, v: f64| -> Result<()> {
             if !v.is_finite() || !(0.0..=100.0).contains(&v) {
                 return Err(Error::invalid(
