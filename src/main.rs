@@ -74,6 +74,9 @@ enum Command {
         /// Print the controller's state every 20 ms to stderr.
         #[arg(long)]
         trace: bool,
+        /// Do not write the MCAP log (`run.mcap`).
+        #[arg(long)]
+        no_mcap: bool,
     },
     /// Closed-form impulse analysis of one heel-strike scenario.
     Impulse {
@@ -251,6 +254,7 @@ fn run(cli: Cli) -> Result<()> {
             window_steps,
             out,
             trace,
+            no_mcap,
         } => {
             let options = walk_options(&WalkArgs {
                 gait: &gait,
@@ -264,6 +268,7 @@ fn run(cli: Cli) -> Result<()> {
                 substeps,
                 window_steps,
                 trace,
+                mcap: !no_mcap,
             })?;
             let outcome = walk(&options, Some(&out))?;
             print!("{}", walk_report(&outcome));

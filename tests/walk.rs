@@ -22,6 +22,7 @@ fn args(surface: Surface, duration_s: f64) -> WalkArgs<'static> {
         substeps: 4,
         window_steps: 1,
         trace: false,
+        mcap: false,
     }
 }
 

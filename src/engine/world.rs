@@ -278,6 +278,11 @@ impl World {
         (to_na(rb.linvel()), rb.angvel())
     }
 
+    /// The surface model.
+    pub fn surface_kind(&self) -> Surface {
+        self.surface.kind
+    }
+
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
         self.steps as f64 * self.settings.dt_s

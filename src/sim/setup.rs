@@ -68,6 +68,8 @@ pub struct WalkArgs<'a> {
     pub window_steps: usize,
     /// Print the controller's state every 20 ms.
     pub trace: bool,
+    /// Write `run.mcap` beside the run's records.
+    pub mcap: bool,
 }
 
 /// Loads and checks everything a walk needs.
@@ -138,5 +140,6 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         laws: Law::ALL.to_vec(),
         window_steps: a.window_steps,
         trace: a.trace,
+        mcap: a.mcap,
     })
 }

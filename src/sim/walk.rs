@@ -1,6 +1,7 @@
 //! A walk: the controller drives the engine body for a set time on a surface; every heel strike is
 //! analysed as it happens; the run ends completed or fallen.
 
+use super::log::WalkLog;
 use super::state::{
     SIDES, body_state, centre_of_mass, foot_normal_impulse, foot_point_velocity, posture_of,
 };
@@ -39,6 +40,8 @@ pub struct WalkOptions {
     pub window_steps: usize,
     /// Print the controller's state every 20 ms to stderr.
     pub trace: bool,
+    /// Write `run.mcap` into the output folder.
+    pub mcap: bool,
 }
 
 /// How a run ended.
@@ -222,6 +225,16 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let mut strike_times: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let mut com_track: Vec<(f64, f64)> = Vec::new();
     let mut right_grf: Vec<(f64, f64)> = Vec::with_capacity(steps);
+    let mut log = match out {
+        Some(dir) if o.mcap => {
+            std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+                file: dir.to_path_buf(),
+                source,
+            })?;
+            Some(WalkLog::create(dir, dt)?)
+        }
+        _ => None,
+    };
     let sample_every = ((0.005 / dt).round() as usize).max(1);
     let trace_every = ((0.02 / dt).round() as usize).max(1);
 
@@ -344,6 +357,9 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             world.time_s(),
             foot_normal_impulse(&world, Side::Right) / dt,
         ));
+        if let Some(log) = log.as_mut() {
+            log.after_step(&world)?;
+        }
         if !world.generalized_velocity().iter().all(|v| v.is_finite()) {
             status = Status::Fell {
                 time_s: world.time_s(),
@@ -401,6 +417,9 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     };
     if let Some(dir) = out {
         write_outputs(dir, &summary, &strikes)?;
+    }
+    if let Some(log) = log {
+        log.finish()?;
     }
     Ok(WalkOutcome { summary, strikes })
 }

@@ -99,6 +99,7 @@ impl Runner for WalkRunner {
             substeps: self.substeps,
             window_steps: 1,
             trace: false,
+            mcap: true,
         })?;
         let outcome = walk(&options, Some(dir))?;
         let status = match outcome.summary.status {
