@@ -101,8 +101,9 @@ fn default_laws() -> Vec<String> {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ScenarioFile {
-    #[serde(default)]
-    description: String,
+    /// Free text for the reader of the file; not used.
+    #[serde(default, rename = "description")]
+    _description: String,
     model: String,
     front: Side,
     posture: PostureFile,
@@ -118,7 +119,6 @@ impl Scenario {
             file: file.to_path_buf(),
             message: e.to_string(),
         })?;
-        let _ = &raw.description;
         let model_path = resolve(file, &raw.model).ok_or_else(|| {
             Error::invalid(
                 file,

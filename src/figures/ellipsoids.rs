@@ -47,14 +47,6 @@ fn radius_max(points: &[[f64; 2]]) -> f64 {
     points.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max)
 }
 
-fn colour_of(site: &str) -> RGBColor {
-    SITES
-        .iter()
-        .position(|&s| s == site)
-        .map(|k| palette::SITE[k])
-        .unwrap_or(BLACK)
-}
-
 impl Figure for EllipsoidFigure {
     fn stem(&self) -> &str {
         "fig6_ellipsoids"
@@ -106,7 +98,7 @@ impl Figure for EllipsoidFigure {
             let Some(centre) = site_point(&self.points, site) else {
                 continue;
             };
-            let colour = colour_of(site);
+            let colour = palette::site_colour(site);
             let outline: Vec<(f64, f64)> = boundary
                 .iter()
                 .chain(boundary.first())
@@ -173,7 +165,7 @@ impl Figure for EllipsoidFigure {
         let cells = grid.split_evenly((4, 2));
         for (cell, (site, boundary)) in cells.iter().zip(&self.sites) {
             let r = 1.1 * radius_max(boundary);
-            let colour = colour_of(site);
+            let colour = palette::site_colour(site);
             let (cw, ch) = cell.dim_in_pixel();
             let (xr, yr) = equal_aspect(
                 (-r, r),

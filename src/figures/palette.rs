@@ -56,3 +56,12 @@ pub fn tick(value: f64, decimals: usize) -> String {
         s
     }
 }
+
+/// The colour of an impulse site by name (`study::SITES`); black for an unknown name.
+pub fn site_colour(site: &str) -> RGBColor {
+    crate::study::SITES
+        .iter()
+        .position(|&s| s == site)
+        .map(|k| SITE[k])
+        .unwrap_or(plotters::style::BLACK)
+}

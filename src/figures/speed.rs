@@ -8,7 +8,7 @@ use super::sites::{site_label, surface_label};
 use crate::error::Result;
 use crate::impulse::Law;
 use crate::scenario::Scenario;
-use crate::study::{SITES, SpeedSweep, speed_sweep};
+use crate::study::{SpeedSweep, speed_sweep};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -50,14 +50,6 @@ impl SpeedFigure {
             e_treadmill: treadmill.restitution,
         })
     }
-}
-
-fn colour_of(site: &str) -> RGBColor {
-    SITES
-        .iter()
-        .position(|&s| s == site)
-        .map(|k| palette::SITE[k])
-        .unwrap_or(BLACK)
 }
 
 impl Figure for SpeedFigure {
@@ -124,7 +116,7 @@ impl Figure for SpeedFigure {
                     .bold_line_style(RGBColor(225, 225, 225))
                     .draw()?;
                 for site in sites {
-                    let colour = colour_of(site);
+                    let colour = palette::site_colour(site);
                     let g: Vec<(f64, f64)> = v
                         .iter()
                         .copied()

@@ -119,11 +119,10 @@ fn start_velocity(world: &World, speed: f64) -> Result<DVector<f64>> {
     let surface_v = world.surface_velocity();
     let mut rows = Vec::new();
     let mut b = Vec::new();
-    for (side, point, local) in [
-        (Side::Right, FootPoint::Heel, model.heel_local()),
-        (Side::Left, FootPoint::Ball, model.ball_local()),
+    for (side, local) in [
+        (Side::Right, model.heel_local()),
+        (Side::Left, model.ball_local()),
     ] {
-        let _ = point;
         rows.push(world.point_jacobian(SegmentId::Foot(side), local));
         b.extend([0.0, 0.0]);
     }
