@@ -6,11 +6,12 @@ use heelstrike::engine::SupportHold;
 use heelstrike::error::{Error, Result};
 use heelstrike::figures;
 use heelstrike::impulse::analyse;
-use heelstrike::model::winter_model;
+use heelstrike::model::{Model, winter_model};
 use heelstrike::report::{analysis_table, paper_comparison};
 use heelstrike::scenario::Scenario;
 use heelstrike::sim::setup::{WalkArgs, surface_named, walk_options};
 use heelstrike::sim::{walk, walk_report};
+use heelstrike::sweep::manifest::MANIFEST;
 use heelstrike::sweep::paper::walking_comparison;
 use heelstrike::sweep::walking::WalkRunner;
 use heelstrike::sweep::{
@@ -121,7 +122,8 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Draws the closed-form figures (Figs 6, 7, 8 and the belt-mass study), PNG and SVG.
+    /// Draws the figures, PNG and SVG: the closed-form ones (Figs 6, 7, 8 and the belt-mass
+    /// study), and, if the walks folder holds walks, Fig 8 from the walks and Fig 10.
     Figures {
         /// Ground scenario.
         #[arg(long, default_value = "gaits/paper_ground.toml")]
@@ -129,6 +131,12 @@ enum Command {
         /// Treadmill scenario.
         #[arg(long, default_value = "gaits/paper_treadmill.toml")]
         treadmill: PathBuf,
+        /// A walking sweep folder (`heelstrike paper` writes output/paper/walking).
+        #[arg(long, default_value = "output/paper/walking")]
+        walks: PathBuf,
+        /// Body model of the walks (for body weights).
+        #[arg(long, default_value = "models/so2008.toml")]
+        model: PathBuf,
         /// Output folder.
         #[arg(long, default_value = figures::DEFAULT_OUT)]
         out: PathBuf,
@@ -333,11 +341,24 @@ fn run(cli: Cli) -> Result<()> {
         Command::Figures {
             ground,
             treadmill,
+            walks,
+            model,
             out,
         } => {
             let ground = Scenario::load(&ground)?;
             let treadmill = Scenario::load(&treadmill)?;
-            for file in figures::closed_form_figures(&ground, &treadmill, &out)? {
+            let mut files = figures::closed_form_figures(&ground, &treadmill, &out)?;
+            if walks.join(MANIFEST).is_file() {
+                let weight = figures::walks::body_weight_n(&Model::load(&model)?);
+                files.extend(figures::walk_figures(&walks, weight, &out)?);
+            } else {
+                eprintln!(
+                    "no walks in {} (no {MANIFEST}): the walk figures (Fig 8 from walks, Fig 10) \
+                     are drawn by `heelstrike paper`, or from a folder given with --walks",
+                    walks.display()
+                );
+            }
+            for file in files {
                 eprintln!("wrote {}", file.display());
             }
             Ok(())
@@ -363,14 +384,17 @@ fn run(cli: Cli) -> Result<()> {
             )?;
             figures::closed_form_figures(&ground, &treadmill, &out.join("figures"))?;
             let jobs = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+            let model = Path::new("models/so2008.toml");
             let walking = walking_comparison(
                 Path::new("gaits/walk.toml"),
-                Path::new("models/so2008.toml"),
+                model,
                 &out.join("walking"),
                 jobs,
             )?;
             print!("\n{walking}");
             write_text(&out.join("walking_comparison.txt"), &walking)?;
+            let weight = figures::walks::body_weight_n(&Model::load(model)?);
+            figures::walk_figures(&out.join("walking"), weight, &out.join("figures"))?;
             eprintln!("wrote {}", out.display());
             Ok(())
         }

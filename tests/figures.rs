@@ -56,7 +56,7 @@ fn figures_command_writes_every_png_and_svg() {
             figures::arrows::ArrowFigure::new(&ground, &treadmill).size(),
         ),
         (
-            "fig8_speed".into(),
+            "fig8_speed_closed_form".into(),
             figures::speed::SpeedFigure::new(&ground, &treadmill)
                 .expect("sweep")
                 .size(),

@@ -1,21 +1,27 @@
-//! The paper's figures that need only the closed-form model, as PNG and SVG (plotters, with a
-//! vendored font so that text renders on any machine).
+//! The paper's figures as PNG and SVG (plotters, with a vendored font so that text renders on any
+//! machine): those that need only the closed-form model, and those drawn from walks.
 //!
 //! - [`ellipsoids`]: Fig 6, belted impulse ellipsoids on the body;
 //! - [`arrows`]: Fig 7, impulse arrows on the stick figure, ground vs treadmill;
-//! - [`speed`]: Fig 8, impulse per site against speed;
+//! - [`speed`]: Fig 8 (closed form), impulse per site against speed;
 //! - [`belt_mass`]: support-leg treadmill ÷ ground ratio against belt mass;
+//! - [`speed_walks`]: Fig 8 (walks), impulse per site against speed from the walks' strikes;
+//! - [`force_plate`]: Fig 10, the 1 ms force-platform trace around heel strikes;
+//! - [`walks`]: what the walk figures read from a walking sweep folder;
 //! - [`render`], [`font`], [`palette`], [`stick`], [`sites`]: what they share.
 
 pub mod arrows;
 pub mod belt_mass;
 pub mod ellipsoids;
 pub mod font;
+pub mod force_plate;
 pub mod palette;
 pub mod render;
 pub mod sites;
 pub mod speed;
+pub mod speed_walks;
 pub mod stick;
+pub mod walks;
 
 pub use render::{Figure, render};
 
@@ -50,6 +56,19 @@ pub fn closed_form_figures(
     )?);
     files.extend(render(
         &belt_mass::BeltMassFigure::new(ground, treadmill)?,
+        out_dir,
+    )?);
+    Ok(files)
+}
+
+/// Writes the walk figures (PNG and SVG) of the walking sweep folder `walks` into `out_dir`:
+/// Fig 8 from the walks and Fig 10 (forces in body weights of `weight_n`, N); returns the files
+/// written.
+pub fn walk_figures(walks: &Path, weight_n: f64, out_dir: &Path) -> Result<Vec<PathBuf>> {
+    let runs = walks::load_runs(walks)?;
+    let mut files = render(&speed_walks::WalkSpeedFigure::new(&runs), out_dir)?;
+    files.extend(render(
+        &force_plate::ForcePlateFigure::new(&runs, weight_n)?,
         out_dir,
     )?);
     Ok(files)

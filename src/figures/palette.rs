@@ -65,3 +65,19 @@ pub fn site_colour(site: &str) -> RGBColor {
         .map(|k| SITE[k])
         .unwrap_or(plotters::style::BLACK)
 }
+
+/// The colour of a walking surface in the walk figures: ground black, driven belt red, inertial
+/// belts from orange (5 kg) to purple (200 kg and over) on a log scale of the belt mass.
+pub fn surface_colour(surface: crate::scenario::Surface) -> RGBColor {
+    use crate::scenario::Surface;
+    match surface {
+        Surface::Ground => RGBColor(30, 30, 30),
+        Surface::BeltKinematic => RGBColor(214, 39, 40),
+        Surface::BeltInertial { mass_kg } => {
+            let s = ((mass_kg / 5.0).ln() / 40f64.ln()).clamp(0.0, 1.0);
+            let mix =
+                |a: u8, b: u8| (f64::from(a) + s * (f64::from(b) - f64::from(a))).round() as u8;
+            RGBColor(mix(255, 110), mix(150, 50), mix(20, 170))
+        }
+    }
+}

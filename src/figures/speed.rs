@@ -54,7 +54,7 @@ impl SpeedFigure {
 
 impl Figure for SpeedFigure {
     fn stem(&self) -> &str {
-        "fig8_speed"
+        "fig8_speed_closed_form"
     }
 
     fn size(&self) -> (u32, u32) {

@@ -33,12 +33,18 @@ impl WalkRunner {
     }
 }
 
+/// Whether a strike record's first contact (`heel`, `ball` or `both`) makes it a heel strike, the
+/// impact the closed form models; a `ball` first contact is a toe strike.
+pub fn is_heel_strike(first_contact: &str) -> bool {
+    first_contact != "ball"
+}
+
 /// Per-law summary of heel strikes: mean and spread of the impulse magnitudes, and the largest
 /// relative difference between the engine's heel impulse and the law's.
 pub fn summarise(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
     let heel: Vec<&StrikeRecord> = strikes
         .iter()
-        .filter(|s| s.first_contact != "ball")
+        .filter(|s| is_heel_strike(&s.first_contact))
         .collect();
     if heel.is_empty() {
         return Vec::new();

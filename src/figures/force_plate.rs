@@ -1,0 +1,353 @@
+//! Fig 10: the force-platform trace around heel strikes, ground vs driven belt vs inertial belts
+//! at one speed: the total ground reaction force under the walkway or treadmill (all foot
+//! contacts), as the walks' MCAP `/force_plate` channel samples it every 1 ms, aligned on the
+//! strike time, in body weights.
+
+use super::font::FAMILY as F;
+use super::palette;
+use super::render::{DrawResult, Figure};
+use super::sites::surface_label;
+use super::walks::{WalkRun, read_force_plate};
+use crate::error::Result;
+use crate::scenario::Surface;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// The window around each strike, ms: bins (−50, 150].
+pub const WINDOW_MS: (i32, i32) = (-50, 150);
+/// The speed of the figure, m/s (the nearest walked speed is taken).
+pub const SPEED_M_PER_S: f64 = 1.2;
+/// A first-ms sample above this (BW) holds the impact step.
+pub const IMPACT_SEEN_BW: f64 = 2.0;
+
+/// One run's windows, in body weights.
+#[derive(Debug, Clone)]
+pub struct PlateSeries {
+    pub surface: Surface,
+    pub restitution: f64,
+    /// Per heel strike, per 1 ms bin of [`WINDOW_MS`]: [horizontal, vertical] force, BW.
+    pub windows: Vec<Vec<[f64; 2]>>,
+    /// Per bin: mean and population s.d. over the strikes, [horizontal, vertical], BW.
+    pub mean_bw: Vec<[f64; 2]>,
+    pub sd_bw: Vec<[f64; 2]>,
+    /// Mean vertical force over the run's whole right-foot gait cycles, BW.
+    pub cycle_mean_bw: Option<f64>,
+}
+
+impl PlateSeries {
+    /// The bin times, ms (the end of each 1 ms bin after the strike).
+    pub fn bins_ms() -> Vec<i32> {
+        (WINDOW_MS.0 + 1..=WINDOW_MS.1).collect()
+    }
+
+    /// Strikes whose first-ms sample holds the impact step (above [`IMPACT_SEEN_BW`]).
+    pub fn impacts_seen(&self) -> usize {
+        let first = (1 - WINDOW_MS.0 - 1) as usize;
+        self.windows
+            .iter()
+            .filter(|w| w[first][1] > IMPACT_SEEN_BW)
+            .count()
+    }
+}
+
+/// Fig 10 for a sweep's walks.
+pub struct ForcePlateFigure {
+    /// The speed drawn, m/s.
+    pub speed_m_per_s: f64,
+    /// Runs at that speed with a log, in grid order.
+    pub series: Vec<PlateSeries>,
+    /// Ids of the runs at that speed without `run.mcap`.
+    pub without_log: Vec<String>,
+}
+
+impl ForcePlateFigure {
+    /// Reads the `/force_plate` channel of the runs at the walked speed nearest
+    /// [`SPEED_M_PER_S`]; forces in body weights of `weight_n` (N).
+    pub fn new(runs: &[WalkRun], weight_n: f64) -> Result<ForcePlateFigure> {
+        let speed = runs
+            .iter()
+            .map(|r| r.spec.speed_m_per_s)
+            .min_by(|a, b| {
+                (a - SPEED_M_PER_S)
+                    .abs()
+                    .total_cmp(&(b - SPEED_M_PER_S).abs())
+            })
+            .unwrap_or(SPEED_M_PER_S);
+        let mut series = Vec::new();
+        let mut without_log = Vec::new();
+        for run in runs.iter().filter(|r| r.spec.speed_m_per_s == speed) {
+            let Some(trace) = read_force_plate(&run.mcap())? else {
+                without_log.push(run.spec.id.clone());
+                continue;
+            };
+            let windows: Vec<Vec<[f64; 2]>> = run
+                .heel_strikes()
+                .filter_map(|s| trace.window(s.time_s, WINDOW_MS.0, WINDOW_MS.1))
+                .map(|w| w.iter().map(|f| f.map(|x| x / weight_n)).collect())
+                .collect();
+            let right: Vec<f64> = run
+                .strikes
+                .iter()
+                .filter(|s| s.foot == "right")
+                .map(|s| s.time_s)
+                .collect();
+            let bins = PlateSeries::bins_ms().len();
+            let stat = |b: usize, c: usize| {
+                crate::sweep::Stat::of(&windows.iter().map(|w| w[b][c]).collect::<Vec<_>>())
+            };
+            let (mut mean_bw, mut sd_bw) = (Vec::new(), Vec::new());
+            for b in 0..bins {
+                let [x, y] = [0, 1].map(|c| stat(b, c));
+                if let (Some(x), Some(y)) = (x, y) {
+                    mean_bw.push([x.mean, y.mean]);
+                    sd_bw.push([x.std, y.std]);
+                }
+            }
+            series.push(PlateSeries {
+                surface: run.spec.surface,
+                restitution: run.spec.restitution,
+                windows,
+                mean_bw,
+                sd_bw,
+                cycle_mean_bw: trace
+                    .mean_vertical_over_cycles(&right)
+                    .map(|f| f / weight_n),
+            });
+        }
+        Ok(ForcePlateFigure {
+            speed_m_per_s: speed,
+            series,
+            without_log,
+        })
+    }
+
+    fn has_data(&self) -> bool {
+        self.series.iter().any(|s| !s.windows.is_empty())
+    }
+}
+
+const W: u32 = 1600;
+const H: u32 = 1200;
+
+/// Draws one panel: per series the mean (thick) and either the strikes (thin) or a ± s.d. band.
+#[allow(clippy::too_many_arguments)]
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fig: &ForcePlateFigure,
+    caption: &str,
+    component: usize,
+    y: (f64, f64),
+    strikes: bool,
+    legend: bool,
+) -> DrawResult<DB> {
+    let bins = PlateSeries::bins_ms();
+    let x = (f64::from(WINDOW_MS.0), f64::from(WINDOW_MS.1));
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (F, palette::CAPTION))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(65)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    chart
+        .configure_mesh()
+        .x_desc("time from heel strike (ms)")
+        .y_desc(if component == 1 {
+            "vertical force (body weights)"
+        } else {
+            "horizontal force, + forward (body weights)"
+        })
+        .axis_desc_style((F, palette::AXIS))
+        .label_style((F, palette::TICK))
+        .x_labels(11)
+        .x_label_formatter(&|v| palette::tick(*v, 0))
+        .y_label_formatter(&|v| palette::tick(*v, 1))
+        .light_line_style(WHITE)
+        .bold_line_style(RGBColor(225, 225, 225))
+        .draw()?;
+    let clip = |v: f64| v.clamp(y.0, y.1);
+    for s in &fig.series {
+        let colour = palette::surface_colour(s.surface);
+        if strikes {
+            for w in &s.windows {
+                chart.draw_series(LineSeries::new(
+                    bins.iter()
+                        .zip(w)
+                        .map(|(&t, f)| (f64::from(t), clip(f[component]))),
+                    colour.mix(0.25).stroke_width(1),
+                ))?;
+            }
+        } else {
+            let upper = bins
+                .iter()
+                .zip(s.mean_bw.iter().zip(&s.sd_bw))
+                .map(|(&t, (m, d))| (f64::from(t), clip(m[component] + d[component])));
+            let lower = bins
+                .iter()
+                .zip(s.mean_bw.iter().zip(&s.sd_bw))
+                .map(|(&t, (m, d))| (f64::from(t), clip(m[component] - d[component])));
+            let band: Vec<(f64, f64)> = upper.chain(lower.rev()).collect();
+            chart.draw_series(std::iter::once(Polygon::new(
+                band,
+                colour.mix(0.15).filled(),
+            )))?;
+        }
+        let label = format!(
+            "{} (e = {}), {} strikes",
+            surface_label(s.surface),
+            s.restitution,
+            s.windows.len()
+        );
+        chart
+            .draw_series(LineSeries::new(
+                bins.iter()
+                    .zip(&s.mean_bw)
+                    .map(|(&t, m)| (f64::from(t), clip(m[component]))),
+                colour.stroke_width(if s.surface == Surface::Ground { 3 } else { 2 }),
+            ))?
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+            });
+    }
+    chart.draw_series(LineSeries::new(
+        [(x.0, 0.0), (x.1, 0.0)],
+        BLACK.mix(0.5).stroke_width(1),
+    ))?;
+    if component == 1 {
+        chart.draw_series(DashedLineSeries::new(
+            [(x.0, 1.0), (x.1, 1.0)],
+            6,
+            4,
+            BLACK.mix(0.6).stroke_width(1),
+        ))?;
+    }
+    chart.draw_series(DashedLineSeries::new(
+        [(0.0, y.0), (0.0, y.1)],
+        6,
+        4,
+        BLACK.mix(0.6).stroke_width(1),
+    ))?;
+    if legend {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font((F, palette::NOTE))
+            .draw()?;
+    }
+    Ok(())
+}
+
+impl Figure for ForcePlateFigure {
+    fn stem(&self) -> &str {
+        "fig10_force_plate"
+    }
+
+    fn size(&self) -> (u32, u32) {
+        (W, H)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let root = root.titled(
+            &format!(
+                "Fig 10 — force platform (all foot contacts, 1 ms samples) around heel strikes, \
+                 walking at {} m/s",
+                self.speed_m_per_s
+            ),
+            (F, palette::TITLE),
+        )?;
+        let (body, foot) = root.split_vertically(H - 40 - 85);
+        if !self.has_data() {
+            let why = if self.without_log.is_empty() {
+                "no walks at this speed".to_string()
+            } else {
+                format!(
+                    "no force-platform data: {} have no run.mcap (walked with --no-mcap?)",
+                    self.without_log.join(", ")
+                )
+            };
+            body.draw(&Text::new(why, (40, 60), (F, palette::CAPTION)))?;
+            return Ok(());
+        }
+        let peak = self
+            .series
+            .iter()
+            .flat_map(|s| s.windows.iter().flatten().map(|f| f[1]))
+            .fold(1.0, f64::max);
+        let (top, bottom) = body.split_vertically((H - 125) / 2);
+        let (left, right) = bottom.split_horizontally(W / 2);
+        panel(
+            &top,
+            self,
+            "vertical force, every heel strike (thin) and the mean (thick), full scale",
+            1,
+            (0.0, 1.08 * peak),
+            true,
+            true,
+        )?;
+        panel(
+            &left,
+            self,
+            "vertical force, mean ± s.d., up to 4 BW",
+            1,
+            (0.0, 4.0),
+            false,
+            false,
+        )?;
+        let hx = self
+            .series
+            .iter()
+            .flat_map(|s| {
+                s.mean_bw
+                    .iter()
+                    .zip(&s.sd_bw)
+                    .map(|(m, d)| m[0].abs() + d[0])
+            })
+            .fold(0.2, f64::max)
+            .min(3.0);
+        panel(
+            &right,
+            self,
+            "horizontal force, mean ± s.d.",
+            0,
+            (-1.1 * hx, 1.1 * hx),
+            false,
+            false,
+        )?;
+        let seen: Vec<String> = self
+            .series
+            .iter()
+            .map(|s| {
+                format!(
+                    "{} {}/{}{}",
+                    surface_label(s.surface),
+                    s.impacts_seen(),
+                    s.windows.len(),
+                    s.cycle_mean_bw
+                        .map_or(String::new(), |m| format!(" (cycle mean {m:.3} BW)"))
+                )
+            })
+            .collect();
+        let lines = [
+            "Force of the surface on the body, total of both feet, in body weights (BW = m·g). Each \
+             1 ms sample is the force of the engine's last step; bin k holds the sample in \
+             (k − 1, k] ms after the strike."
+                .to_string(),
+            format!(
+                "The impact is resolved within one step: it shows (first-ms sample > \
+                 {IMPACT_SEEN_BW} BW) only when that step ends on a whole ms; the other strikes \
+                 show the rebound after it. Impact seen in:"
+            ),
+            seen.join(", "),
+        ];
+        for (k, line) in lines.iter().enumerate() {
+            foot.draw(&Text::new(
+                line.clone(),
+                (20, 6 + 24 * k as i32),
+                (F, palette::NOTE),
+            ))?;
+        }
+        Ok(())
+    }
+}
