@@ -36,7 +36,9 @@ fn figures_command_writes_every_png_and_svg() {
     let out = scratch("figures_command");
     let status = Command::new(env!("CARGO_BIN_EXE_heelstrike"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["figures", "--out"])
+        .args(["figures", "--walks"])
+        .arg(out.join("no-walks-here"))
+        .arg("--out")
         .arg(&out)
         .status()
         .expect("run heelstrike figures");
