@@ -130,7 +130,6 @@ const W: u32 = 1600;
 const H: u32 = 1200;
 
 /// Draws one panel: per series the mean (thick) and either the strikes (thin) or a ± s.d. band.
-#[allow(clippy::too_many_arguments)]
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     fig: &ForcePlateFigure,

@@ -138,24 +138,6 @@ impl WalkSpeedFigure {
             surface_label(s.surface)
         }
     }
-
-    /// Treadmill ÷ ground of the mean at `site` and `speed` for each treadmill series.
-    pub fn ratios(&self, site: &str, speed: f64) -> Vec<(String, f64)> {
-        let ground = self
-            .series
-            .iter()
-            .find(|s| s.surface == Surface::Ground)
-            .and_then(|s| s.at(speed))
-            .and_then(|p| p.sites.get(site));
-        self.series
-            .iter()
-            .filter(|s| s.surface != Surface::Ground)
-            .filter_map(|s| {
-                let t = s.at(speed)?.sites.get(site)?;
-                Some((self.label(s), t.mean / ground?.mean))
-            })
-            .collect()
-    }
 }
 
 const W: u32 = 1800;
