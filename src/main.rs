@@ -77,6 +77,10 @@ enum Command {
         /// Do not write the MCAP log (`run.mcap`).
         #[arg(long)]
         no_mcap: bool,
+        /// Step the engine on a fixed grid even when a heel lands late in a step (without the
+        /// short aligning step before each impact).
+        #[arg(long)]
+        no_impact_alignment: bool,
     },
     /// Closed-form impulse analysis of one heel-strike scenario.
     Impulse {
@@ -255,8 +259,9 @@ fn run(cli: Cli) -> Result<()> {
             out,
             trace,
             no_mcap,
+            no_impact_alignment,
         } => {
-            let options = walk_options(&WalkArgs {
+            let mut options = walk_options(&WalkArgs {
                 gait: &gait,
                 model: &model,
                 surface: surface_named(&surface, belt_mass)?,
@@ -270,6 +275,7 @@ fn run(cli: Cli) -> Result<()> {
                 trace,
                 mcap: !no_mcap,
             })?;
+            options.align_impacts = !no_impact_alignment;
             let outcome = walk(&options, Some(&out))?;
             print!("{}", walk_report(&outcome));
             eprintln!("wrote {}", out.display());

@@ -159,7 +159,8 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
         let outcome = walk(&options, None).expect("runs");
         let s = &outcome.summary;
         assert_eq!(s.status, Status::Completed, "{name}: {:?}", s.status);
-        assert!((s.simulated_s - 10.0).abs() < 1e-6, "{name}");
+        // The short steps that align impacts move the clock off the dt grid by less than dt.
+        assert!((s.simulated_s - 10.0).abs() <= 0.5 * 5e-4, "{name}");
         let strikes = &outcome.strikes;
         assert!(strikes.len() >= 10, "{name}: {} strikes", strikes.len());
         for w in strikes.windows(2) {
@@ -184,6 +185,58 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
         );
         if surface != Surface::Ground {
             assert!(s.drift_m.abs() <= 0.3, "{name}: drift {:.3} m", s.drift_m);
+        }
+    }
+}
+
+/// Where in a step the engine's heel contact begins decides how well rapier resolves the impact:
+/// with 4 substeps, a heel that reaches the surface in the last substep (more than ~3/4 into the
+/// step) gets its friction impulse cut short, and the engine's heel impulse departs from the
+/// `engine` law by 2–5 %; contacts that begin early in the step agree within 2 %. The walk
+/// therefore brings a falling heel to the surface with a short step first (event location), and
+/// then every strike agrees.
+#[test]
+fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
+    let dt = 5e-4;
+    let touch_fraction =
+        |s: &heelstrike::sim::StrikeRecord| s.heel_gap_m / (-s.heel_velocity_m_per_s[1] * dt);
+    let mut options = walk_options(&args(Surface::Ground, 10.0)).expect("options");
+    let aligned = walk(&options, None).expect("runs");
+    let heel_strikes: Vec<_> = aligned
+        .strikes
+        .iter()
+        .filter(|s| s.first_contact != "ball")
+        .collect();
+    assert!(heel_strikes.len() >= 10);
+    for s in &heel_strikes {
+        assert!(
+            touch_fraction(s) <= 0.2,
+            "strike {} begins {:.2} into its step",
+            s.index,
+            touch_fraction(s)
+        );
+    }
+    let within = heel_strikes
+        .iter()
+        .filter(|s| s.engine_law_error <= 0.02)
+        .count();
+    assert!(
+        within * 100 >= heel_strikes.len() * 95,
+        "aligned: {within} of {} strikes within 2 %",
+        heel_strikes.len()
+    );
+
+    options.align_impacts = false;
+    let grid = walk(&options, None).expect("runs");
+    for s in grid.strikes.iter().filter(|s| s.first_contact != "ball") {
+        if touch_fraction(s) < 0.7 {
+            assert!(
+                s.engine_law_error <= 0.02,
+                "strike {} begins {:.2} into its step and is {:.1} % off",
+                s.index,
+                touch_fraction(s),
+                100.0 * s.engine_law_error
+            );
         }
     }
 }

@@ -36,8 +36,11 @@ pub struct World {
     model: Model,
     front: Side,
     settings: EngineSettings,
-    /// Steps taken; the time is steps × dt (no accumulated rounding).
+    /// Full steps taken; the time is steps × dt plus the short steps (no accumulated rounding
+    /// of dt).
     steps: u64,
+    /// Total length of the short steps taken by [`World::step_short`], s.
+    short_steps_s: f64,
     last_drive_impulse: f64,
     /// Torque on each segment about its proximal joint (−τ on the parent), N·m, [`SegmentId::ALL`]
     /// order (the trunk's entry is unused); held until changed.
@@ -201,6 +204,7 @@ impl World {
             front,
             settings: *settings,
             steps: 0,
+            short_steps_s: 0.0,
             last_drive_impulse: 0.0,
             joint_torques: [0.0; 7],
         };
@@ -232,7 +236,22 @@ impl World {
     /// Advances one step of `dt_s`: belt drive force from the current belt velocity, then
     /// rapier's step.
     pub fn step(&mut self) {
-        let dt = self.settings.dt_s;
+        self.advance(self.settings.dt_s);
+        self.steps += 1;
+    }
+
+    /// Advances one shorter step of `dt_s` (0 < `dt_s` < the settings' dt). The walk uses it to
+    /// bring a falling heel to the surface at the end of a step, so that its impact begins at the
+    /// start of the next full step instead of within its last substep (docs/engine.md).
+    pub fn step_short(&mut self, dt_s: f64) {
+        debug_assert!(dt_s > 0.0 && dt_s < self.settings.dt_s);
+        self.physics.integration_parameters.dt = dt_s;
+        self.advance(dt_s);
+        self.physics.integration_parameters.dt = self.settings.dt_s;
+        self.short_steps_s += dt_s;
+    }
+
+    fn advance(&mut self, dt: f64) {
         self.last_drive_impulse = 0.0;
         if let (Some(drive), Some(belt)) = (self.drive.as_mut(), self.surface.belt) {
             let v = self
@@ -258,7 +277,6 @@ impl World {
         }
         self.physics.step_with_events(&self.hooks, &());
         self.refresh();
-        self.steps += 1;
     }
 
     /// Sets the joint torques applied from the next step on: τ (N·m, CCW +) on the segment about
@@ -285,7 +303,7 @@ impl World {
 
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
-        self.steps as f64 * self.settings.dt_s
+        self.steps as f64 * self.settings.dt_s + self.short_steps_s
     }
 
     /// The settings the world was built with.

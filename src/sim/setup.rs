@@ -141,5 +141,6 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         window_steps: a.window_steps,
         trace: a.trace,
         mcap: a.mcap,
+        align_impacts: true,
     })
 }

@@ -24,6 +24,8 @@ pub struct PreImpact {
     /// Whether the support foot's heel and ball were loaded in the step before.
     pub support_heel_loaded: bool,
     pub support_ball_loaded: bool,
+    /// Height of the striking heel's contact sphere above the surface, m.
+    pub heel_gap_m: f64,
 }
 
 /// One law's prediction at a strike.
@@ -54,6 +56,9 @@ pub struct StrikeRecord {
     /// Which support-foot points carried load just before (the closed form pins the ball).
     pub support_heel_loaded: bool,
     pub support_ball_loaded: bool,
+    /// Height of the striking heel's contact sphere above the surface before the impact step, m:
+    /// where in the step the engine's contact begins (the closed form's impact is instantaneous).
+    pub heel_gap_m: f64,
     /// Closed form, by law.
     pub laws: BTreeMap<String, LawRecord>,
     /// Which points of the striking foot carried load in the first step: `heel`, `ball` or
@@ -115,6 +120,7 @@ pub fn analyse_strike(
         posture_deg,
         support_heel_loaded: pre.support_heel_loaded,
         support_ball_loaded: pre.support_ball_loaded,
+        heel_gap_m: pre.heel_gap_m,
         laws: records,
         first_contact: String::new(),
         engine_heel_impulse: [0.0, 0.0],

@@ -42,6 +42,9 @@ pub struct WalkOptions {
     pub trace: bool,
     /// Write `run.mcap` into the output folder.
     pub mcap: bool,
+    /// Bring a falling heel to the surface with a short step before its impact step, so that the
+    /// engine's impact begins at the start of a step (see `docs/engine.md`).
+    pub align_impacts: bool,
 }
 
 /// How a run ended.
@@ -185,6 +188,28 @@ fn fall_cause(world: &World, stalled_s: f64, start_hip_height: f64) -> Option<St
     None
 }
 
+/// Length of the impact step, as a fraction of dt. The engine resolves an impact within one step
+/// whatever its length, but the step also carries dt of gravity and joint torques, whose share
+/// on the heel (~1 % of the heel impulse at 0.5 ms) the closed form's instantaneous impact does
+/// not have.
+const IMPACT_STEP_FRACTION: f64 = 0.2;
+/// Where in the impact step the aligned heel touches (its gap over |v_y| times the step): early,
+/// because rapier cuts the friction impulse short of a contact that begins in the last substep.
+const ALIGNED_FRACTION: f64 = 0.1;
+
+/// Fraction of a step of `dt` after which the heel's contact sphere of a foot in the air reaches
+/// the surface (the line y = 0) at its present vertical velocity; None if it does not within this
+/// step or just after it (where the step's acceleration may still bring it down).
+fn heel_touch_fraction(world: &World, side: Side, dt: f64) -> Option<f64> {
+    let gap = world.contact_sphere_lowest_point(side, FootPoint::Heel).y;
+    let foot = SegmentId::Foot(side);
+    let (v, omega) = world.segment_velocity(foot);
+    let r = world.point_world(foot, world.model().heel_local()) - world.com_world(foot);
+    let v_y = v.y + omega * r.x;
+    let fraction = gap / (-v_y * dt);
+    (gap > 0.0 && v_y < 0.0 && fraction < 1.0 + ALIGNED_FRACTION).then_some(fraction)
+}
+
 /// Runs a walk; writes `run.json` and `strikes.jsonl` into `out` when given.
 pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let o = options;
@@ -237,7 +262,11 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let sample_every = ((0.005 / dt).round() as usize).max(1);
     let trace_every = ((0.02 / dt).round() as usize).max(1);
 
-    for step in 0..steps {
+    // Short aligning steps move the clock off the dt grid: run until the duration is reached.
+    for step in 0usize.. {
+        if world.time_s() > o.duration_s - 0.5 * dt {
+            break;
+        }
         let mut state = body_state(&world);
         for (leg, side) in SIDES.into_iter().enumerate() {
             state.legs[leg].touchdown = foot_normal_impulse(&world, side) > 0.0;
@@ -340,6 +369,29 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             world.set_joint_torque(SegmentId::Shank(side), torques.legs[leg][1]);
             world.set_joint_torque(SegmentId::Foot(side), torques.legs[leg][2]);
         }
+        let mut step_dt = dt;
+        if o.align_impacts {
+            // Event location: a heel that would touch within this step is first brought to the
+            // surface by a short lead step, then struck in a short impact step that begins with
+            // the contact (see `heel_touch_fraction` and docs/engine.md).
+            let touch = SIDES
+                .into_iter()
+                .enumerate()
+                .filter(|&(leg, _)| !state.legs[leg].touchdown)
+                .filter_map(|(_, side)| heel_touch_fraction(&world, side, dt))
+                .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.min(f))));
+            if let Some(f) = touch {
+                step_dt = IMPACT_STEP_FRACTION * dt;
+                let lead = f * dt - ALIGNED_FRACTION * step_dt;
+                if lead > 0.0 {
+                    world.step_short(lead);
+                    right_grf.push((
+                        world.time_s(),
+                        foot_normal_impulse(&world, Side::Right) / lead,
+                    ));
+                }
+            }
+        }
         previous = Some(SIDES.map(|front| {
             let support = front.other();
             PreImpact {
@@ -349,12 +401,18 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 heel_velocity: foot_point_velocity(&world, front, FootPoint::Heel),
                 support_heel_loaded: world.contact_impulse(support, FootPoint::Heel).normal > 0.0,
                 support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
+                // The surface is the line y = 0.
+                heel_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Heel).y,
             }
         }));
-        world.step();
+        if step_dt < dt {
+            world.step_short(step_dt);
+        } else {
+            world.step();
+        }
         right_grf.push((
             world.time_s(),
-            foot_normal_impulse(&world, Side::Right) / dt,
+            foot_normal_impulse(&world, Side::Right) / step_dt,
         ));
         if let Some(log) = log.as_mut() {
             log.after_step(&world)?;
