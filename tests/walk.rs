@@ -78,6 +78,7 @@ fn every_recorded_strike_is_complete() {
                 }
             }
             assert!(s.window_steps >= 1);
+            assert!(s.impact_step_s > 0.0 && s.impact_step_s <= 5e-4);
             assert!(["heel", "ball", "both"].contains(&s.first_contact.as_str()));
             if s.first_contact != "ball" {
                 assert!(
@@ -197,9 +198,9 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
 /// then every strike agrees.
 #[test]
 fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
-    let dt = 5e-4;
-    let touch_fraction =
-        |s: &heelstrike::sim::StrikeRecord| s.heel_gap_m / (-s.heel_velocity_m_per_s[1] * dt);
+    let touch_fraction = |s: &heelstrike::sim::StrikeRecord| {
+        s.heel_gap_m / (-s.heel_velocity_m_per_s[1] * s.impact_step_s)
+    };
     let mut options = walk_options(&args(Surface::Ground, 10.0)).expect("options");
     let aligned = walk(&options, None).expect("runs");
     let heel_strikes: Vec<_> = aligned
@@ -228,6 +229,14 @@ fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
 
     options.align_impacts = false;
     let grid = walk(&options, None).expect("runs");
+    let outside = &grid.summary.strikes_outside_2_percent;
+    assert_eq!(
+        outside.len(),
+        grid.summary.strikes - grid.summary.strikes_within_2_percent
+    );
+    for d in outside {
+        assert_ne!(d.cause, "not identified", "strike {}", d.index);
+    }
     for s in grid.strikes.iter().filter(|s| s.first_contact != "ball") {
         if touch_fraction(s) < 0.7 {
             assert!(

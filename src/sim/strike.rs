@@ -9,6 +9,14 @@ use nalgebra::Vector2;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
+/// A strike agrees with the closed form when its engine heel impulse is within this fraction of
+/// the `engine` law's (the 2 %).
+pub const AGREEMENT_TOLERANCE: f64 = 0.02;
+
+/// Fraction of the impact step after which a heel contact begins late enough for rapier to cut
+/// its friction short (its last substep at 4 substeps; docs/engine.md).
+const LATE_CONTACT_FRACTION: f64 = 0.75;
+
 /// The engine's pre-impact state of a strike, taken before the step in which the heel first
 /// carried load.
 #[derive(Debug, Clone, Copy)]
@@ -71,6 +79,8 @@ pub struct StrikeRecord {
     pub engine_support_impulse: [f64; 2],
     /// Steps in the impact window.
     pub window_steps: usize,
+    /// Length of the impact step (the first of the window), s.
+    pub impact_step_s: f64,
     /// |engine − `engine` law| / |`engine` law| of the heel impulse vector.
     pub engine_law_error: f64,
     /// Impulse measure of the whole stack (eq 25).
@@ -126,12 +136,54 @@ pub fn analyse_strike(
         engine_heel_impulse: [0.0, 0.0],
         engine_support_impulse: [0.0, 0.0],
         window_steps: 0,
+        impact_step_s: f64::NAN,
         engine_law_error: f64::NAN,
         impulse_measure: stack_measure(&system.internal_map),
     }
 }
 
+/// A strike outside the agreement tolerance, with the reason found for it.
+#[derive(Debug, Clone, Serialize)]
+pub struct Disagreement {
+    pub index: usize,
+    pub time_s: f64,
+    pub foot: Side,
+    /// |engine − `engine` law| / |`engine` law|.
+    pub error: f64,
+    pub cause: &'static str,
+}
+
 impl StrikeRecord {
+    /// Why the engine's heel impulse departs from the `engine` law by more than
+    /// [`AGREEMENT_TOLERANCE`], from what the record shows of the engine's impact; None when it
+    /// agrees. `friction` is the contacts' μ.
+    pub fn disagreement(&self, friction: f64) -> Option<Disagreement> {
+        if self.engine_law_error <= AGREEMENT_TOLERANCE {
+            return None;
+        }
+        let [support_t, support_n] = self.engine_support_impulse;
+        let touch_fraction =
+            self.heel_gap_m / (-self.heel_velocity_m_per_s[1] * self.impact_step_s);
+        let cause = if self.first_contact == "ball" {
+            "toe strike: the ball landed first and the heel carried no impulse in the impact step"
+        } else if support_n <= 0.0 {
+            "the support foot left the surface during the impact (the closed form pins it)"
+        } else if support_t.abs() >= 0.99 * friction * support_n {
+            "the support foot slid during the impact, |F_t| = μ·F_n (the closed form pins it)"
+        } else if touch_fraction > LATE_CONTACT_FRACTION {
+            "the heel touched in the last part of its step, where the engine cuts friction short"
+        } else {
+            "not identified"
+        };
+        Some(Disagreement {
+            index: self.index,
+            time_s: self.time_s,
+            foot: self.foot,
+            error: self.engine_law_error,
+            cause,
+        })
+    }
+
     /// Fills in the engine's impulse over the window and its error against the `engine` law.
     pub fn finish(&mut self, engine_heel_impulse: Vector2<f64>, window_steps: usize) {
         self.engine_heel_impulse = [engine_heel_impulse.x, engine_heel_impulse.y];

@@ -5,7 +5,7 @@ use super::log::WalkLog;
 use super::state::{
     SIDES, body_state, centre_of_mass, foot_normal_impulse, foot_point_velocity, posture_of,
 };
-use super::strike::{PreImpact, StrikeRecord, analyse_strike};
+use super::strike::{AGREEMENT_TOLERANCE, Disagreement, PreImpact, StrikeRecord, analyse_strike};
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SurfaceSpec, World};
 use crate::error::{Error, Result};
 use crate::gait::{Controller, Gait, LegMode};
@@ -76,6 +76,8 @@ pub struct RunSummary {
     pub strikes: usize,
     /// Strikes whose heel impulse is within 2 % of the `engine` law.
     pub strikes_within_2_percent: usize,
+    /// The other strikes, each with its cause.
+    pub strikes_outside_2_percent: Vec<Disagreement>,
     pub cadence_steps_per_min: f64,
     pub realism: Option<Realism>,
     /// Vertical ground reaction under the right foot over its stances, in body weights.
@@ -262,6 +264,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let sample_every = ((0.005 / dt).round() as usize).max(1);
     let trace_every = ((0.02 / dt).round() as usize).max(1);
 
+    let mut last_step_dt = dt;
     // Short aligning steps move the clock off the dt grid: run until the duration is reached.
     for step in 0usize.. {
         if world.time_s() > o.duration_s - 0.5 * dt {
@@ -298,6 +301,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                     &o.laws,
                 );
                 strikes.push(record);
+                strikes[index].impact_step_s = last_step_dt;
                 let heel = world.contact_impulse(side, FootPoint::Heel).normal > 0.0;
                 let ball = world.contact_impulse(side, FootPoint::Ball).normal > 0.0;
                 strikes[index].first_contact = match (heel, ball) {
@@ -410,6 +414,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         } else {
             world.step();
         }
+        last_step_dt = step_dt;
         right_grf.push((
             world.time_s(),
             foot_normal_impulse(&world, Side::Right) / step_dt,
@@ -447,8 +452,12 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let realism = realism(&samples, &strike_times[0]);
     let within = strikes
         .iter()
-        .filter(|s| s.engine_law_error <= 0.02)
+        .filter(|s| s.engine_law_error <= AGREEMENT_TOLERANCE)
         .count();
+    let outside: Vec<Disagreement> = strikes
+        .iter()
+        .filter_map(|s| s.disagreement(o.friction))
+        .collect();
     let summary = RunSummary {
         status,
         simulated_s,
@@ -456,6 +465,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         drift_m: drift,
         strikes: strikes.len(),
         strikes_within_2_percent: within,
+        strikes_outside_2_percent: outside,
         cadence_steps_per_min: cadence,
         realism,
         vertical_grf: grf_shape(&right_grf, &strike_times, o.model.total_mass() * 9.81),
@@ -541,6 +551,13 @@ pub fn walk_report(o: &WalkOutcome) -> String {
         s.strikes,
         s.strikes_within_2_percent
     );
+    let mut causes: std::collections::BTreeMap<&str, usize> = Default::default();
+    for d in &s.strikes_outside_2_percent {
+        *causes.entry(d.cause).or_default() += 1;
+    }
+    for (cause, n) in causes {
+        out += &format!("  {n} outside 2 %: {cause}\n");
+    }
     if let Some(g) = &s.vertical_grf {
         out += &format!(
             "  vertical GRF (right stances): first peak {:.2} BW, valley {:.2}, second peak {:.2}; \
