@@ -290,10 +290,15 @@ impl World {
         self.joint_torques[segment.index()]
     }
 
-    /// COM velocity (m/s) and angular velocity (rad/s) of a segment, world frame.
+    /// COM velocity (m/s) and angular velocity (rad/s) of a segment, world frame, from the
+    /// multibody's generalized velocity. (The link's rigid-body velocity is not it: rapier writes
+    /// it before the constraint solve, so after a step it is one solve behind; across an impact
+    /// step it misses the impact.)
     pub fn segment_velocity(&self, segment: SegmentId) -> (Vector2<f64>, f64) {
-        let rb = &self.physics.bodies[self.body.bodies[segment.index()]];
-        (to_na(rb.linvel()), rb.angvel())
+        let multibody = self.body.multibody(&self.physics);
+        let j = multibody.body_jacobian(self.body.links[segment.index()]);
+        let v = j * multibody.generalized_velocity();
+        (Vector2::new(v[0], v[1]), v[2])
     }
 
     /// The surface model.

@@ -94,3 +94,8 @@ pub fn foot_point_velocity(world: &World, side: Side, point: FootPoint) -> Vecto
     let v = j * world.generalized_velocity();
     Vector2::new(v[0], v[1]) - world.surface_velocity()
 }
+
+/// Linear momentum of every segment, [`SegmentId::ALL`] order, world frame, N·s.
+pub fn segment_momenta(world: &World) -> [Vector2<f64>; 7] {
+    SegmentId::ALL.map(|s| world.segment_velocity(s).0 * world.model().inertial(s.kind()).mass)
+}

@@ -29,6 +29,8 @@ pub struct PreImpact {
     pub posture: Posture,
     /// Striking heel velocity relative to the surface, m/s.
     pub heel_velocity: Vector2<f64>,
+    /// Linear momentum of every segment, `SegmentId::ALL` order, world frame, N·s.
+    pub segment_momentum: [Vector2<f64>; 7],
     /// Whether the support foot's heel and ball were loaded in the step before.
     pub support_heel_loaded: bool,
     pub support_ball_loaded: bool,
@@ -83,6 +85,14 @@ pub struct StrikeRecord {
     pub impact_step_s: f64,
     /// |engine − `engine` law| / |`engine` law| of the heel impulse vector.
     pub engine_law_error: f64,
+    /// The engine's internal impulse magnitude per site (`JOINTS` names), N·s: impulsive
+    /// Newton–Euler on the segments' momentum changes over the window.
+    pub engine_internal: BTreeMap<String, f64>,
+    /// |engine − `engine` law| / |`engine` law| of the internal impulse vector per site.
+    pub engine_internal_error: BTreeMap<String, f64>,
+    /// The `engine` law's internal impulse vectors, `JOINTS` order, N·s (for the errors).
+    #[serde(skip)]
+    engine_law_internal: [Vector2<f64>; 7],
     /// Impulse measure of the whole stack (eq 25).
     pub impulse_measure: f64,
 }
@@ -99,8 +109,12 @@ pub fn analyse_strike(
 ) -> StrikeRecord {
     let system = ImpactSystem::new(model, &pre.posture, surface);
     let mut records = BTreeMap::new();
+    let mut engine_law_internal = [Vector2::zeros(); 7];
     for &law in laws {
         let out = evaluate_law(&system, law, pre.heel_velocity, restitution, friction);
+        if law == Law::Engine {
+            engine_law_internal = out.internal;
+        }
         let f = out.external.vector;
         records.insert(
             law.name().to_string(),
@@ -138,6 +152,9 @@ pub fn analyse_strike(
         window_steps: 0,
         impact_step_s: f64::NAN,
         engine_law_error: f64::NAN,
+        engine_internal: BTreeMap::new(),
+        engine_internal_error: BTreeMap::new(),
+        engine_law_internal,
         impulse_measure: stack_measure(&system.internal_map),
     }
 }
@@ -184,13 +201,29 @@ impl StrikeRecord {
         })
     }
 
-    /// Fills in the engine's impulse over the window and its error against the `engine` law.
-    pub fn finish(&mut self, engine_heel_impulse: Vector2<f64>, window_steps: usize) {
+    /// Fills in the engine's heel impulse and internal impulses (`JOINTS` order) over the window
+    /// and their errors against the `engine` law.
+    pub fn finish(
+        &mut self,
+        engine_heel_impulse: Vector2<f64>,
+        window_steps: usize,
+        engine_internal: &[Vector2<f64>; 7],
+    ) {
         self.engine_heel_impulse = [engine_heel_impulse.x, engine_heel_impulse.y];
         self.window_steps = window_steps;
+        self.engine_internal = JOINTS
+            .iter()
+            .zip(engine_internal)
+            .map(|(j, v)| (j.to_string(), v.norm()))
+            .collect();
         if let Some(law) = self.laws.get(Law::Engine.name()) {
             let c = Vector2::new(law.external[0], law.external[1]);
             self.engine_law_error = (engine_heel_impulse - c).norm() / c.norm();
+            self.engine_internal_error = JOINTS
+                .iter()
+                .zip(engine_internal.iter().zip(&self.engine_law_internal))
+                .map(|(j, (e, c))| (j.to_string(), (e - c).norm() / c.norm()))
+                .collect();
         }
     }
 }

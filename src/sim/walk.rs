@@ -4,12 +4,14 @@
 use super::log::WalkLog;
 use super::state::{
     SIDES, body_state, centre_of_mass, foot_normal_impulse, foot_point_velocity, posture_of,
+    segment_momenta,
 };
 use super::strike::{AGREEMENT_TOLERANCE, Disagreement, PreImpact, StrikeRecord, analyse_strike};
+use crate::crosscheck::roles::outboard_segments;
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SurfaceSpec, World};
 use crate::error::{Error, Result};
 use crate::gait::{Controller, Gait, LegMode};
-use crate::impulse::Law;
+use crate::impulse::{JOINTS, Law};
 use crate::model::Model;
 use crate::posture::{Posture, Side};
 use crate::realism::{Agreement, Reference, agreement, normalise};
@@ -156,11 +158,71 @@ fn start_velocity(world: &World, speed: f64) -> Result<DVector<f64>> {
 }
 
 /// Contact impulse of the last step on a foot's heel and ball together, on the body, N·s.
-fn support_impulse(world: &World, side: Side) -> Vector2<f64> {
+fn foot_impulse(world: &World, side: Side) -> Vector2<f64> {
     FootPoint::ALL
         .iter()
         .map(|&p| world.contact_impulse(side, p).on_body)
         .sum()
+}
+
+/// The engine's side of a strike, summed over its impact window.
+struct ImpactWindow {
+    /// Index of the strike record.
+    index: usize,
+    front: Side,
+    /// Pre-impact time, s, and segment momenta ([`SegmentId::ALL`] order), N·s.
+    start_s: f64,
+    start_momentum: [Vector2<f64>; 7],
+    /// Contact impulses on the striking heel, the whole striking foot and the support foot, N·s.
+    heel: Vector2<f64>,
+    front_foot: Vector2<f64>,
+    support: Vector2<f64>,
+    steps: usize,
+}
+
+impl ImpactWindow {
+    fn open(index: usize, pre: &PreImpact) -> ImpactWindow {
+        ImpactWindow {
+            index,
+            front: pre.front,
+            start_s: pre.time_s,
+            start_momentum: pre.segment_momentum,
+            heel: Vector2::zeros(),
+            front_foot: Vector2::zeros(),
+            support: Vector2::zeros(),
+            steps: 0,
+        }
+    }
+
+    /// Adds the contact impulses of the step just taken.
+    fn add_step(&mut self, world: &World) {
+        self.heel += world.contact_impulse(self.front, FootPoint::Heel).on_body;
+        self.front_foot += foot_impulse(world, self.front);
+        self.support += foot_impulse(world, self.front.other());
+        self.steps += 1;
+    }
+
+    /// Fills in the record: the engine's heel and support impulses and its internal impulse at
+    /// every site by impulsive Newton–Euler on the segments' momentum changes (each segment's
+    /// weight over the window taken out; joint torques carry no linear impulse).
+    fn close(&self, world: &World, record: &mut StrikeRecord) {
+        let elapsed = world.time_s() - self.start_s;
+        let gravity = world.settings().gravity_m_per_s2;
+        let now = segment_momenta(world);
+        let change: [Vector2<f64>; 7] = std::array::from_fn(|i| {
+            let mass = world.model().inertial(SegmentId::ALL[i].kind()).mass;
+            now[i] - self.start_momentum[i] - mass * gravity * elapsed
+        });
+        let internal = JOINTS.map(|joint| {
+            outboard_segments(joint, self.front)
+                .iter()
+                .map(|s| change[s.index()])
+                .sum::<Vector2<f64>>()
+                - self.front_foot
+        });
+        record.engine_support_impulse = [self.support.x, self.support.y];
+        record.finish(self.heel, self.steps, &internal);
+    }
 }
 
 /// Why the body counts as fallen, if it does.
@@ -243,7 +305,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let steps = (o.duration_s / dt).round() as usize;
     let mut strikes: Vec<StrikeRecord> = Vec::new();
     // (record, heel impulse, support-foot impulse, steps)
-    let mut pending: Option<(usize, Vector2<f64>, Vector2<f64>, usize)> = None;
+    let mut pending: Option<ImpactWindow> = None;
     let mut previous: Option<[PreImpact; 2]> = None;
     let mut status = Status::Completed;
     let mut stalled_s = 0.0;
@@ -274,22 +336,17 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         for (leg, side) in SIDES.into_iter().enumerate() {
             state.legs[leg].touchdown = foot_normal_impulse(&world, side) > 0.0;
         }
-        if let Some((index, total, support, n)) = pending.as_mut() {
-            let front = strikes[*index].foot;
-            *total += world.contact_impulse(front, FootPoint::Heel).on_body;
-            *support += support_impulse(&world, front.other());
-            *n += 1;
-            if *n >= o.window_steps {
-                let (index, total, n) = (*index, *total, *n);
-                strikes[index].engine_support_impulse = [support.x, support.y];
-                strikes[index].finish(total, n);
+        if let Some(window) = pending.as_mut() {
+            window.add_step(&world);
+            if window.steps >= o.window_steps {
+                window.close(&world, &mut strikes[window.index]);
                 pending = None;
             }
         }
         if let Some(strike) = controller.update(&state) {
             let side = SIDES[strike.leg];
             strike_times[strike.leg].push(strike.time);
-            if let (Some(pre), None) = (previous, pending) {
+            if let (Some(pre), true) = (previous, pending.is_none()) {
                 let index = strikes.len();
                 let record = analyse_strike(
                     index,
@@ -310,13 +367,12 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                     _ => "ball",
                 }
                 .into();
-                let first = world.contact_impulse(side, FootPoint::Heel).on_body;
-                let support = support_impulse(&world, side.other());
+                let mut window = ImpactWindow::open(index, &pre[strike.leg]);
+                window.add_step(&world);
                 if o.window_steps <= 1 {
-                    strikes[index].engine_support_impulse = [support.x, support.y];
-                    strikes[index].finish(first, 1);
+                    window.close(&world, &mut strikes[index]);
                 } else {
-                    pending = Some((index, first, support, 1));
+                    pending = Some(window);
                 }
             }
         }
@@ -396,6 +452,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 }
             }
         }
+        let momenta = segment_momenta(&world);
         previous = Some(SIDES.map(|front| {
             let support = front.other();
             PreImpact {
@@ -403,6 +460,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 front,
                 posture: posture_of(&world, front),
                 heel_velocity: foot_point_velocity(&world, front, FootPoint::Heel),
+                segment_momentum: momenta,
                 support_heel_loaded: world.contact_impulse(support, FootPoint::Heel).normal > 0.0,
                 support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
                 // The surface is the line y = 0.
@@ -430,9 +488,8 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             break;
         }
     }
-    if let Some((index, total, support, n)) = pending {
-        strikes[index].engine_support_impulse = [support.x, support.y];
-        strikes[index].finish(total, n);
+    if let Some(window) = pending {
+        window.close(&world, &mut strikes[window.index]);
     }
 
     let simulated_s = world.time_s();
