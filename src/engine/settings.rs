@@ -17,6 +17,11 @@ pub struct EngineSettings {
     /// Unbiased (relax) sweeps per substep (rapier's `num_internal_stabilization_iterations`);
     /// friction is solved only in these unless `friction_in_bias_pass`.
     pub relax_iterations: usize,
+    /// Relax sweeps of an impact step taken by `World::step_impact` (a walk's heel strikes). A
+    /// sliding heel on a light belt (r = μ·|K_nt|/K_nn ≈ 0.9) is 3–6 % off its law after 8
+    /// sweeps and 32 (20 kg belt, 1.2 m/s: 34 of 141 strikes outside 2 % with 8, none with 32;
+    /// at 0.8 m/s 21 of 48 with 32, 1 of 49 with 128). One step per strike: the cost is small.
+    pub impact_relax_iterations: usize,
     /// Rapier's `friction_in_bias_pass`: also solve friction in the biased sweeps.
     pub friction_in_bias_pass: bool,
     /// Radius of the heel and ball contact spheres, m.
@@ -32,8 +37,8 @@ pub struct EngineSettings {
 }
 
 impl Default for EngineSettings {
-    /// 0.5 ms, 4 substeps of 1 biased and 8 relax sweeps, 5 mm contact spheres, standard gravity,
-    /// ordinary support contact, default drive, recycling off.
+    /// 0.5 ms, 4 substeps of 1 biased and 8 relax sweeps (128 in impact steps), 5 mm contact
+    /// spheres, standard gravity, ordinary support contact, default drive, recycling off.
     ///
     /// The relax sweeps decide a sliding heel impact: rapier solves the normal row, then the
     /// friction row against the normal impulse just found, and on a sliding contact that
@@ -48,6 +53,7 @@ impl Default for EngineSettings {
             substeps: 4,
             pgs_iterations: 1,
             relax_iterations: 8,
+            impact_relax_iterations: 128,
             friction_in_bias_pass: false,
             contact_radius_m: 0.005,
             gravity_m_per_s2: Vector2::new(0.0, -9.81),

@@ -251,6 +251,18 @@ impl World {
         self.short_steps_s += dt_s;
     }
 
+    /// A short step (as [`World::step_short`]) taken as an impact step: with
+    /// `impact_relax_iterations` relax sweeps, enough for a sliding heel whose friction sweep
+    /// converges slowly (μ·|K_nt|/K_nn near 1).
+    pub fn step_impact(&mut self, dt_s: f64) {
+        let params = &mut self.physics.integration_parameters;
+        params.num_internal_stabilization_iterations = self.settings.impact_relax_iterations;
+        self.step_short(dt_s);
+        self.physics
+            .integration_parameters
+            .num_internal_stabilization_iterations = self.settings.relax_iterations;
+    }
+
     fn advance(&mut self, dt: f64) {
         self.last_drive_impulse = 0.0;
         if let (Some(drive), Some(belt)) = (self.drive.as_mut(), self.surface.belt) {

@@ -18,6 +18,7 @@ use crate::realism::{Agreement, Reference, agreement, normalise};
 use crate::scenario::Surface;
 use nalgebra::{DMatrix, DVector, Vector2};
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
@@ -80,6 +81,9 @@ pub struct RunSummary {
     pub strikes_within_2_percent: usize,
     /// The other strikes, each with its cause.
     pub strikes_outside_2_percent: Vec<Disagreement>,
+    /// Median over heel strikes of |engine − `engine` law| / |`engine` law| of the internal
+    /// impulse, per site.
+    pub internal_error_median: BTreeMap<String, f64>,
     pub cadence_steps_per_min: f64,
     pub realism: Option<Realism>,
     /// Vertical ground reaction under the right foot over its stances, in body weights.
@@ -468,7 +472,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             }
         }));
         if step_dt < dt {
-            world.step_short(step_dt);
+            world.step_impact(step_dt);
         } else {
             world.step();
         }
@@ -523,6 +527,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         strikes: strikes.len(),
         strikes_within_2_percent: within,
         strikes_outside_2_percent: outside,
+        internal_error_median: internal_error_median(&strikes),
         cadence_steps_per_min: cadence,
         realism,
         vertical_grf: grf_shape(&right_grf, &strike_times, o.model.total_mass() * 9.81),
@@ -546,6 +551,23 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         log.finish()?;
     }
     Ok(WalkOutcome { summary, strikes })
+}
+
+/// Median internal-impulse error per site over the strikes the heel began (toe strikes left out).
+fn internal_error_median(strikes: &[StrikeRecord]) -> BTreeMap<String, f64> {
+    JOINTS
+        .iter()
+        .filter_map(|&j| {
+            let mut e: Vec<f64> = strikes
+                .iter()
+                .filter(|s| s.first_contact != "ball")
+                .filter_map(|s| s.engine_internal_error.get(j).copied())
+                .filter(|e| e.is_finite())
+                .collect();
+            e.sort_by(f64::total_cmp);
+            (!e.is_empty()).then(|| (j.to_string(), e[e.len() / 2]))
+        })
+        .collect()
 }
 
 /// Right-leg joint angles over the run's right-heel cycles against Winter's reference.
@@ -608,7 +630,18 @@ pub fn walk_report(o: &WalkOutcome) -> String {
         s.strikes,
         s.strikes_within_2_percent
     );
-    let mut causes: std::collections::BTreeMap<&str, usize> = Default::default();
+    if !s.internal_error_median.is_empty() {
+        let sites: Vec<String> = s
+            .internal_error_median
+            .iter()
+            .map(|(j, e)| format!("{j} {:.1} %", 100.0 * e))
+            .collect();
+        out += &format!(
+            "  internal impulses, engine vs law (median): {}\n",
+            sites.join(", ")
+        );
+    }
+    let mut causes: BTreeMap<&str, usize> = Default::default();
     for d in &s.strikes_outside_2_percent {
         *causes.entry(d.cause).or_default() += 1;
     }
