@@ -141,3 +141,110 @@ pub fn agreement(simulated: &[f64], reference: &[f64]) -> Agreement {
         correlation: cov / (va * vb).sqrt(),
     }
 }
+
+/// The shape of the vertical ground reaction force over a stance, mean over stances, body weights.
+#[derive(Debug, Clone, Serialize)]
+pub struct GrfShape {
+    pub stances: usize,
+    /// Largest 10 ms mean in the first half of the stance (the impact transient, the first 20 ms
+    /// after the strike, excluded), BW.
+    pub first_peak_bw: f64,
+    /// Smallest 10 ms mean between the two peaks, BW.
+    pub valley_bw: f64,
+    /// Largest 10 ms mean in the second half, BW.
+    pub second_peak_bw: f64,
+    /// Stances whose valley lies below both peaks (the two humps of walking).
+    pub two_humped: usize,
+    /// Mean stance duration, heel strike to lift-off, s.
+    pub stance_s: f64,
+}
+
+/// Impact transient left out after every strike of either foot, s.
+const TRANSIENT_S: f64 = 0.02;
+/// The foot has lifted off when it carries nothing for this long (a swing, not a bounce or a brief
+/// loss of contact within the stance), s.
+const LIFT_OFF_S: f64 = 0.05;
+/// The force is compared as means over bins of this length (a force plate's low-pass), s.
+const BIN_S: f64 = 0.01;
+
+/// Summarises one foot's vertical force (`trace`: time, N, one entry per step) over each stance
+/// that begins at one of its strikes (`own`), leaving out the impact transients (20 ms after every
+/// strike in `all`). A stance ends at lift-off: the first zero force that lasts [`LIFT_OFF_S`]; a
+/// shorter loss of contact (a bounce, the forefoot slapping down) stays within it. The peaks and
+/// the valley are taken on 10 ms means, so a single-step contact spike counts with its impulse,
+/// not its height.
+pub fn grf_shape(
+    trace: &[(f64, f64)],
+    own: &[f64],
+    all: &[f64],
+    weight_n: f64,
+) -> Option<GrfShape> {
+    let in_transient = |t: f64| all.iter().any(|&s| t >= s && t < s + TRANSIENT_S);
+    let mut shapes = Vec::new();
+    for &t0 in own {
+        let start = trace.partition_point(|(t, _)| *t < t0);
+        let mut end = None;
+        let mut zero_since = None;
+        for &(t, f) in &trace[start..] {
+            if f > 0.0 {
+                zero_since = None;
+            } else {
+                let z = *zero_since.get_or_insert(t);
+                if t - z >= LIFT_OFF_S {
+                    end = Some(z);
+                    break;
+                }
+            }
+        }
+        let Some(t1) = end else { continue };
+        let bins = ((t1 - t0) / BIN_S).floor() as usize;
+        if bins < 6 {
+            continue;
+        }
+        // 10 ms means; a bin touching an impact transient is left out.
+        let means: Vec<Option<f64>> = (0..bins)
+            .map(|k| {
+                let (a, b) = (t0 + k as f64 * BIN_S, t0 + (k + 1) as f64 * BIN_S);
+                let part: Vec<&(f64, f64)> = trace[start..]
+                    .iter()
+                    .skip_while(|(t, _)| *t < a)
+                    .take_while(|(t, _)| *t < b)
+                    .collect();
+                if part.is_empty() || part.iter().any(|(t, _)| in_transient(*t)) {
+                    None
+                } else {
+                    Some(part.iter().map(|p| p.1).sum::<f64>() / part.len() as f64)
+                }
+            })
+            .collect();
+        let mid = bins / 2;
+        let max_at = |range: std::ops::Range<usize>| {
+            range
+                .filter_map(|k| means[k].map(|f| (k, f)))
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+        };
+        let (Some((i1, p1)), Some((i2, p2))) = (max_at(0..mid), max_at(mid..bins)) else {
+            continue;
+        };
+        let valley = (i1..=i2)
+            .filter_map(|k| means[k])
+            .fold(f64::INFINITY, f64::min);
+        shapes.push((p1 / weight_n, valley / weight_n, p2 / weight_n, t1 - t0));
+    }
+    if shapes.is_empty() {
+        return None;
+    }
+    let n = shapes.len() as f64;
+    let mean = |f: fn(&(f64, f64, f64, f64)) -> f64| shapes.iter().map(f).sum::<f64>() / n;
+    Some(GrfShape {
+        stances: shapes.len(),
+        first_peak_bw: mean(|s| s.0),
+        valley_bw: mean(|s| s.1),
+        second_peak_bw: mean(|s| s.2),
+        two_humped: shapes
+            .iter()
+            .filter(|s| s.1 < 0.97 * s.0 && s.1 < 0.97 * s.2)
+            .count(),
+        stance_s: mean(|s| s.3),
+    })
+}

@@ -142,12 +142,13 @@ impl Controller {
     fn late(&self, time: f64) -> bool {
         self.gait
             .states
+            .as_ref()
             .is_some_and(|st| time - self.last_strike >= st.early_s)
     }
 
     /// SIMBICON transitions: the swing foot's touchdown (after `min_swing_s`) swaps the legs.
     fn update_states(&mut self, s: &BodyState) -> Option<Strike> {
-        let st = self.gait.states?;
+        let st = self.gait.states.as_ref()?;
         let dt = self.last_time.map_or(0.0, |t| s.time - t);
         self.last_time = Some(s.time);
         if st.lean_integral_gain != 0.0 {
@@ -174,7 +175,7 @@ impl Controller {
     /// Forward trunk lean target (rad, positive forward) with the speed regulation.
     fn lean(&self, s: &BodyState) -> f64 {
         let base = self.gait.trunk_lean_deg.to_radians();
-        match self.gait.states {
+        match &self.gait.states {
             Some(st) => {
                 let max = st.max_lean_change_deg.to_radians();
                 base + (st.lean_gain * (self.desired_speed(s) - s.com_vx)
@@ -189,7 +190,7 @@ impl Controller {
     /// feedback, torso through the stance hip.
     fn torques_states(&self, s: &BodyState) -> JointTorques {
         let g = &self.gait;
-        let st = g.states.expect("states");
+        let st = g.states.as_ref().expect("states");
         let lim = &g.torque_limits;
         let since = s.time - self.last_strike;
         let t = match st.terminal {
@@ -206,6 +207,19 @@ impl Controller {
         let d = s.com_x - s.legs[stance].ankle_x;
         let pd = |gains: super::params::Pd, target: f64, angle: f64, rate: f64, max: f64| {
             (gains.kp * (target - angle) - gains.kd * rate).clamp(-max, max)
+        };
+        // Both legs' curves run on the clock of the last strike (the stance leg's heel strike).
+        let curves = st.curves.as_ref();
+        let (stance_knee_deg, stance_ankle_deg) = match curves {
+            Some(c) => (
+                sample(&c.stance_knee_deg, since),
+                sample(&c.stance_ankle_deg, since),
+            ),
+            None => (t.stance_knee_deg, t.stance_ankle_deg),
+        };
+        let swing_ankle_deg = match curves.and_then(|c| c.swing_ankle_deg.as_ref()) {
+            Some(c) => sample(c, since),
+            None => t.swing_ankle_deg,
         };
         let mut out = JointTorques::default();
         let sw = &s.legs[swing];
@@ -230,7 +244,7 @@ impl Controller {
         );
         out.legs[swing][2] = pd(
             g.gains.ankle,
-            t.swing_ankle_deg.to_radians(),
+            swing_ankle_deg.to_radians(),
             sw.ankle,
             sw.ankle_rate,
             lim.ankle_n_m,
@@ -239,14 +253,14 @@ impl Controller {
         out.legs[stance][0] = (-torso - swing_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
         out.legs[stance][1] = pd(
             g.gains.knee,
-            -t.stance_knee_deg.to_radians(),
+            -stance_knee_deg.to_radians(),
             sl.knee,
             sl.knee_rate,
             lim.knee_n_m,
         );
         out.legs[stance][2] = pd(
             g.gains.ankle,
-            t.stance_ankle_deg.to_radians(),
+            stance_ankle_deg.to_radians(),
             sl.ankle,
             sl.ankle_rate,
             lim.ankle_n_m,

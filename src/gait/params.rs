@@ -70,7 +70,7 @@ pub struct Gait {
 /// strike), which is the next strike; with a `terminal` state, `late` lasts `late_s` and
 /// `terminal` runs until the touchdown. Angles are clinical degrees (hip flexion +, knee flexion +,
 /// ankle dorsiflexion +); the swing hip is a world-frame thigh angle, the others are relative.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct States {
     /// Duration of the early-swing state, s.
@@ -97,6 +97,28 @@ pub struct States {
     /// Duration of the late state when a terminal state follows, s.
     #[serde(default)]
     pub late_s: f64,
+    /// Optional targets as curves over the time since the last heel strike; when given they
+    /// replace the states' constant targets of the same joints.
+    #[serde(default)]
+    pub curves: Option<StateCurves>,
+}
+
+/// Targets over the time since the last heel strike, which is the start of the stance leg's stance
+/// and of the swing leg's swing: `[seconds, clinical degrees]` pairs, times strictly increasing
+/// from 0, linear in between and held after the last point. With them the stance leg can flex its
+/// knee in loading response, extend it in mid-stance and flex it again before the swing, and the
+/// swing ankle can plantarflex at lift-off and come back to neutral, instead of one target per
+/// state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateCurves {
+    /// Stance knee flexion target, degrees.
+    pub stance_knee_deg: Curve,
+    /// Stance ankle dorsiflexion target, degrees.
+    pub stance_ankle_deg: Curve,
+    /// Swing ankle dorsiflexion target, degrees (without it, the states' `swing_ankle_deg`).
+    #[serde(default)]
+    pub swing_ankle_deg: Option<Curve>,
 }
 
 /// Targets and balance gains of one SIMBICON state (degrees, clinical conventions).
@@ -239,6 +261,13 @@ impl Gait {
                     }
                 }
             }
+            if let Some(sc) = &st.curves {
+                validate_time_curve(file, "states.curves.stance_knee_deg", &sc.stance_knee_deg)?;
+                validate_time_curve(file, "states.curves.stance_ankle_deg", &sc.stance_ankle_deg)?;
+                if let Some(c) = &sc.swing_ankle_deg {
+                    validate_time_curve(file, "states.curves.swing_ankle_deg", c)?;
+                }
+            }
         }
         for &(field, curve) in curves {
             if curve.len() < 2 {
@@ -304,6 +333,48 @@ impl Gait {
         self.cycle_period_s
             * (self.reference_speed_m_per_s / speed).powf(self.period_speed_exponent)
     }
+}
+
+/// A curve over time since an event: at least one `[seconds, degrees]` point, the first at 0 s,
+/// times strictly increasing, angles within ±180°.
+fn validate_time_curve(file: &Path, field: &str, curve: &Curve) -> Result<()> {
+    let first = curve.first().ok_or_else(|| {
+        Error::invalid(
+            file,
+            field,
+            "0 points",
+            "a curve needs at least one [seconds, degrees] point",
+        )
+    })?;
+    if first[0] != 0.0 {
+        return Err(Error::invalid(
+            file,
+            format!("{field}[0][0]"),
+            first[0],
+            "the first point must be at 0 s",
+        ));
+    }
+    for (i, w) in curve.windows(2).enumerate() {
+        if w[1][0] <= w[0][0] || !w[1][0].is_finite() || w[0][0].is_nan() {
+            return Err(Error::invalid(
+                file,
+                format!("{field}[{}]", i + 1),
+                format!("[{}, {}]", w[1][0], w[1][1]),
+                "times must increase strictly",
+            ));
+        }
+    }
+    for (i, p) in curve.iter().enumerate() {
+        if !p[1].is_finite() || p[1].abs() > 180.0 {
+            return Err(Error::invalid(
+                file,
+                format!("{field}[{i}][1]"),
+                p[1],
+                "must be an angle within ±180°",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Linear interpolation of a curve at `percent` (clamped to the curve's ends).

@@ -12,7 +12,7 @@ use crate::gait::{Controller, Gait, LegMode};
 use crate::impulse::Law;
 use crate::model::Model;
 use crate::posture::{Posture, Side};
-use crate::realism::{Agreement, Reference, agreement, normalise};
+use crate::realism::{Agreement, GrfShape, Reference, agreement, grf_shape, normalise};
 use crate::scenario::Surface;
 use nalgebra::{DMatrix, DVector, Vector2};
 use serde::Serialize;
@@ -58,6 +58,8 @@ pub struct Realism {
     pub cycles: usize,
     /// Per joint (`hip`, `knee`, `ankle`), RMS difference in degrees and correlation.
     pub joints: std::collections::BTreeMap<String, Agreement>,
+    /// Per joint, the simulated mean curve at 0, 2, …, 100 % of the cycle, clinical degrees.
+    pub curves: std::collections::BTreeMap<String, Vec<f64>>,
 }
 
 /// `run.json`.
@@ -400,7 +402,16 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         strikes_within_2_percent: within,
         cadence_steps_per_min: cadence,
         realism,
-        vertical_grf: grf_shape(&right_grf, &strike_times, o.model.total_mass() * 9.81),
+        vertical_grf: {
+            let mut all: Vec<f64> = strike_times.iter().flatten().copied().collect();
+            all.sort_by(f64::total_cmp);
+            grf_shape(
+                &right_grf,
+                &strike_times[0],
+                &all,
+                o.model.total_mass() * 9.81,
+            )
+        },
         settings: RunSettings {
             model: o.model.name.clone(),
             gait: o.gait.description.clone(),
@@ -429,6 +440,7 @@ fn realism(samples: &[(f64, [[f64; 3]; 2])], right_strikes: &[f64]) -> Option<Re
     let times: Vec<f64> = samples.iter().map(|s| s.0).collect();
     let cycles = right_strikes.windows(2).count();
     let mut joints = std::collections::BTreeMap::new();
+    let mut curves = std::collections::BTreeMap::new();
     for (k, (name, refc)) in [
         ("hip", &reference.hip_deg),
         ("knee", &reference.knee_deg),
@@ -440,8 +452,13 @@ fn realism(samples: &[(f64, [[f64; 3]; 2])], right_strikes: &[f64]) -> Option<Re
         let values: Vec<f64> = samples.iter().map(|s| s.1[0][k]).collect();
         let curve = normalise(&times, &values, right_strikes)?;
         joints.insert(name.to_string(), agreement(&curve, refc));
+        curves.insert(name.to_string(), curve);
     }
-    Some(Realism { cycles, joints })
+    Some(Realism {
+        cycles,
+        joints,
+        curves,
+    })
 }
 
 fn write_outputs(dir: &Path, summary: &RunSummary, strikes: &[StrikeRecord]) -> Result<()> {
@@ -485,9 +502,9 @@ pub fn walk_report(o: &WalkOutcome) -> String {
     );
     if let Some(g) = &s.vertical_grf {
         out += &format!(
-            "  vertical GRF (right stances): first peak {:.2} BW, valley {:.2}, second peak {:.2}; \
-             {} of {} two-humped\n",
-            g.first_peak_bw, g.valley_bw, g.second_peak_bw, g.two_humped, g.stances
+            "  vertical GRF (right stances, 10 ms means): first peak {:.2} BW, valley {:.2}, \
+             second peak {:.2}; {} of {} two-humped; stance {:.2} s\n",
+            g.first_peak_bw, g.valley_bw, g.second_peak_bw, g.two_humped, g.stances, g.stance_s
         );
     }
     if let Some(r) = &s.realism {
@@ -499,78 +516,4 @@ pub fn walk_report(o: &WalkOutcome) -> String {
         }
     }
     out
-}
-
-/// The shape of the vertical ground reaction force over a stance, mean over stances, body weights.
-#[derive(Debug, Clone, Serialize)]
-pub struct GrfShape {
-    pub stances: usize,
-    /// Largest force in the first half of the loaded stance (the impact transient, the first
-    /// 20 ms after the strike, excluded), BW.
-    pub first_peak_bw: f64,
-    /// Smallest force between the two peaks, BW.
-    pub valley_bw: f64,
-    /// Largest force in the second half, BW.
-    pub second_peak_bw: f64,
-    /// Stances whose valley lies below both peaks (the two humps of walking).
-    pub two_humped: usize,
-}
-
-/// Summarises the right foot's vertical force over each stance that begins at a right strike,
-/// leaving out the impact transients (20 ms after every strike of either foot).
-fn grf_shape(trace: &[(f64, f64)], strikes: &[Vec<f64>; 2], weight_n: f64) -> Option<GrfShape> {
-    const TRANSIENT_S: f64 = 0.02;
-    let in_transient = |t: f64| {
-        strikes
-            .iter()
-            .flatten()
-            .any(|&s| t >= s && t < s + TRANSIENT_S)
-    };
-    let smooth: Vec<(f64, f64)> = trace
-        .iter()
-        .map(|&(t, f)| (t, if in_transient(t) { f64::NAN } else { f }))
-        .collect();
-    let trace = &smooth[..];
-    let mut shapes = Vec::new();
-    for &t0 in &strikes[0] {
-        let start = trace.partition_point(|(t, _)| *t < t0 + TRANSIENT_S);
-        let end = trace[start..]
-            .iter()
-            .position(|(_, f)| *f <= 0.0)
-            .map(|n| start + n)?;
-        if end < start + 20 {
-            continue;
-        }
-        let stance = &trace[start..end];
-        let mid = stance.len() / 2;
-        let max_at = |part: &[(f64, f64)]| {
-            part.iter()
-                .enumerate()
-                .filter(|(_, p)| p.1.is_finite())
-                .max_by(|a, b| a.1.1.total_cmp(&b.1.1))
-                .map(|(i, p)| (i, p.1))
-        };
-        let (i1, p1) = max_at(&stance[..mid])?;
-        let (i2, p2) = max_at(&stance[mid..])?;
-        let valley = stance[i1..=mid + i2]
-            .iter()
-            .map(|p| p.1)
-            .filter(|f| f.is_finite())
-            .fold(f64::INFINITY, f64::min);
-        shapes.push((p1 / weight_n, valley / weight_n, p2 / weight_n));
-    }
-    if shapes.is_empty() {
-        return None;
-    }
-    let n = shapes.len() as f64;
-    Some(GrfShape {
-        stances: shapes.len(),
-        first_peak_bw: shapes.iter().map(|s| s.0).sum::<f64>() / n,
-        valley_bw: shapes.iter().map(|s| s.1).sum::<f64>() / n,
-        second_peak_bw: shapes.iter().map(|s| s.2).sum::<f64>() / n,
-        two_humped: shapes
-            .iter()
-            .filter(|s| s.1 < 0.97 * s.0 && s.1 < 0.97 * s.2)
-            .count(),
-    })
 }

@@ -1,0 +1,65 @@
+//! The gait files' stance/swing curves are validated, and the vertical-GRF summary follows a
+//! stance to its lift-off through brief losses of contact.
+
+use heelstrike::gait::Gait;
+use heelstrike::realism::grf_shape;
+
+#[test]
+fn every_shipped_gait_loads() {
+    for entry in std::fs::read_dir("gaits").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml")
+            && path
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("walk"))
+        {
+            Gait::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+    }
+}
+
+#[test]
+fn a_curve_that_does_not_start_at_zero_seconds_is_rejected_by_name() {
+    let text = std::fs::read_to_string("gaits/walk_curves.toml").unwrap();
+    assert!(
+        text.contains("stance_knee_deg = [[0.0,"),
+        "the gait has stance curves"
+    );
+    let bad = text.replace("stance_knee_deg = [[0.0,", "stance_knee_deg = [[0.1,");
+    let dir = std::env::temp_dir().join(format!("heelstrike-gait-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, bad).unwrap();
+    let err = Gait::load(&file).expect_err("must be rejected").to_string();
+    assert!(err.contains("states.curves.stance_knee_deg[0][0]"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A synthetic stance of 0.6 s: two humps of 1.1 BW and a 0.8 BW valley, a 7 ms loss of contact
+/// at 0.25 s and a one-step 20 BW spike at 0.4 s, then a swing.
+#[test]
+fn grf_shape_spans_the_stance_through_a_bounce_and_averages_a_spike() {
+    let w = 800.0;
+    let dt = 5e-4;
+    let trace: Vec<(f64, f64)> = (0..2400)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let f = if t >= 0.6 || (0.25..0.257).contains(&t) {
+                0.0
+            } else if (t - 0.4).abs() < dt / 2.0 {
+                20.0 * w
+            } else {
+                let x = t / 0.6;
+                w * (0.8 + 0.3 * (2.0 * std::f64::consts::PI * x).sin().powi(2))
+            };
+            (t, f)
+        })
+        .collect();
+    let g = grf_shape(&trace, &[0.0], &[0.0], w).expect("one stance");
+    assert_eq!(g.stances, 1);
+    assert!((g.stance_s - 0.6).abs() < 2e-3, "stance {} s", g.stance_s);
+    assert!((g.first_peak_bw - 1.1).abs() < 0.02, "{g:?}");
+    // The spike adds its impulse over a 10 ms bin: 20 BW × 0.5 ms / 10 ms = 1 BW at most.
+    assert!(g.second_peak_bw < 2.2, "{g:?}");
+    assert!(g.valley_bw < 0.85, "{g:?}");
+}
