@@ -302,10 +302,18 @@ impl World {
         self.joint_torques[segment.index()]
     }
 
-    /// COM velocity (m/s) and angular velocity (rad/s) of a segment, world frame, from the
-    /// multibody's generalized velocity. (The link's rigid-body velocity is not it: rapier writes
-    /// it before the constraint solve, so after a step it is one solve behind; across an impact
-    /// step it misses the impact.)
+    /// The segment velocity as the walking controller senses it: the link's rigid-body velocity,
+    /// which rapier writes from the generalized velocity at the start of a step, so after a step
+    /// it is the velocity one step earlier (a 0.5 ms sensing delay at the default dt). The gaits
+    /// in `gaits/` were tuned with it; see `docs/walking.md` for what exact rates do.
+    pub fn sensed_segment_velocity(&self, segment: SegmentId) -> (Vector2<f64>, f64) {
+        let rb = &self.physics.bodies[self.body.bodies[segment.index()]];
+        (to_na(rb.linvel()), rb.angvel())
+    }
+
+    /// COM velocity (m/s) and angular velocity (rad/s) of a segment, world frame, now: from the
+    /// multibody's generalized velocity and the link's body Jacobian. (The link's rigid-body
+    /// velocity is one step behind, and across an impact step it misses the impact.)
     pub fn segment_velocity(&self, segment: SegmentId) -> (Vector2<f64>, f64) {
         let multibody = self.body.multibody(&self.physics);
         let j = multibody.body_jacobian(self.body.links[segment.index()]);

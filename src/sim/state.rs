@@ -8,7 +8,8 @@ use nalgebra::Vector2;
 /// The legs in controller order (0 right, 1 left).
 pub const SIDES: [Side; 2] = [Side::Right, Side::Left];
 
-/// Whole-body centre of mass position and velocity, world frame, m and m/s.
+/// Whole-body centre of mass position and velocity, world frame, m and m/s; the velocity as the
+/// controller senses it (`World::sensed_segment_velocity`, one step late).
 pub fn centre_of_mass(world: &World) -> (Vector2<f64>, Vector2<f64>) {
     let model = world.model();
     let mut p = Vector2::zeros();
@@ -17,7 +18,7 @@ pub fn centre_of_mass(world: &World) -> (Vector2<f64>, Vector2<f64>) {
     for segment in SegmentId::ALL {
         let mass = model.inertial(segment.kind()).mass;
         p += mass * world.com_world(segment);
-        v += mass * world.segment_velocity(segment).0;
+        v += mass * world.sensed_segment_velocity(segment).0;
         m += mass;
     }
     (p / m, v / m)
@@ -31,13 +32,14 @@ pub fn foot_normal_impulse(world: &World, side: Side) -> f64 {
         .sum()
 }
 
-/// The controller's view of the body after the last step. `touchdown[leg]` is set by the caller.
+/// The controller's view of the body after the last step, rates as sensed (one step late).
+/// `touchdown[leg]` is set by the caller.
 pub fn body_state(world: &World) -> BodyState {
     let (com, com_v) = centre_of_mass(world);
     let surface_v = world.surface_velocity();
     let dt = world.settings().dt_s;
     let angle = |s| world.segment_angle(s);
-    let rate = |s| world.segment_velocity(s).1;
+    let rate = |s| world.sensed_segment_velocity(s).1;
     let trunk = SegmentId::Trunk;
     let legs = SIDES.map(|side| {
         let (thigh, shank, foot) = (
