@@ -9,7 +9,8 @@ use heelstrike::impulse::analyse;
 use heelstrike::model::winter_model;
 use heelstrike::report::{analysis_table, paper_comparison};
 use heelstrike::scenario::Scenario;
-use heelstrike::sim::setup::{WalkArgs, surface_named, walk_options};
+use heelstrike::sim::setup::{StepSettings, WalkArgs, surface_named, walk_options};
+use heelstrike::sim::walk::Coarse;
 use heelstrike::sim::{walk, walk_report};
 use heelstrike::sweep::paper::walking_comparison;
 use heelstrike::sweep::walking::WalkRunner;
@@ -59,12 +60,23 @@ enum Command {
         /// Coulomb friction of the foot contacts.
         #[arg(long, default_value_t = 0.8)]
         friction: f64,
-        /// Time step, s.
-        #[arg(long, default_value_t = 5e-4)]
-        dt: f64,
-        /// Solver substeps per step.
-        #[arg(long, default_value_t = 4)]
-        substeps: usize,
+        /// Time step, s [default: 5e-4; --fast: see docs/benchmarks.md].
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Solver substeps per step [default: 4].
+        #[arg(long)]
+        substeps: Option<usize>,
+        /// Relax (unbiased) sweeps per substep [default: 8].
+        #[arg(long)]
+        relax: Option<usize>,
+        /// Steps away from heel strikes: `M,S,R` = M × dt with S substeps of R relax sweeps, or
+        /// `none` [default: the preset's].
+        #[arg(long)]
+        coarse: Option<String>,
+        /// The fast step preset (fewer steps and sweeps, larger cross-check error;
+        /// docs/benchmarks.md); --dt, --substeps, --relax override it.
+        #[arg(long)]
+        fast: bool,
         /// Steps over which the engine's heel impulse is integrated at a strike.
         #[arg(long, default_value_t = 1)]
         window_steps: usize,
@@ -202,6 +214,9 @@ enum Command {
         /// Body model for `--runner walk`.
         #[arg(long, default_value = "models/so2008.toml")]
         model: PathBuf,
+        /// `--runner walk` with `simulate --fast`'s step preset.
+        #[arg(long)]
+        fast: bool,
     },
     /// Joins the summaries of sweep folders (shards of one grid) into one.
     Merge {
@@ -251,6 +266,9 @@ fn run(cli: Cli) -> Result<()> {
             friction,
             dt,
             substeps,
+            relax,
+            coarse,
+            fast,
             window_steps,
             out,
             trace,
@@ -264,8 +282,7 @@ fn run(cli: Cli) -> Result<()> {
                 duration_s: duration,
                 restitution,
                 friction,
-                dt_s: dt,
-                substeps,
+                step: step_settings(fast, dt, substeps, relax, coarse.as_deref())?,
                 window_steps,
                 trace,
                 mcap: !no_mcap,
@@ -388,6 +405,7 @@ fn run(cli: Cli) -> Result<()> {
             runner,
             gait,
             model,
+            fast,
         } => {
             let surfaces = surfaces
                 .iter()
@@ -429,7 +447,8 @@ fn run(cli: Cli) -> Result<()> {
                     run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?
                 }
                 "walk" => {
-                    let runner = WalkRunner::new(&gait, &model);
+                    let runner = WalkRunner::new(&gait, &model)
+                        .with_step(step_settings(fast, None, None, None, None)?);
                     run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?
                 }
                 other => {
@@ -474,6 +493,50 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// The step preset (`--fast` or the default) with any of its values overridden.
+fn step_settings(
+    fast: bool,
+    dt: Option<f64>,
+    substeps: Option<usize>,
+    relax: Option<usize>,
+    coarse: Option<&str>,
+) -> Result<StepSettings> {
+    let preset = if fast {
+        StepSettings::FAST
+    } else {
+        StepSettings::DEFAULT
+    };
+    let coarse = match coarse {
+        None => preset.coarse,
+        Some("none") => None,
+        Some(text) => {
+            let bad = || Error::Argument {
+                argument: "coarse".into(),
+                value: text.into(),
+                reason: "must be none or M,S,R (three integers ≥ 1)".into(),
+            };
+            let v: Vec<usize> = text
+                .split(',')
+                .map(|x| x.trim().parse::<usize>().map_err(|_| bad()))
+                .collect::<Result<_>>()?;
+            match v[..] {
+                [m, s, r] if m >= 1 && s >= 1 && r >= 1 => Some(Coarse {
+                    multiple: u32::try_from(m).map_err(|_| bad())?,
+                    substeps: s,
+                    relax_iterations: r,
+                }),
+                _ => return Err(bad()),
+            }
+        }
+    };
+    Ok(StepSettings {
+        dt_s: dt.unwrap_or(preset.dt_s),
+        substeps: substeps.unwrap_or(preset.substeps),
+        relax_iterations: relax.unwrap_or(preset.relax_iterations),
+        coarse,
+    })
 }
 
 fn write_text(file: &Path, text: &str) -> Result<()> {

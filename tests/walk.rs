@@ -5,7 +5,7 @@
 use heelstrike::gait::params::Pd;
 use heelstrike::impulse::{JOINTS, Law};
 use heelstrike::scenario::Surface;
-use heelstrike::sim::setup::{WalkArgs, walk_options};
+use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
 use heelstrike::sim::{Status, walk};
 use std::path::Path;
 
@@ -18,8 +18,7 @@ fn args(surface: Surface, duration_s: f64) -> WalkArgs<'static> {
         duration_s,
         restitution: None,
         friction: 0.8,
-        dt_s: 5e-4,
-        substeps: 4,
+        step: StepSettings::DEFAULT,
         window_steps: 1,
         trace: false,
         mcap: false,
@@ -116,7 +115,10 @@ fn bad_walk_arguments_name_the_argument() {
         (
             "dt",
             WalkArgs {
-                dt_s: 0.1,
+                step: StepSettings {
+                    dt_s: 0.1,
+                    ..StepSettings::DEFAULT
+                },
                 ..args(Surface::Ground, 1.0)
             },
         ),

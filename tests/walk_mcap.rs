@@ -1,15 +1,16 @@
 //! A walk's MCAP log: finished under its final name (no `.tmp` left), every channel present, the
-//! force platform sampled every 1 ms of simulated time, log times = simulated time.
+//! force platform sampled every 1 ms of simulated time, log times = simulated time, one
+//! `/impacts` message per strike record at its time, valid against its schema.
 
 use heelstrike::scenario::Surface;
-use heelstrike::sim::setup::{WalkArgs, walk_options};
+use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
 use heelstrike::sim::walk;
 use std::collections::BTreeMap;
 use std::path::Path;
 
 #[test]
 fn a_walk_writes_a_finished_log_with_every_channel() {
-    let duration_s = 1.0;
+    let duration_s = 2.0;
     let options = walk_options(&WalkArgs {
         gait: Path::new("gaits/walk.toml"),
         model: Path::new("models/so2008.toml"),
@@ -18,8 +19,7 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
         duration_s,
         restitution: None,
         friction: 0.8,
-        dt_s: 5e-4,
-        substeps: 4,
+        step: StepSettings::DEFAULT,
         window_steps: 1,
         trace: false,
         mcap: true,
@@ -27,7 +27,12 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
     .expect("options");
     let dir = std::env::temp_dir().join(format!("heelstrike-walk-mcap-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    walk(&options, Some(&dir)).expect("walks");
+    let outcome = walk(&options, Some(&dir)).expect("walks");
+    assert!(outcome.strikes.len() >= 2, "strikes in {duration_s} s");
+    let schema: serde_json::Value =
+        serde_json::from_slice(heelstrike::log::Topic::Impacts.schema()).expect("schema");
+    let validator = jsonschema::validator_for(&schema).expect("a valid schema");
+    let mut impacts = Vec::new();
     assert!(
         !dir.join("run.mcap.tmp").exists(),
         "the log was renamed when finished"
@@ -44,6 +49,52 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
             let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
             assert!(v["force_y"].as_f64().expect("typed") >= 0.0);
         }
+        if m.channel.topic == "/impacts" {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
+            assert!(
+                validator.is_valid(&v),
+                "an /impacts message fits its schema: {v}"
+            );
+            impacts.push((m.log_time, v));
+        }
+    }
+    assert_eq!(
+        impacts.len(),
+        outcome.strikes.len(),
+        "one /impacts per strike"
+    );
+    for ((log_ns, v), record) in impacts.iter().zip(&outcome.strikes) {
+        assert_eq!(
+            *log_ns,
+            (record.time_s * 1e9).round() as u64,
+            "at the strike's time"
+        );
+        assert_eq!(v["strike"].as_u64(), Some(record.index as u64));
+        let engine = &v["engine"]["external"];
+        assert_eq!(engine["x"].as_f64(), Some(record.engine_heel_impulse[0]));
+        assert_eq!(engine["y"].as_f64(), Some(record.engine_heel_impulse[1]));
+        let law = &record.laws["engine"].external;
+        let logged = &v["laws"]["engine"]["external"];
+        assert_eq!(
+            logged["x"].as_f64(),
+            Some(law[0]),
+            "the record's closed form"
+        );
+        assert_eq!(logged["y"].as_f64(), Some(law[1]));
+        let error = v["cross_check"]["relative_error"]
+            .as_f64()
+            .expect("a number");
+        assert!((error - record.engine_law_error).abs() < 1e-12);
+        // The engine's front ankle impulse (momentum route over the one-step window, which also
+        // holds the step's joint torques and constraint forces) is near the closed form's.
+        let front_ankle = v["engine"]["internal"]["front_ankle"]["magnitude"]
+            .as_f64()
+            .expect("a number");
+        let closed = record.laws["engine"].internal["front_ankle"];
+        assert!(
+            (front_ankle - closed).abs() < 0.15 * closed,
+            "front ankle: engine {front_ankle} N·s, closed form {closed} N·s"
+        );
     }
     for topic in ["/joints", "/contacts", "/force_plate", "/scene", "/tf"] {
         assert!(
@@ -54,7 +105,7 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
     let samples = (duration_s / 1e-3).round() as usize;
     assert_eq!(count["/force_plate"], samples, "one sample per ms");
     assert_eq!(
-        last_plate_ns, 1_000_000_000,
+        last_plate_ns, 2_000_000_000,
         "the last sample at the end of the walk"
     );
 }

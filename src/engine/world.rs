@@ -36,8 +36,12 @@ pub struct World {
     model: Model,
     front: Side,
     settings: EngineSettings,
-    /// Steps taken; the time is steps × dt (no accumulated rounding).
-    steps: u64,
+    /// Time in units of `settings.dt_s` (no accumulated rounding).
+    ticks: u64,
+    /// Length of the next step in units of `settings.dt_s`.
+    multiple: u32,
+    /// Length of the last step, s.
+    last_step_s: f64,
     last_drive_impulse: f64,
     /// Torque on each segment about its proximal joint (−τ on the parent), N·m, [`SegmentId::ALL`]
     /// order (the trunk's entry is unused); held until changed.
@@ -200,7 +204,9 @@ impl World {
             model: model.clone(),
             front,
             settings: *settings,
-            steps: 0,
+            ticks: 0,
+            multiple: 1,
+            last_step_s: settings.dt_s,
             last_drive_impulse: 0.0,
             joint_torques: [0.0; 7],
         };
@@ -232,7 +238,7 @@ impl World {
     /// Advances one step of `dt_s`: belt drive force from the current belt velocity, then
     /// rapier's step.
     pub fn step(&mut self) {
-        let dt = self.settings.dt_s;
+        let dt = self.step_s();
         self.last_drive_impulse = 0.0;
         if let (Some(drive), Some(belt)) = (self.drive.as_mut(), self.surface.belt) {
             let v = self
@@ -258,7 +264,34 @@ impl World {
         }
         self.physics.step_with_events(&self.hooks, &());
         self.refresh();
-        self.steps += 1;
+        self.ticks += u64::from(self.multiple);
+        self.last_step_s = dt;
+    }
+
+    /// From the next step on: steps of `multiple` × `dt_s` with `substeps` substeps of
+    /// `relax_iterations` relax sweeps (the settings' values: `1, substeps, relax_iterations`).
+    pub fn set_stepping(&mut self, multiple: u32, substeps: usize, relax_iterations: usize) {
+        let multiple = multiple.max(1);
+        self.multiple = multiple;
+        let params = &mut self.physics.integration_parameters;
+        params.dt = self.settings.dt_s * f64::from(multiple);
+        params.num_solver_iterations = substeps.max(1);
+        params.num_internal_stabilization_iterations = relax_iterations;
+    }
+
+    /// Length of the next step, s.
+    pub fn step_s(&self) -> f64 {
+        self.settings.dt_s * f64::from(self.multiple)
+    }
+
+    /// Length of the last step taken, s (the contact impulses are over it).
+    pub fn last_step_s(&self) -> f64 {
+        self.last_step_s
+    }
+
+    /// Time in units of the settings' `dt_s`.
+    pub fn ticks(&self) -> u64 {
+        self.ticks
     }
 
     /// Sets the joint torques applied from the next step on: τ (N·m, CCW +) on the segment about
@@ -285,7 +318,7 @@ impl World {
 
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
-        self.steps as f64 * self.settings.dt_s
+        self.ticks as f64 * self.settings.dt_s
     }
 
     /// The settings the world was built with.

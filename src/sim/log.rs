@@ -1,11 +1,17 @@
 //! The MCAP log of a walk: `/joints`, `/contacts` and `/force_plate` every 1 ms, `/scene` and `/tf`
-//! every 20 ms, log time = simulated time. Written as `run.mcap.tmp` and renamed when the walk ends.
+//! every 20 ms, `/impacts` once per heel strike (at its pre-impact time), log time = simulated
+//! time. Written as `run.mcap.tmp` and renamed when the walk ends.
 
 use super::state::{SIDES, posture_of};
+use super::strike::StrikeRecord;
+use crate::crosscheck::roles::outboard_segments;
 use crate::engine::{FootPoint, SegmentId, World};
 use crate::error::Result;
+use crate::impulse::{ImpactSystem, JOINTS, Law};
+use crate::log::impact::{CrossCheck, EngineImpulses, Vec2};
 use crate::log::{
-    ContactPoint, ContactsMessage, ForcePlateMessage, JointState, JointsMessage, McapLog,
+    ContactPoint, ContactsMessage, ForcePlateMessage, ImpactLaws, ImpactMessage, JointImpulses,
+    JointState, JointsMessage, McapLog,
     scene::{ArrowKind, SceneArrow, SceneStyle, StickFigure, SurfaceView, scene_update},
     tf::{frame_transforms, posture_frames},
 };
@@ -21,9 +27,11 @@ pub const SCENE_PERIOD_S: f64 = 0.02;
 /// A walk's log.
 pub struct WalkLog {
     log: McapLog,
+    /// Periods in units of the world's base step.
     sample_every: u64,
     scene_every: u64,
-    steps: u64,
+    /// World ticks at the last call.
+    ticks: u64,
 }
 
 impl WalkLog {
@@ -34,27 +42,29 @@ impl WalkLog {
             log: McapLog::create(dir.join("run.mcap"))?,
             sample_every: every(SAMPLE_PERIOD_S),
             scene_every: every(SCENE_PERIOD_S),
-            steps: 0,
+            ticks: 0,
         })
     }
 
-    /// Called after every engine step.
+    /// Called after every engine step; writes the samples whose period ended in the step.
     pub fn after_step(&mut self, world: &World) -> Result<()> {
-        self.steps += 1;
+        let (before, now) = (self.ticks, world.ticks());
+        self.ticks = now;
+        let crossed = |every: u64| now / every > before / every;
         let t = world.time_s();
-        if self.steps.is_multiple_of(self.sample_every) {
+        if crossed(self.sample_every) {
             self.log.write(t, &joints(world))?;
             let (contacts, plate) = contacts(world);
             self.log.write(t, &contacts)?;
             self.log.write(t, &plate)?;
         }
-        if self.steps.is_multiple_of(self.scene_every) {
+        if crossed(self.scene_every) {
             let model = world.model();
             let posture = posture_of(world, Side::Right);
             let ball = world.foot_point_world(Side::Left, FootPoint::Ball);
             let offset = [ball.x, ball.y];
             let figure = StickFigure::from_posture(&posture.points(model), Side::Right, offset);
-            let dt = world.settings().dt_s;
+            let dt = world.last_step_s();
             let arrows: Vec<SceneArrow> = SIDES
                 .iter()
                 .flat_map(|&side| FootPoint::ALL.map(move |p| (side, p)))
@@ -83,6 +93,11 @@ impl WalkLog {
             self.log.write(t, &frame_transforms(t, &frames)?)?;
         }
         Ok(())
+    }
+
+    /// Logs a finished strike on `/impacts` at its pre-impact time.
+    pub fn impact(&mut self, message: &ImpactMessage) -> Result<()> {
+        self.log.write(message.time, message)
     }
 
     /// Finishes the log and renames it; returns its path.
@@ -128,7 +143,7 @@ fn joints(world: &World) -> JointsMessage {
 
 /// Force at every foot point and the force-platform sample (total force and centre of pressure).
 fn contacts(world: &World) -> (ContactsMessage, ForcePlateMessage) {
-    let dt = world.settings().dt_s;
+    let dt = world.last_step_s();
     let point = |side: Side, p: FootPoint| {
         let c = world.contact_impulse(side, p);
         let at = world.foot_point_world(side, p);
@@ -165,4 +180,91 @@ fn contacts(world: &World) -> (ContactsMessage, ForcePlateMessage) {
         sample_period: SAMPLE_PERIOD_S,
     };
     (m, plate)
+}
+
+/// Linear momentum of every segment, [`SegmentId::ALL`] order, N·s.
+pub fn segment_momenta(world: &World) -> [Vector2<f64>; 7] {
+    SegmentId::ALL.map(|s| world.model().inertial(s.kind()).mass * world.segment_velocity(s).0)
+}
+
+/// The closed-form side of a strike's `/impacts` message, evaluated at its pre-impact state.
+pub struct PendingImpact {
+    pub laws: ImpactLaws,
+    /// Segment momenta at the pre-impact state, N·s.
+    pub momenta: [Vector2<f64>; 7],
+}
+
+impl PendingImpact {
+    /// Evaluates every law at the strike's pre-impact posture and heel velocity.
+    pub fn new(
+        world: &World,
+        pre: &super::strike::PreImpact,
+        restitution: f64,
+        friction: f64,
+        momenta: [Vector2<f64>; 7],
+    ) -> PendingImpact {
+        let system = ImpactSystem::new(world.model(), &pre.posture, world.surface_kind());
+        PendingImpact {
+            laws: ImpactLaws::evaluate(&system, pre.heel_velocity, restitution, friction),
+            momenta,
+        }
+    }
+
+    /// The message once the strike's window (`window_s`, s) has ended in `world`. The engine's
+    /// joint impulses are the momentum change of the segments outboard of each site minus the
+    /// heel impulse and their weight over the window (so the support side carries the weight
+    /// the support foot took in the window).
+    pub fn message(
+        &self,
+        world: &World,
+        record: &StrikeRecord,
+        window_s: f64,
+        restitution: f64,
+        friction: f64,
+    ) -> ImpactMessage {
+        let after = segment_momenta(world);
+        let heel = Vector2::from(record.engine_heel_impulse);
+        let g = world.settings().gravity_m_per_s2;
+        let internal: [Vector2<f64>; 7] = std::array::from_fn(|i| {
+            outboard_segments(JOINTS[i], record.foot)
+                .iter()
+                .map(|s| {
+                    let m = world.model().inertial(s.kind()).mass;
+                    after[s.index()] - self.momenta[s.index()] - m * g * window_s
+                })
+                .sum::<Vector2<f64>>()
+                - heel
+        });
+        let surface = world.surface_kind();
+        ImpactMessage {
+            strike: record.index as u32,
+            time: record.time_s,
+            foot: match record.foot {
+                Side::Right => "right",
+                Side::Left => "left",
+            }
+            .into(),
+            surface: surface.name().into(),
+            belt_mass_kg: match surface {
+                crate::scenario::Surface::BeltInertial { mass_kg } => mass_kg,
+                _ => 0.0,
+            },
+            restitution,
+            friction,
+            heel_velocity_relative: Vec2 {
+                x: record.heel_velocity_m_per_s[0],
+                y: record.heel_velocity_m_per_s[1],
+            },
+            laws: self.laws,
+            engine: EngineImpulses {
+                external: heel.into(),
+                internal: JointImpulses::from_array(&internal),
+                window: window_s,
+            },
+            cross_check: CrossCheck {
+                law: Law::Engine.name().into(),
+                relative_error: record.engine_law_error,
+            },
+        }
+    }
 }

@@ -1,6 +1,6 @@
 //! Building a walk's options from files and command-line values, with the argument checks.
 
-use super::walk::WalkOptions;
+use super::walk::{Coarse, WalkOptions};
 use crate::engine::EngineSettings;
 use crate::error::{Error, Result};
 use crate::gait::Gait;
@@ -51,6 +51,52 @@ fn positive(argument: &str, v: f64) -> Result<()> {
     Ok(())
 }
 
+/// Time step and solver sweeps of a walk.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StepSettings {
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Solver substeps per step.
+    pub substeps: usize,
+    /// Relax (unbiased) sweeps per substep; friction is solved in these.
+    pub relax_iterations: usize,
+    /// Longer, cheaper steps away from heel strikes (the values above hold at every strike).
+    pub coarse: Option<Coarse>,
+}
+
+impl StepSettings {
+    /// The default: 0.5 ms steps of 4 substeps of 8 relax sweeps at strikes, 1 ms steps of 4
+    /// substeps of 4 sweeps away from them (docs/benchmarks.md: speed and cross-check).
+    pub const DEFAULT: StepSettings = StepSettings {
+        dt_s: 5e-4,
+        substeps: 4,
+        relax_iterations: 8,
+        coarse: Some(Coarse {
+            multiple: 2,
+            substeps: 4,
+            relax_iterations: 4,
+        }),
+    };
+    /// `--fast`: as the default at strikes, 1 ms steps of 3 substeps of 1 sweep away from them.
+    pub const FAST: StepSettings = StepSettings {
+        dt_s: 5e-4,
+        substeps: 4,
+        relax_iterations: 8,
+        coarse: Some(Coarse {
+            multiple: 2,
+            substeps: 3,
+            relax_iterations: 1,
+        }),
+    };
+    /// Every step 0.5 ms of 4 substeps of 8 relax sweeps (the cross-check's settings).
+    pub const UNIFORM: StepSettings = StepSettings {
+        dt_s: 5e-4,
+        substeps: 4,
+        relax_iterations: 8,
+        coarse: None,
+    };
+}
+
 /// Command-line values of `heelstrike simulate`.
 #[derive(Debug, Clone)]
 pub struct WalkArgs<'a> {
@@ -63,8 +109,7 @@ pub struct WalkArgs<'a> {
     /// None: the paper's value for the surface.
     pub restitution: Option<f64>,
     pub friction: f64,
-    pub dt_s: f64,
-    pub substeps: usize,
+    pub step: StepSettings,
     pub window_steps: usize,
     /// Print the controller's state every 20 ms.
     pub trace: bool,
@@ -79,11 +124,11 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
     let speed = a.speed_m_per_s.unwrap_or(gait.speed_m_per_s);
     positive("speed", speed)?;
     positive("duration", a.duration_s)?;
-    positive("dt", a.dt_s)?;
-    if a.dt_s > 0.005 {
+    positive("dt", a.step.dt_s)?;
+    if a.step.dt_s > 0.005 {
         return Err(Error::Argument {
             argument: "dt".into(),
-            value: a.dt_s.to_string(),
+            value: a.step.dt_s.to_string(),
             reason: "explicit joint torques on the light foot need dt ≤ 5 ms (≤ 0.5 ms advised)"
                 .into(),
         });
@@ -103,10 +148,13 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
             reason: "must be a finite number >= 0".into(),
         });
     }
-    if a.substeps == 0 || a.window_steps == 0 {
+    if a.step.substeps == 0 || a.step.relax_iterations == 0 || a.window_steps == 0 {
         return Err(Error::Argument {
-            argument: "substeps/window".into(),
-            value: format!("{}/{}", a.substeps, a.window_steps),
+            argument: "substeps/relax/window".into(),
+            value: format!(
+                "{}/{}/{}",
+                a.step.substeps, a.step.relax_iterations, a.window_steps
+            ),
             reason: "must be at least 1".into(),
         });
     }
@@ -118,8 +166,9 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
             reason: format!("on {}: {p}", a.model.display()),
         })?;
     let engine = EngineSettings {
-        dt_s: a.dt_s,
-        substeps: a.substeps,
+        dt_s: a.step.dt_s,
+        substeps: a.step.substeps,
+        relax_iterations: a.step.relax_iterations,
         // A contact sphere's lowest point rolls with the foot by r·Δθ from the model point it was
         // centred on at the start posture: with 5 mm spheres the left heel (centred at −23°,
         // striking at +11°) touched 2.7 mm from the model heel and its strike impulse was 10–13 %
@@ -141,5 +190,6 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         window_steps: a.window_steps,
         trace: a.trace,
         mcap: a.mcap,
+        coarse: a.step.coarse,
     })
 }

@@ -35,7 +35,7 @@ pub fn foot_normal_impulse(world: &World, side: Side) -> f64 {
 pub fn body_state(world: &World) -> BodyState {
     let (com, com_v) = centre_of_mass(world);
     let surface_v = world.surface_velocity();
-    let dt = world.settings().dt_s;
+    let dt = world.last_step_s();
     let angle = |s| world.segment_angle(s);
     let rate = |s| world.segment_velocity(s).1;
     let trunk = SegmentId::Trunk;

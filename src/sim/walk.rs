@@ -1,7 +1,7 @@
 //! A walk: the controller drives the engine body for a set time on a surface; every heel strike is
 //! analysed as it happens; the run ends completed or fallen.
 
-use super::log::WalkLog;
+use super::log::{PendingImpact, WalkLog, segment_momenta};
 use super::state::{
     SIDES, body_state, centre_of_mass, foot_normal_impulse, foot_point_velocity, posture_of,
 };
@@ -42,6 +42,35 @@ pub struct WalkOptions {
     pub trace: bool,
     /// Write `run.mcap` into the output folder.
     pub mcap: bool,
+    /// Longer, cheaper steps away from heel strikes; `None`: every step at `engine`.
+    pub coarse: Option<Coarse>,
+}
+
+/// Steps away from heel strikes: `multiple` × the engine's dt with their own solver sweeps.
+/// A step is taken at the engine's own settings instead while a foot that carried no load in
+/// the last step has its heel or ball within [`NEAR_SURFACE_M`] of the surface, and through a
+/// strike's impact window, so every impact step is at the engine's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Coarse {
+    pub multiple: u32,
+    pub substeps: usize,
+    pub relax_iterations: usize,
+}
+
+/// Height of an unloaded foot point above the surface below which steps are fine when it moves
+/// down (or is within 1 mm), m.
+pub const NEAR_SURFACE_M: f64 = 0.005;
+
+/// Whether a foot that may strike next (`feet`), unloaded in the last step, has its heel or
+/// ball within `margin` of the surface and moving towards it, or within 1 mm.
+fn touchdown_near(world: &World, feet: &[Side], margin: f64) -> bool {
+    feet.iter().any(|&side| {
+        foot_normal_impulse(world, side) <= 0.0
+            && FootPoint::ALL.iter().any(|&p| {
+                let y = world.contact_sphere_lowest_point(side, p).y;
+                y < 0.001 || (y < margin && foot_point_velocity(world, side, p).y < 0.0)
+            })
+    })
 }
 
 /// How a run ended.
@@ -92,6 +121,10 @@ pub struct RunSettings {
     pub friction: f64,
     pub dt_s: f64,
     pub substeps: usize,
+    pub relax_iterations: usize,
+    pub coarse: Option<Coarse>,
+    /// Share of the simulated time stepped at the engine's own settings (1 without `coarse`).
+    pub fine_time_fraction: f64,
     pub window_steps: usize,
 }
 
@@ -213,17 +246,21 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     }
 
     let dt = o.engine.dt_s;
-    let steps = (o.duration_s / dt).round() as usize;
+    let steps = (o.duration_s / dt).round() as u64;
+    let mut fine_ticks = 0u64;
     let mut strikes: Vec<StrikeRecord> = Vec::new();
     // (record, heel impulse, support-foot impulse, steps)
     let mut pending: Option<(usize, Vector2<f64>, Vector2<f64>, usize)> = None;
     let mut previous: Option<[PreImpact; 2]> = None;
+    // Segment momenta at `previous` and the strike whose `/impacts` message is pending (logs only).
+    let mut momenta = [Vector2::zeros(); 7];
+    let mut impact: Option<PendingImpact> = None;
     let mut status = Status::Completed;
     let mut stalled_s = 0.0;
     let mut samples: Vec<(f64, [[f64; 3]; 2])> = Vec::new();
     let mut strike_times: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let mut com_track: Vec<(f64, f64)> = Vec::new();
-    let mut right_grf: Vec<(f64, f64)> = Vec::with_capacity(steps);
+    let mut right_grf: Vec<(f64, f64)> = Vec::with_capacity(steps as usize);
     let mut log = match out {
         Some(dir) if o.mcap => {
             std::fs::create_dir_all(dir).map_err(|source| Error::Write {
@@ -234,10 +271,18 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         }
         _ => None,
     };
-    let sample_every = ((0.005 / dt).round() as usize).max(1);
-    let trace_every = ((0.02 / dt).round() as usize).max(1);
+    let sample_every = ((0.005 / dt).round() as u64).max(1);
+    let trace_every = ((0.02 / dt).round() as u64).max(1);
+    // A period of `every` ticks ended in the last step.
+    let mut last_ticks = 0u64;
+    let mut first = true;
 
-    for step in 0..steps {
+    while world.ticks() < steps {
+        let ticks = world.ticks();
+        let due = |every: u64| first || ticks / every > last_ticks / every;
+        let (sample_due, trace_due) = (due(sample_every), due(trace_every));
+        first = false;
+        last_ticks = ticks;
         let mut state = body_state(&world);
         for (leg, side) in SIDES.into_iter().enumerate() {
             state.legs[leg].touchdown = foot_normal_impulse(&world, side) > 0.0;
@@ -252,6 +297,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 strikes[index].engine_support_impulse = [support.x, support.y];
                 strikes[index].finish(total, n);
                 pending = None;
+                log_impact(&mut log, &mut impact, &world, &strikes[index], o)?;
             }
         }
         if let Some(strike) = controller.update(&state) {
@@ -269,6 +315,15 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                     &o.laws,
                 );
                 strikes.push(record);
+                if log.is_some() {
+                    impact = Some(PendingImpact::new(
+                        &world,
+                        &pre[strike.leg],
+                        o.restitution,
+                        o.friction,
+                        momenta,
+                    ));
+                }
                 let heel = world.contact_impulse(side, FootPoint::Heel).normal > 0.0;
                 let ball = world.contact_impulse(side, FootPoint::Ball).normal > 0.0;
                 strikes[index].first_contact = match (heel, ball) {
@@ -282,14 +337,19 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 if o.window_steps <= 1 {
                     strikes[index].engine_support_impulse = [support.x, support.y];
                     strikes[index].finish(first, 1);
+                    log_impact(&mut log, &mut impact, &world, &strikes[index], o)?;
                 } else {
                     pending = Some((index, first, support, 1));
                 }
             }
         }
         let both_down = SIDES.iter().all(|&s| foot_normal_impulse(&world, s) > 0.0);
-        stalled_s = if both_down { stalled_s + dt } else { 0.0 };
-        if step % sample_every == 0 {
+        stalled_s = if both_down {
+            stalled_s + world.last_step_s()
+        } else {
+            0.0
+        };
+        if sample_due {
             let (com, _) = centre_of_mass(&world);
             com_track.push((state.time, com.x));
             let legs = [0, 1].map(|l| {
@@ -310,7 +370,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             break;
         }
         let torques = controller.torques(&state);
-        if o.trace && step % trace_every == 0 {
+        if o.trace && trace_due {
             let (com, comv) = centre_of_mass(&world);
             eprintln!(
                 "t {:.3} modes {:?}/{:?} pct {:.0}/{:.0} trunk {:.1} com ({:.2},{:.2}) v {:.2} R[h {:.0} k {:.0} a {:.0}] L[h {:.0} k {:.0} a {:.0}] tau R{:?} L{:?} load {:.0}/{:.0}",
@@ -340,6 +400,9 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             world.set_joint_torque(SegmentId::Shank(side), torques.legs[leg][1]);
             world.set_joint_torque(SegmentId::Foot(side), torques.legs[leg][2]);
         }
+        if log.is_some() {
+            momenta = segment_momenta(&world);
+        }
         previous = Some(SIDES.map(|front| {
             let support = front.other();
             PreImpact {
@@ -351,10 +414,40 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
             }
         }));
+        if let Some(c) = o.coarse {
+            let m = u64::from(c.multiple);
+            // The feet whose touchdown after this coarse step the controller would take as a strike.
+            let feet: Vec<Side> = match o.gait.states {
+                Some(st) => {
+                    let last = strike_times
+                        .iter()
+                        .flatten()
+                        .fold(0.0_f64, |a, &b| a.max(b));
+                    let soon = world.time_s() + 2.0 * m as f64 * dt >= last + st.min_swing_s;
+                    (0..2)
+                        .filter(|&l| soon && controller.mode(l) == LegMode::Swing)
+                        .map(|l| SIDES[l])
+                        .collect()
+                }
+                None => SIDES.to_vec(),
+            };
+            let fine = pending.is_some()
+                || !ticks.is_multiple_of(m)
+                || ticks + m > steps
+                || touchdown_near(&world, &feet, NEAR_SURFACE_M);
+            if fine {
+                world.set_stepping(1, o.engine.substeps, o.engine.relax_iterations);
+            } else {
+                world.set_stepping(c.multiple, c.substeps, c.relax_iterations);
+            }
+        }
+        if world.step_s() == dt {
+            fine_ticks += 1;
+        }
         world.step();
         right_grf.push((
             world.time_s(),
-            foot_normal_impulse(&world, Side::Right) / dt,
+            foot_normal_impulse(&world, Side::Right) / world.last_step_s(),
         ));
         if let Some(log) = log.as_mut() {
             log.after_step(&world)?;
@@ -370,6 +463,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     if let Some((index, total, support, n)) = pending {
         strikes[index].engine_support_impulse = [support.x, support.y];
         strikes[index].finish(total, n);
+        log_impact(&mut log, &mut impact, &world, &strikes[index], o)?;
     }
 
     let simulated_s = world.time_s();
@@ -411,6 +505,13 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             friction: o.friction,
             dt_s: dt,
             substeps: o.engine.substeps,
+            relax_iterations: o.engine.relax_iterations,
+            coarse: o.coarse,
+            fine_time_fraction: if simulated_s > 0.0 {
+                fine_ticks as f64 * dt / simulated_s
+            } else {
+                1.0
+            },
             window_steps: o.window_steps,
         },
     };
@@ -421,6 +522,21 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         log.finish()?;
     }
     Ok(WalkOutcome { summary, strikes })
+}
+
+/// Writes the `/impacts` message of a strike whose window has just ended in `world`.
+fn log_impact(
+    log: &mut Option<WalkLog>,
+    impact: &mut Option<PendingImpact>,
+    world: &World,
+    record: &StrikeRecord,
+    o: &WalkOptions,
+) -> Result<()> {
+    if let (Some(log), Some(pending)) = (log.as_mut(), impact.take()) {
+        let window_s = world.time_s() - record.time_s;
+        log.impact(&pending.message(world, record, window_s, o.restitution, o.friction))?;
+    }
+    Ok(())
 }
 
 /// Right-leg joint angles over the run's right-heel cycles against Winter's reference.

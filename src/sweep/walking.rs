@@ -5,7 +5,7 @@ use super::grid::RunSpec;
 use super::runner::{LawSummary, RunOutcome, RunStatus, Runner, Stat};
 use crate::error::Result;
 use crate::impulse::{JOINTS, Law};
-use crate::sim::setup::{WalkArgs, walk_options};
+use crate::sim::setup::{StepSettings, WalkArgs, walk_options};
 use crate::sim::{Status, StrikeRecord, walk};
 use std::path::{Path, PathBuf};
 
@@ -16,8 +16,7 @@ pub struct WalkRunner {
     pub gait: PathBuf,
     pub model: PathBuf,
     pub friction: f64,
-    pub dt_s: f64,
-    pub substeps: usize,
+    pub step: StepSettings,
 }
 
 impl WalkRunner {
@@ -27,9 +26,14 @@ impl WalkRunner {
             gait: gait.to_path_buf(),
             model: model.to_path_buf(),
             friction: 0.8,
-            dt_s: 5e-4,
-            substeps: 4,
+            step: StepSettings::DEFAULT,
         }
+    }
+
+    /// The same runner with other step settings (e.g. [`StepSettings::FAST`]).
+    pub fn with_step(mut self, step: StepSettings) -> WalkRunner {
+        self.step = step;
+        self
     }
 }
 
@@ -77,12 +81,13 @@ pub fn summarise(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
 impl Runner for WalkRunner {
     fn describe(&self) -> String {
         format!(
-            "walking gait={} model={} friction={} dt={} substeps={}",
+            "walking gait={} model={} friction={} dt={} substeps={} relax={}",
             self.gait.display(),
             self.model.display(),
             self.friction,
-            self.dt_s,
-            self.substeps
+            self.step.dt_s,
+            self.step.substeps,
+            self.step.relax_iterations
         )
     }
 
@@ -95,8 +100,7 @@ impl Runner for WalkRunner {
             duration_s: spec.duration_s,
             restitution: Some(spec.restitution),
             friction: self.friction,
-            dt_s: self.dt_s,
-            substeps: self.substeps,
+            step: self.step,
             window_steps: 1,
             trace: false,
             mcap: true,
