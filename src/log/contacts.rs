@@ -28,4 +28,9 @@ pub struct ContactsMessage {
 
 impl LogMessage for ContactsMessage {
     const TOPIC: Topic = Topic::Contacts;
+
+    fn write_json(&self, out: &mut Vec<u8>) -> serde_json::Result<()> {
+        super::json::contacts(out, self);
+        Ok(())
+    }
 }

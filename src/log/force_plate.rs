@@ -24,4 +24,9 @@ pub struct ForcePlateMessage {
 
 impl LogMessage for ForcePlateMessage {
     const TOPIC: Topic = Topic::ForcePlate;
+
+    fn write_json(&self, out: &mut Vec<u8>) -> serde_json::Result<()> {
+        super::json::force_plate(out, self);
+        Ok(())
+    }
 }

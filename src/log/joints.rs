@@ -30,4 +30,9 @@ pub struct JointsMessage {
 
 impl LogMessage for JointsMessage {
     const TOPIC: Topic = Topic::Joints;
+
+    fn write_json(&self, out: &mut Vec<u8>) -> serde_json::Result<()> {
+        super::json::joints(out, self);
+        Ok(())
+    }
 }

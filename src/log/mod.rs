@@ -14,6 +14,7 @@ pub mod force_plate;
 pub mod foxglove;
 pub mod impact;
 pub mod joints;
+pub mod json;
 pub mod scene;
 pub mod tf;
 pub mod time;

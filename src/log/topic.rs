@@ -88,4 +88,9 @@ impl Topic {
 pub trait LogMessage: Serialize {
     /// The channel messages of this type go to.
     const TOPIC: Topic;
+
+    /// Appends the message's JSON to `out` (the bytes of `serde_json::to_writer`).
+    fn write_json(&self, out: &mut Vec<u8>) -> serde_json::Result<()> {
+        serde_json::to_writer(out, self)
+    }
 }

@@ -16,6 +16,9 @@ use std::path::{Path, PathBuf};
 pub const SCHEMA_ENCODING: &str = "jsonschema";
 /// Message encoding of every channel.
 pub const MESSAGE_ENCODING: &str = "json";
+/// zstd level of the chunks: zstd's fast negative level −3 (a 60 s walk: 0.5 the compression
+/// work of level 3, 1.5 times the file; docs/benchmarks.md).
+pub const ZSTD_LEVEL: i32 = -3;
 
 /// An MCAP log being written.
 pub struct McapLog {
@@ -60,6 +63,8 @@ impl McapLog {
         })?;
         let mut writer = WriteOptions::new()
             .compression(Some(Compression::Zstd))
+            // The mcap crate takes the level as u32 and hands it to zstd as i32.
+            .compression_level(ZSTD_LEVEL as u32)
             .compression_threads(0)
             .profile("")
             .library(concat!("heelstrike ", env!("CARGO_PKG_VERSION")))
@@ -94,7 +99,9 @@ impl McapLog {
     /// Logs `message` at log time `time_ns` (ns of simulated time).
     pub fn write_at<M: LogMessage>(&mut self, time_ns: u64, message: &M) -> Result<()> {
         self.buffer.clear();
-        serde_json::to_writer(&mut self.buffer, message).map_err(|e| failed(&self.temporary, e))?;
+        message
+            .write_json(&mut self.buffer)
+            .map_err(|e| failed(&self.temporary, e))?;
         let k = M::TOPIC.index();
         let header = MessageHeader {
             channel_id: self.channels[k],
