@@ -1,0 +1,47 @@
+//! A 60 s walk on the ground at 1.2 m/s (default gait), on one thread: the default step settings
+//! without and with the MCAP log, and `--fast` (docs/benchmarks.md). Ten samples of one walk each.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use heelstrike::scenario::Surface;
+use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
+use heelstrike::sim::{Status, walk};
+use std::path::Path;
+use std::time::Duration;
+
+fn walk_60_s(c: &mut Criterion) {
+    let mut group = c.benchmark_group("walk_60s_ground_1.2");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(40));
+    let dir = std::env::temp_dir().join("heelstrike-bench-walk");
+    for (name, step, mcap) in [
+        ("default, no log", StepSettings::DEFAULT, false),
+        ("default, MCAP log", StepSettings::DEFAULT, true),
+        ("fast, no log", StepSettings::FAST, false),
+    ] {
+        let options = walk_options(&WalkArgs {
+            gait: Path::new("gaits/walk.toml"),
+            model: Path::new("models/so2008.toml"),
+            surface: Surface::Ground,
+            speed_m_per_s: Some(1.2),
+            duration_s: 60.0,
+            restitution: None,
+            friction: 0.8,
+            step,
+            window_steps: 1,
+            trace: false,
+            mcap,
+        })
+        .expect("options");
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let out = walk(&options, Some(&dir)).expect("walks");
+                assert_eq!(out.summary.status, Status::Completed);
+                out.summary.strikes
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, walk_60_s);
+criterion_main!(benches);
