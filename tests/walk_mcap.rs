@@ -29,6 +29,9 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
     let _ = std::fs::remove_dir_all(&dir);
     let outcome = walk(&options, Some(&dir)).expect("walks");
     assert!(outcome.strikes.len() >= 2, "strikes in {duration_s} s");
+    let fine = outcome.summary.settings.fine_time_fraction;
+    assert!(fine > 0.0 && fine < 0.2, "share of 0.5 ms steps {fine}");
+    assert!((outcome.summary.simulated_s - duration_s).abs() < 1e-12);
     let schema: serde_json::Value =
         serde_json::from_slice(heelstrike::log::Topic::Impacts.schema()).expect("schema");
     let validator = jsonschema::validator_for(&schema).expect("a valid schema");
