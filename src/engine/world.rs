@@ -235,7 +235,7 @@ impl World {
         }
     }
 
-    /// Advances one step of `dt_s`: belt drive force from the current belt velocity, then
+    /// Advances one step of [`World::step_s`]: belt drive force from the current belt velocity, then
     /// rapier's step.
     pub fn step(&mut self) {
         let dt = self.step_s();
@@ -262,8 +262,9 @@ impl World {
                 self.physics.bodies[self.body.bodies[parent.index()]].add_torque(-tau, true);
             }
         }
+        // rapier's last substep runs the multibody's forward kinematics at the final coordinates,
+        // so link poses and body Jacobians are current here (a second pass changed no bit).
         self.physics.step_with_events(&self.hooks, &());
-        self.refresh();
         self.ticks += u64::from(self.multiple);
         self.last_step_s = dt;
     }
