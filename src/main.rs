@@ -60,17 +60,17 @@ enum Command {
         /// Coulomb friction of the foot contacts.
         #[arg(long, default_value_t = 0.8)]
         friction: f64,
-        /// Time step, s [default: 5e-4; --fast: see docs/benchmarks.md].
+        /// Time step around heel strikes, s [default: 5e-4].
         #[arg(long)]
         dt: Option<f64>,
-        /// Solver substeps per step [default: 4].
+        /// Solver substeps per step around heel strikes [default: 4].
         #[arg(long)]
         substeps: Option<usize>,
-        /// Relax (unbiased) sweeps per substep [default: 8].
+        /// Relax (unbiased) sweeps per substep around heel strikes [default: 8].
         #[arg(long)]
         relax: Option<usize>,
         /// Steps away from heel strikes: `M,S,R` = M × dt with S substeps of R relax sweeps, or
-        /// `none` [default: the preset's].
+        /// `none` [default: 2,4,4; --fast: 2,3,1].
         #[arg(long)]
         coarse: Option<String>,
         /// The fast step preset (fewer steps and sweeps, larger cross-check error;
