@@ -147,8 +147,8 @@ fn cadence(times: &[f64]) -> f64 {
     60.0 * (times.len() - 1) as f64 / (times[times.len() - 1] - times[0])
 }
 
-/// Ten simulated seconds at the default gait and settings (1.2 m/s, dt 0.5 ms, 4 substeps,
-/// the paper's restitution): no fall; heel strikes alternate left/right; the cadence is that of
+/// Ten simulated seconds at the default gait and settings (1.2 m/s; 0.5 ms steps of 4 substeps
+/// at strikes, 1 ms steps elsewhere; the paper's restitution): no fall; heel strikes alternate left/right; the cadence is that of
 /// human walking — between 80 and 150 steps/min (slow to fast walking; the reference gait at
 /// 1.2–1.4 m/s is 105–120, running starts near 160); the heel (or heel and ball together) lands
 /// first on at least 90 % of strikes; the speed is held within 3 % and the belt walker stays on
