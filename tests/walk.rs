@@ -3,9 +3,9 @@
 //! are errors naming the argument.
 
 use heelstrike::gait::params::Pd;
-use heelstrike::impulse::{JOINTS, Law};
+use heelstrike::impulse::{JOINTS, Law, Regime};
 use heelstrike::scenario::Surface;
-use heelstrike::sim::setup::{WalkArgs, walk_options};
+use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
 use heelstrike::sim::{Status, walk};
 use std::path::Path;
 
@@ -18,8 +18,7 @@ fn args(surface: Surface, duration_s: f64) -> WalkArgs<'static> {
         duration_s,
         restitution: None,
         friction: 0.8,
-        dt_s: 5e-4,
-        substeps: 4,
+        step: StepSettings::DEFAULT,
         window_steps: 1,
         trace: false,
         mcap: false,
@@ -117,7 +116,10 @@ fn bad_walk_arguments_name_the_argument() {
         (
             "dt",
             WalkArgs {
-                dt_s: 0.1,
+                step: StepSettings {
+                    dt_s: 0.1,
+                    ..StepSettings::DEFAULT
+                },
                 ..args(Surface::Ground, 1.0)
             },
         ),
@@ -146,8 +148,8 @@ fn cadence(times: &[f64]) -> f64 {
     60.0 * (times.len() - 1) as f64 / (times[times.len() - 1] - times[0])
 }
 
-/// Ten simulated seconds at the default gait and settings (1.2 m/s, dt 0.5 ms, 4 substeps,
-/// the paper's restitution): no fall; heel strikes alternate left/right; the cadence is that of
+/// Ten simulated seconds at the default gait and settings (1.2 m/s; 0.5 ms steps of 4 substeps
+/// at strikes, 1 ms steps elsewhere; the paper's restitution): no fall; heel strikes alternate left/right; the cadence is that of
 /// human walking — between 80 and 150 steps/min (slow to fast walking; the reference gait at
 /// 1.2–1.4 m/s is 105–120, running starts near 160); the heel (or heel and ball together) lands
 /// first on at least 90 % of strikes; the speed is held within 3 % and the belt walker stays on
@@ -237,7 +239,13 @@ fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
     for d in outside {
         assert_ne!(d.cause, "not identified", "strike {}", d.index);
     }
-    for s in grid.strikes.iter().filter(|s| s.first_contact != "ball") {
+    let sticking = |s: &&heelstrike::sim::StrikeRecord| s.laws["engine"].regime == Regime::Stick;
+    for s in grid
+        .strikes
+        .iter()
+        .filter(|s| s.first_contact != "ball")
+        .filter(sticking)
+    {
         if touch_fraction(s) < 0.7 {
             assert!(
                 s.engine_law_error <= 0.02,

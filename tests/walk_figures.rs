@@ -15,9 +15,6 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-/// Engine time step of the walks, s (the walking runner's default).
-const DT_S: f64 = 5e-4;
-
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -251,19 +248,26 @@ fn fig10_force_platform_carries_the_body_weight_and_peaks_after_the_strike() {
 }
 
 #[test]
-fn the_impact_sample_of_the_force_platform_is_the_impact_steps_contact_impulse() {
-    // When the impact step ends on a whole ms, the 1 ms sample is that step's force: × dt it is
-    // the engine's heel impulse plus the support foot's impulse of the strike record.
+fn every_impact_is_in_the_force_platform_trace() {
+    // A sample is the contact impulse summed over its 1 ms: the one whose period holds a strike's
+    // impact step carries at least that step's heel and support impulse (the other steps of the
+    // period only add load), and its force is far above body weight.
     let runs = load_runs(walks()).expect("runs");
     let mut seen = 0;
     for run in &runs {
         let bytes = std::fs::read(run.mcap()).expect("run.mcap");
-        let mut plate = std::collections::BTreeMap::new();
+        let mut plate = Vec::new();
         for message in mcap::MessageStream::new(&bytes).expect("MCAP") {
             let m = message.expect("message");
             if m.channel.topic == "/force_plate" {
                 let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
-                plate.insert(m.log_time, v["force_y"].as_f64().expect("force_y"));
+                let impulse = v["impulse_y"].as_f64().expect("impulse_y");
+                let period = v["sample_period"].as_f64().expect("sample_period");
+                assert!(
+                    (v["force_y"].as_f64().unwrap() * period - impulse).abs() < 1e-12,
+                    "force × period = impulse"
+                );
+                plate.push((m.log_time, impulse));
             }
         }
         let text = std::fs::read_to_string(run.dir.join("strikes.jsonl")).expect("strikes");
@@ -272,22 +276,22 @@ fn the_impact_sample_of_the_force_platform_is_the_impact_steps_contact_impulse()
             if r["first_contact"] != "heel" {
                 continue;
             }
-            let end_ns = ((r["time_s"].as_f64().unwrap() + DT_S) * 1e9).round() as u64;
-            let Some(force) = plate.get(&end_ns) else {
+            let end_s = r["time_s"].as_f64().unwrap() + r["impact_step_s"].as_f64().unwrap();
+            let end_ns = (end_s * 1e9).round() as u64;
+            let Some(&(_, impulse)) = plate.iter().find(|(t, _)| *t + 1 >= end_ns) else {
                 continue;
             };
-            let impulse = r["engine_heel_impulse"][1].as_f64().unwrap()
+            let impact = r["engine_heel_impulse"][1].as_f64().unwrap()
                 + r["engine_support_impulse"][1].as_f64().unwrap();
             assert!(
-                (force * DT_S - impulse).abs() < 1e-9 * impulse.abs().max(1.0),
-                "{} at {end_ns} ns: {} vs {impulse} N·s",
-                run.spec.id,
-                force * DT_S
+                impulse >= impact - 1e-9,
+                "{} at {end_ns} ns: sample {impulse} N·s < impact step {impact} N·s",
+                run.spec.id
             );
             seen += 1;
         }
     }
-    assert!(seen >= 5, "only {seen} impact steps on a whole ms");
+    assert!(seen >= 10, "only {seen} strikes");
 }
 
 #[test]

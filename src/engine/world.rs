@@ -36,11 +36,14 @@ pub struct World {
     model: Model,
     front: Side,
     settings: EngineSettings,
-    /// Full steps taken; the time is steps × dt plus the short steps (no accumulated rounding
-    /// of dt).
-    steps: u64,
+    /// Time in units of `settings.dt_s` (no accumulated rounding), plus `short_steps_s`.
+    ticks: u64,
     /// Total length of the short steps taken by [`World::step_short`], s.
     short_steps_s: f64,
+    /// Length of the next step in units of `settings.dt_s`.
+    multiple: u32,
+    /// Length of the last step, s.
+    last_step_s: f64,
     last_drive_impulse: f64,
     /// Torque on each segment about its proximal joint (−τ on the parent), N·m, [`SegmentId::ALL`]
     /// order (the trunk's entry is unused); held until changed.
@@ -203,8 +206,10 @@ impl World {
             model: model.clone(),
             front,
             settings: *settings,
-            steps: 0,
+            ticks: 0,
             short_steps_s: 0.0,
+            multiple: 1,
+            last_step_s: settings.dt_s,
             last_drive_impulse: 0.0,
             joint_torques: [0.0; 7],
         };
@@ -233,21 +238,23 @@ impl World {
         }
     }
 
-    /// Advances one step of `dt_s`: belt drive force from the current belt velocity, then
+    /// Advances one step of [`World::step_s`]: belt drive force from the current belt velocity, then
     /// rapier's step.
     pub fn step(&mut self) {
-        self.advance(self.settings.dt_s);
-        self.steps += 1;
+        let dt = self.step_s();
+        self.advance(dt);
+        self.ticks += u64::from(self.multiple);
     }
 
-    /// Advances one shorter step of `dt_s` (0 < `dt_s` < the settings' dt). The walk uses it to
-    /// bring a falling heel to the surface at the end of a step, so that its impact begins at the
-    /// start of the next full step instead of within its last substep (docs/engine.md).
+    /// Advances one step of `dt_s` off the tick grid (about the next step's length or less), with the current
+    /// solver settings. The walk uses it to bring a falling heel to the surface at the end of a
+    /// step, so that its impact begins at the start of the next one instead of within its last
+    /// substep (docs/engine.md).
     pub fn step_short(&mut self, dt_s: f64) {
-        debug_assert!(dt_s > 0.0 && dt_s < self.settings.dt_s);
+        debug_assert!(dt_s > 0.0);
         self.physics.integration_parameters.dt = dt_s;
         self.advance(dt_s);
-        self.physics.integration_parameters.dt = self.settings.dt_s;
+        self.physics.integration_parameters.dt = self.step_s();
         self.short_steps_s += dt_s;
     }
 
@@ -256,11 +263,12 @@ impl World {
     /// converges slowly (μ·|K_nt|/K_nn near 1).
     pub fn step_impact(&mut self, dt_s: f64) {
         let params = &mut self.physics.integration_parameters;
+        let relax = params.num_internal_stabilization_iterations;
         params.num_internal_stabilization_iterations = self.settings.impact_relax_iterations;
         self.step_short(dt_s);
         self.physics
             .integration_parameters
-            .num_internal_stabilization_iterations = self.settings.relax_iterations;
+            .num_internal_stabilization_iterations = relax;
     }
 
     fn advance(&mut self, dt: f64) {
@@ -287,8 +295,36 @@ impl World {
                 self.physics.bodies[self.body.bodies[parent.index()]].add_torque(-tau, true);
             }
         }
+        // rapier's last substep runs the multibody's forward kinematics at the final coordinates,
+        // so link poses and body Jacobians are current here (a second pass changed no bit).
         self.physics.step_with_events(&self.hooks, &());
-        self.refresh();
+        self.last_step_s = dt;
+    }
+
+    /// From the next step on: steps of `multiple` × `dt_s` with `substeps` substeps of
+    /// `relax_iterations` relax sweeps (the settings' values: `1, substeps, relax_iterations`).
+    pub fn set_stepping(&mut self, multiple: u32, substeps: usize, relax_iterations: usize) {
+        let multiple = multiple.max(1);
+        self.multiple = multiple;
+        let params = &mut self.physics.integration_parameters;
+        params.dt = self.settings.dt_s * f64::from(multiple);
+        params.num_solver_iterations = substeps.max(1);
+        params.num_internal_stabilization_iterations = relax_iterations;
+    }
+
+    /// Length of the next step, s.
+    pub fn step_s(&self) -> f64 {
+        self.settings.dt_s * f64::from(self.multiple)
+    }
+
+    /// Length of the last step taken, s (the contact impulses are over it).
+    pub fn last_step_s(&self) -> f64 {
+        self.last_step_s
+    }
+
+    /// Time in units of the settings' `dt_s`, short steps left out.
+    pub fn ticks(&self) -> u64 {
+        self.ticks
     }
 
     /// Sets the joint torques applied from the next step on: τ (N·m, CCW +) on the segment about
@@ -328,7 +364,7 @@ impl World {
 
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
-        self.steps as f64 * self.settings.dt_s + self.short_steps_s
+        self.ticks as f64 * self.settings.dt_s + self.short_steps_s
     }
 
     /// The settings the world was built with.

@@ -164,24 +164,28 @@ impl PlateTrace {
     }
 
     /// The samples of a 1 ms channel in the window `from_ms`…`to_ms` around `strike_s` (s), one
-    /// per 1 ms bin:
-    /// bin k (ms, `from_ms` < k ≤ `to_ms`) holds the sample taken in (k − 1, k] ms after the
-    /// strike, as (x, y) force, N. `None` if the trace does not cover the window whole.
+    /// per 1 ms bin: bin k (ms, `from_ms` < k ≤ `to_ms`) holds the sample nearest to k ms after
+    /// the strike (the samples are 1 ms apart but, after the short steps the walk takes at a
+    /// strike, not on a whole ms), as (x, y) force, N. `None` if the trace does not cover the
+    /// window whole.
     pub fn window(&self, strike_s: f64, from_ms: i32, to_ms: i32) -> Option<Vec<[f64; 2]>> {
-        let mut out = vec![[f64::NAN; 2]; (to_ms - from_ms) as usize];
-        let start = self
-            .time_s
-            .partition_point(|&t| t <= strike_s + f64::from(from_ms) * 1e-3 + 1e-9);
-        for i in start..self.time_s.len() {
-            let offset_ms = (self.time_s[i] - strike_s) / 1e-3;
-            let bin = (offset_ms - 1e-6).ceil() as i32;
-            if bin > to_ms {
-                break;
-            }
-            if bin > from_ms {
-                out[(bin - from_ms - 1) as usize] = [self.force_x_n[i], self.force_y_n[i]];
-            }
-        }
+        let t = &self.time_s;
+        let out: Vec<[f64; 2]> = ((from_ms + 1)..=to_ms)
+            .map(|k| {
+                let target = strike_s + f64::from(k) * 1e-3;
+                let after = t.partition_point(|&x| x < target);
+                let nearest = [after.checked_sub(1), (after < t.len()).then_some(after)]
+                    .into_iter()
+                    .flatten()
+                    .min_by(|&a, &b| (t[a] - target).abs().total_cmp(&(t[b] - target).abs()));
+                match nearest {
+                    Some(i) if (t[i] - target).abs() <= 1e-3 => {
+                        [self.force_x_n[i], self.force_y_n[i]]
+                    }
+                    _ => [f64::NAN; 2],
+                }
+            })
+            .collect();
         out.iter().all(|f| f[1].is_finite()).then_some(out)
     }
 }

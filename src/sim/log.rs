@@ -1,11 +1,16 @@
-//! The MCAP log of a walk: `/joints`, `/contacts` and `/force_plate` every 1 ms, `/scene` and `/tf`
-//! every 20 ms, log time = simulated time. Written as `run.mcap.tmp` and renamed when the walk ends.
+//! The MCAP log of a walk: `/joints` every 1 ms, `/contacts` and `/force_plate` as means over each
+//! 1 ms, `/scene` and `/tf` every 20 ms, `/impacts` once per heel strike (at its pre-impact time), log
+//! time = simulated time. Written as `run.mcap.tmp` and renamed when the walk ends.
 
 use super::state::{SIDES, posture_of};
+use super::strike::StrikeRecord;
 use crate::engine::{FootPoint, SegmentId, World};
 use crate::error::Result;
+use crate::impulse::{ImpactSystem, Law};
+use crate::log::impact::{CrossCheck, EngineImpulses, Vec2};
 use crate::log::{
-    ContactPoint, ContactsMessage, ForcePlateMessage, JointState, JointsMessage, McapLog,
+    ContactPoint, ContactsMessage, ForcePlateMessage, ImpactLaws, ImpactMessage, JointImpulses,
+    JointState, JointsMessage, McapLog,
     scene::{ArrowKind, SceneArrow, SceneStyle, StickFigure, SurfaceView, scene_update},
     tf::{frame_transforms, posture_frames},
 };
@@ -21,40 +26,52 @@ pub const SCENE_PERIOD_S: f64 = 0.02;
 /// A walk's log.
 pub struct WalkLog {
     log: McapLog,
-    sample_every: u64,
-    scene_every: u64,
-    steps: u64,
+    /// Sample and scene periods begun so far (⌊t / period⌋ at the last call).
+    samples: u64,
+    scenes: u64,
+    /// Contact impulses since the last sample.
+    period: PeriodSum,
+}
+
+/// Periods of `period_s` begun by time `t_s` (a step ending within 1 ns of a boundary counts as
+/// reaching it).
+fn periods(t_s: f64, period_s: f64) -> u64 {
+    ((t_s + 1e-9) / period_s).floor() as u64
 }
 
 impl WalkLog {
     /// Opens `dir/run.mcap` (as `run.mcap.tmp` until [`WalkLog::finish`]).
-    pub fn create(dir: &Path, dt_s: f64) -> Result<WalkLog> {
-        let every = |period: f64| ((period / dt_s).round() as u64).max(1);
+    pub fn create(dir: &Path) -> Result<WalkLog> {
         Ok(WalkLog {
             log: McapLog::create(dir.join("run.mcap"))?,
-            sample_every: every(SAMPLE_PERIOD_S),
-            scene_every: every(SCENE_PERIOD_S),
-            steps: 0,
+            samples: 0,
+            scenes: 0,
+            period: PeriodSum::default(),
         })
     }
 
-    /// Called after every engine step.
+    /// Called after every engine step (the walk's short lead and impact steps too); writes the
+    /// samples whose period ended in the step.
     pub fn after_step(&mut self, world: &World) -> Result<()> {
-        self.steps += 1;
         let t = world.time_s();
-        if self.steps.is_multiple_of(self.sample_every) {
+        self.period.add(world);
+        let (samples, scenes) = (periods(t, SAMPLE_PERIOD_S), periods(t, SCENE_PERIOD_S));
+        if samples > self.samples {
+            self.samples = samples;
             self.log.write(t, &joints(world))?;
-            let (contacts, plate) = contacts(world);
+            let (contacts, plate) = self.period.messages(world);
+            self.period = PeriodSum::default();
             self.log.write(t, &contacts)?;
             self.log.write(t, &plate)?;
         }
-        if self.steps.is_multiple_of(self.scene_every) {
+        if scenes > self.scenes {
+            self.scenes = scenes;
             let model = world.model();
             let posture = posture_of(world, Side::Right);
             let ball = world.foot_point_world(Side::Left, FootPoint::Ball);
             let offset = [ball.x, ball.y];
             let figure = StickFigure::from_posture(&posture.points(model), Side::Right, offset);
-            let dt = world.settings().dt_s;
+            let dt = world.last_step_s();
             let arrows: Vec<SceneArrow> = SIDES
                 .iter()
                 .flat_map(|&side| FootPoint::ALL.map(move |p| (side, p)))
@@ -83,6 +100,11 @@ impl WalkLog {
             self.log.write(t, &frame_transforms(t, &frames)?)?;
         }
         Ok(())
+    }
+
+    /// Logs a finished strike on `/impacts` at its pre-impact time.
+    pub fn impact(&mut self, message: &ImpactMessage) -> Result<()> {
+        self.log.write(message.time, message)
     }
 
     /// Finishes the log and renames it; returns its path.
@@ -126,43 +148,137 @@ fn joints(world: &World) -> JointsMessage {
     }
 }
 
-/// Force at every foot point and the force-platform sample (total force and centre of pressure).
-fn contacts(world: &World) -> (ContactsMessage, ForcePlateMessage) {
-    let dt = world.settings().dt_s;
-    let point = |side: Side, p: FootPoint| {
-        let c = world.contact_impulse(side, p);
-        let at = world.foot_point_world(side, p);
-        ContactPoint {
-            active: c.normal > 0.0,
-            force_x: c.on_body.x / dt,
-            force_y: c.on_body.y / dt,
-            x: at.x,
-            y: at.y,
+/// The foot contact points in message order.
+const POINTS: [(Side, FootPoint); 4] = [
+    (Side::Right, FootPoint::Heel),
+    (Side::Right, FootPoint::Ball),
+    (Side::Left, FootPoint::Heel),
+    (Side::Left, FootPoint::Ball),
+];
+
+/// Contact impulses summed over the steps of one sample period, so that a sample is the mean
+/// force over its period and an impact resolved within one short step is in the sample whatever
+/// the step's length (the paper's force platform integrates the same way).
+#[derive(Debug, Clone, Copy, Default)]
+struct PeriodSum {
+    /// Impulse on the body per contact point ([`POINTS`] order), N·s.
+    impulse: [Vector2<f64>; 4],
+    /// Whether the point carried load in any step of the period.
+    active: [bool; 4],
+    /// Σ x·J_y over the period and points, m·N·s (for the centre of pressure).
+    moment: f64,
+    /// Length of the period so far, s.
+    elapsed_s: f64,
+}
+
+impl PeriodSum {
+    /// Adds the contact impulses of the step just taken.
+    fn add(&mut self, world: &World) {
+        for (k, &(side, point)) in POINTS.iter().enumerate() {
+            let c = world.contact_impulse(side, point);
+            self.impulse[k] += c.on_body;
+            self.active[k] |= c.normal > 0.0;
+            self.moment += world.foot_point_world(side, point).x * c.on_body.y;
         }
-    };
-    let m = ContactsMessage {
-        heel_r: point(Side::Right, FootPoint::Heel),
-        ball_r: point(Side::Right, FootPoint::Ball),
-        heel_l: point(Side::Left, FootPoint::Heel),
-        ball_l: point(Side::Left, FootPoint::Ball),
-    };
-    let all = [m.heel_r, m.ball_r, m.heel_l, m.ball_l];
-    let fx: f64 = all.iter().map(|c| c.force_x).sum();
-    let fy: f64 = all.iter().map(|c| c.force_y).sum();
-    let loaded = fy > 0.0;
-    let cop_x = if loaded {
-        all.iter().map(|c| c.x * c.force_y).sum::<f64>() / fy
-    } else {
-        0.0
-    };
-    let plate = ForcePlateMessage {
-        force_x: fx,
-        force_y: fy,
-        loaded,
-        cop_x,
-        impulse_x: fx * SAMPLE_PERIOD_S,
-        impulse_y: fy * SAMPLE_PERIOD_S,
-        sample_period: SAMPLE_PERIOD_S,
-    };
-    (m, plate)
+        self.elapsed_s += world.last_step_s();
+    }
+
+    /// Mean force at every foot point and the force-platform sample over the period.
+    fn messages(&self, world: &World) -> (ContactsMessage, ForcePlateMessage) {
+        let period = self.elapsed_s;
+        let point = |k: usize| {
+            let (side, p) = POINTS[k];
+            let at = world.foot_point_world(side, p);
+            ContactPoint {
+                active: self.active[k],
+                force_x: self.impulse[k].x / period,
+                force_y: self.impulse[k].y / period,
+                x: at.x,
+                y: at.y,
+            }
+        };
+        let m = ContactsMessage {
+            heel_r: point(0),
+            ball_r: point(1),
+            heel_l: point(2),
+            ball_l: point(3),
+        };
+        let total: Vector2<f64> = self.impulse.iter().sum();
+        let loaded = total.y > 0.0;
+        let plate = ForcePlateMessage {
+            force_x: total.x / period,
+            force_y: total.y / period,
+            loaded,
+            cop_x: if loaded { self.moment / total.y } else { 0.0 },
+            impulse_x: total.x,
+            impulse_y: total.y,
+            sample_period: period,
+        };
+        (m, plate)
+    }
+}
+
+/// The closed-form side of a strike's `/impacts` message, evaluated at its pre-impact state.
+pub struct PendingImpact {
+    pub laws: ImpactLaws,
+}
+
+impl PendingImpact {
+    /// Evaluates every law at the strike's pre-impact posture and heel velocity.
+    pub fn new(
+        world: &World,
+        pre: &super::strike::PreImpact,
+        restitution: f64,
+        friction: f64,
+    ) -> PendingImpact {
+        let system = ImpactSystem::new(world.model(), &pre.posture, world.surface_kind());
+        PendingImpact {
+            laws: ImpactLaws::evaluate(&system, pre.heel_velocity, restitution, friction),
+        }
+    }
+
+    /// The message once the strike's record is complete (its window, `window_s` s, has ended):
+    /// the engine's heel and joint impulses are the record's.
+    pub fn message(
+        &self,
+        world: &World,
+        record: &StrikeRecord,
+        window_s: f64,
+        restitution: f64,
+        friction: f64,
+    ) -> ImpactMessage {
+        let heel = Vector2::from(record.engine_heel_impulse);
+        let internal = record.engine_internal_vectors;
+        let surface = world.surface_kind();
+        ImpactMessage {
+            strike: record.index as u32,
+            time: record.time_s,
+            foot: match record.foot {
+                Side::Right => "right",
+                Side::Left => "left",
+            }
+            .into(),
+            surface: surface.name().into(),
+            belt_mass_kg: match surface {
+                crate::scenario::Surface::BeltInertial { mass_kg } => mass_kg,
+                _ => 0.0,
+            },
+            restitution,
+            friction,
+            heel_velocity_relative: Vec2 {
+                x: record.heel_velocity_m_per_s[0],
+                y: record.heel_velocity_m_per_s[1],
+            },
+            laws: self.laws,
+            engine: EngineImpulses {
+                external: heel.into(),
+                internal: JointImpulses::from_array(&internal),
+                window: window_s,
+            },
+            cross_check: CrossCheck {
+                law: Law::Engine.name().into(),
+                relative_error: record.engine_law_error,
+            },
+        }
+    }
 }

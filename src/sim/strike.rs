@@ -93,6 +93,9 @@ pub struct StrikeRecord {
     /// The `engine` law's internal impulse vectors, `JOINTS` order, N·s (for the errors).
     #[serde(skip)]
     engine_law_internal: [Vector2<f64>; 7],
+    /// The engine's internal impulse vectors, `JOINTS` order, N·s (for the `/impacts` log).
+    #[serde(skip)]
+    pub engine_internal_vectors: [Vector2<f64>; 7],
     /// Impulse measure of the whole stack (eq 25).
     pub impulse_measure: f64,
 }
@@ -155,6 +158,7 @@ pub fn analyse_strike(
         engine_internal: BTreeMap::new(),
         engine_internal_error: BTreeMap::new(),
         engine_law_internal,
+        engine_internal_vectors: [Vector2::zeros(); 7],
         impulse_measure: stack_measure(&system.internal_map),
     }
 }
@@ -189,6 +193,8 @@ impl StrikeRecord {
             "the support foot slid during the impact, |F_t| = μ·F_n (the closed form pins it)"
         } else if touch_fraction > LATE_CONTACT_FRACTION {
             "the heel touched in the last part of its step, where the engine cuts friction short"
+        } else if self.laws[Law::Engine.name()].regime == Regime::Slide {
+            "the heel slides: rapier's friction sweep converges by μ·|K_nt|/K_nn per relax sweep"
         } else {
             "not identified"
         };
@@ -211,6 +217,7 @@ impl StrikeRecord {
     ) {
         self.engine_heel_impulse = [engine_heel_impulse.x, engine_heel_impulse.y];
         self.window_steps = window_steps;
+        self.engine_internal_vectors = *engine_internal;
         self.engine_internal = JOINTS
             .iter()
             .zip(engine_internal)

@@ -1,7 +1,7 @@
 //! A walk: the controller drives the engine body for a set time on a surface; every heel strike is
 //! analysed as it happens; the run ends completed or fallen.
 
-use super::log::WalkLog;
+use super::log::{PendingImpact, WalkLog};
 use super::state::{
     SIDES, body_state, centre_of_mass, foot_normal_impulse, foot_point_velocity, posture_of,
     segment_momenta,
@@ -48,6 +48,35 @@ pub struct WalkOptions {
     /// Bring a falling heel to the surface with a short step before its impact step, so that the
     /// engine's impact begins at the start of a step (see `docs/engine.md`).
     pub align_impacts: bool,
+    /// Longer, cheaper steps away from heel strikes; `None`: every step at `engine`.
+    pub coarse: Option<Coarse>,
+}
+
+/// Steps away from heel strikes: `multiple` × the engine's dt with their own solver sweeps.
+/// A step is taken at the engine's own settings instead while a foot that carried no load in
+/// the last step has its heel or ball within [`NEAR_SURFACE_M`] of the surface, and through a
+/// strike's impact window, so every impact step is at the engine's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Coarse {
+    pub multiple: u32,
+    pub substeps: usize,
+    pub relax_iterations: usize,
+}
+
+/// Height of an unloaded foot point above the surface below which steps are fine when it moves
+/// down (or is within 1 mm), m.
+pub const NEAR_SURFACE_M: f64 = 0.005;
+
+/// Whether a foot that may strike next (`feet`), unloaded in the last step, has its heel or
+/// ball within `margin` of the surface and moving towards it, or within 1 mm.
+fn touchdown_near(world: &World, feet: &[Side], margin: f64) -> bool {
+    feet.iter().any(|&side| {
+        foot_normal_impulse(world, side) <= 0.0
+            && FootPoint::ALL.iter().any(|&p| {
+                let y = world.contact_sphere_lowest_point(side, p).y;
+                y < 0.001 || (y < margin && foot_point_velocity(world, side, p).y < 0.0)
+            })
+    })
 }
 
 /// How a run ended.
@@ -105,6 +134,10 @@ pub struct RunSettings {
     pub friction: f64,
     pub dt_s: f64,
     pub substeps: usize,
+    pub relax_iterations: usize,
+    pub coarse: Option<Coarse>,
+    /// Share of the simulated time stepped at the engine's own settings (1 without `coarse`).
+    pub fine_time_fraction: f64,
     pub window_steps: usize,
 }
 
@@ -308,36 +341,44 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     }
 
     let dt = o.engine.dt_s;
-    let steps = (o.duration_s / dt).round() as usize;
+    let steps = (o.duration_s / dt).round() as u64;
+    let mut fine_ticks = 0u64;
     let mut strikes: Vec<StrikeRecord> = Vec::new();
     // (record, heel impulse, support-foot impulse, steps)
     let mut pending: Option<ImpactWindow> = None;
     let mut previous: Option<[PreImpact; 2]> = None;
+    // The strike whose `/impacts` message is pending (logs only).
+    let mut impact: Option<PendingImpact> = None;
     let mut status = Status::Completed;
     let mut stalled_s = 0.0;
     let mut samples: Vec<(f64, [[f64; 3]; 2])> = Vec::new();
     let mut strike_times: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let mut com_track: Vec<(f64, f64)> = Vec::new();
-    let mut right_grf: Vec<(f64, f64)> = Vec::with_capacity(steps);
+    let mut right_grf: Vec<(f64, f64)> = Vec::with_capacity(steps as usize);
     let mut log = match out {
         Some(dir) if o.mcap => {
             std::fs::create_dir_all(dir).map_err(|source| Error::Write {
                 file: dir.to_path_buf(),
                 source,
             })?;
-            Some(WalkLog::create(dir, dt)?)
+            Some(WalkLog::create(dir)?)
         }
         _ => None,
     };
-    let sample_every = ((0.005 / dt).round() as usize).max(1);
-    let trace_every = ((0.02 / dt).round() as usize).max(1);
+    let sample_every = ((0.005 / dt).round() as u64).max(1);
+    let trace_every = ((0.02 / dt).round() as u64).max(1);
+    // A period of `every` ticks ended in the last step.
+    let mut last_ticks = 0u64;
+    let mut first = true;
 
     let mut last_step_dt = dt;
-    // Short aligning steps move the clock off the dt grid: run until the duration is reached.
-    for step in 0usize.. {
-        if world.time_s() > o.duration_s - 0.5 * dt {
-            break;
-        }
+    // Short lead and impact steps move the clock off the dt grid: run until the duration.
+    while world.time_s() < o.duration_s - 0.5 * dt {
+        let ticks = world.ticks();
+        let due = |every: u64| first || ticks / every > last_ticks / every;
+        let (sample_due, trace_due) = (due(sample_every), due(trace_every));
+        first = false;
+        last_ticks = ticks;
         let mut state = body_state(&world);
         for (leg, side) in SIDES.into_iter().enumerate() {
             state.legs[leg].touchdown = foot_normal_impulse(&world, side) > 0.0;
@@ -345,8 +386,10 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         if let Some(window) = pending.as_mut() {
             window.add_step(&world);
             if window.steps >= o.window_steps {
-                window.close(&world, &mut strikes[window.index]);
+                let index = window.index;
+                window.close(&world, &mut strikes[index]);
                 pending = None;
+                log_impact(&mut log, &mut impact, &world, &strikes[index], o)?;
             }
         }
         if let Some(strike) = controller.update(&state) {
@@ -365,6 +408,14 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 );
                 strikes.push(record);
                 strikes[index].impact_step_s = last_step_dt;
+                if log.is_some() {
+                    impact = Some(PendingImpact::new(
+                        &world,
+                        &pre[strike.leg],
+                        o.restitution,
+                        o.friction,
+                    ));
+                }
                 let heel = world.contact_impulse(side, FootPoint::Heel).normal > 0.0;
                 let ball = world.contact_impulse(side, FootPoint::Ball).normal > 0.0;
                 strikes[index].first_contact = match (heel, ball) {
@@ -377,14 +428,19 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 window.add_step(&world);
                 if o.window_steps <= 1 {
                     window.close(&world, &mut strikes[index]);
+                    log_impact(&mut log, &mut impact, &world, &strikes[index], o)?;
                 } else {
                     pending = Some(window);
                 }
             }
         }
         let both_down = SIDES.iter().all(|&s| foot_normal_impulse(&world, s) > 0.0);
-        stalled_s = if both_down { stalled_s + dt } else { 0.0 };
-        if step % sample_every == 0 {
+        stalled_s = if both_down {
+            stalled_s + world.last_step_s()
+        } else {
+            0.0
+        };
+        if sample_due {
             let (com, _) = centre_of_mass(&world);
             com_track.push((state.time, com.x));
             let legs = [0, 1].map(|l| {
@@ -405,7 +461,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             break;
         }
         let torques = controller.torques(&state);
-        if o.trace && step % trace_every == 0 {
+        if o.trace && trace_due {
             let (com, comv) = centre_of_mass(&world);
             eprintln!(
                 "t {:.3} modes {:?}/{:?} pct {:.0}/{:.0} trunk {:.1} com ({:.2},{:.2}) v {:.2} R[h {:.0} k {:.0} a {:.0}] L[h {:.0} k {:.0} a {:.0}] tau R{:?} L{:?} load {:.0}/{:.0}",
@@ -435,26 +491,57 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             world.set_joint_torque(SegmentId::Shank(side), torques.legs[leg][1]);
             world.set_joint_torque(SegmentId::Foot(side), torques.legs[leg][2]);
         }
-        let mut step_dt = dt;
+        if let Some(c) = o.coarse {
+            let m = u64::from(c.multiple);
+            // The feet whose touchdown after this coarse step the controller would take as a strike.
+            let feet: Vec<Side> = match &o.gait.states {
+                Some(st) => {
+                    let last = strike_times
+                        .iter()
+                        .flatten()
+                        .fold(0.0_f64, |a, &b| a.max(b));
+                    let soon = world.time_s() + 2.0 * m as f64 * dt >= last + st.min_swing_s;
+                    (0..2)
+                        .filter(|&l| soon && controller.mode(l) == LegMode::Swing)
+                        .map(|l| SIDES[l])
+                        .collect()
+                }
+                None => SIDES.to_vec(),
+            };
+            let fine = pending.is_some()
+                || !ticks.is_multiple_of(m)
+                || world.time_s() + (m as f64 + 0.5) * dt > o.duration_s
+                || touchdown_near(&world, &feet, NEAR_SURFACE_M);
+            if fine {
+                world.set_stepping(1, o.engine.substeps, o.engine.relax_iterations);
+            } else {
+                world.set_stepping(c.multiple, c.substeps, c.relax_iterations);
+            }
+        }
+        let mut impact_step = false;
         if o.align_impacts {
-            // Event location: a heel that would touch within this step is first brought to the
-            // surface by a short lead step, then struck in a short impact step that begins with
-            // the contact (see `heel_touch_fraction` and docs/engine.md).
+            // Event location: a heel that would touch within the coming step is first brought to
+            // the surface by a short lead step, then struck in a short impact step that begins
+            // with the contact (see `heel_touch_fraction` and docs/engine.md).
+            let next = world.step_s();
             let touch = SIDES
                 .into_iter()
                 .enumerate()
                 .filter(|&(leg, _)| !state.legs[leg].touchdown)
-                .filter_map(|(_, side)| heel_touch_fraction(&world, side, dt))
+                .filter_map(|(_, side)| heel_touch_fraction(&world, side, next))
                 .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.min(f))));
             if let Some(f) = touch {
-                step_dt = IMPACT_STEP_FRACTION * dt;
-                let lead = f * dt - ALIGNED_FRACTION * step_dt;
+                impact_step = true;
+                let lead = f * next - ALIGNED_FRACTION * IMPACT_STEP_FRACTION * dt;
                 if lead > 0.0 {
                     world.step_short(lead);
                     right_grf.push((
                         world.time_s(),
                         foot_normal_impulse(&world, Side::Right) / lead,
                     ));
+                    if let Some(log) = log.as_mut() {
+                        log.after_step(&world)?;
+                    }
                 }
             }
         }
@@ -473,15 +560,18 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 heel_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Heel).y,
             }
         }));
-        if step_dt < dt {
-            world.step_impact(step_dt);
+        if impact_step {
+            world.step_impact(IMPACT_STEP_FRACTION * dt);
         } else {
+            if world.step_s() == dt {
+                fine_ticks += 1;
+            }
             world.step();
         }
-        last_step_dt = step_dt;
+        last_step_dt = world.last_step_s();
         right_grf.push((
             world.time_s(),
-            foot_normal_impulse(&world, Side::Right) / step_dt,
+            foot_normal_impulse(&world, Side::Right) / world.last_step_s(),
         ));
         if let Some(log) = log.as_mut() {
             log.after_step(&world)?;
@@ -496,6 +586,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     }
     if let Some(window) = pending {
         window.close(&world, &mut strikes[window.index]);
+        log_impact(&mut log, &mut impact, &world, &strikes[window.index], o)?;
     }
 
     let simulated_s = world.time_s();
@@ -552,6 +643,13 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             friction: o.friction,
             dt_s: dt,
             substeps: o.engine.substeps,
+            relax_iterations: o.engine.relax_iterations,
+            coarse: o.coarse,
+            fine_time_fraction: if simulated_s > 0.0 {
+                fine_ticks as f64 * dt / simulated_s
+            } else {
+                1.0
+            },
             window_steps: o.window_steps,
         },
     };
@@ -579,6 +677,21 @@ fn internal_error_median(strikes: &[StrikeRecord]) -> BTreeMap<String, f64> {
             (!e.is_empty()).then(|| (j.to_string(), e[e.len() / 2]))
         })
         .collect()
+}
+
+/// Writes the `/impacts` message of a strike whose window has just ended in `world`.
+fn log_impact(
+    log: &mut Option<WalkLog>,
+    impact: &mut Option<PendingImpact>,
+    world: &World,
+    record: &StrikeRecord,
+    o: &WalkOptions,
+) -> Result<()> {
+    if let (Some(log), Some(pending)) = (log.as_mut(), impact.take()) {
+        let window_s = world.time_s() - record.time_s;
+        log.impact(&pending.message(world, record, window_s, o.restitution, o.friction))?;
+    }
+    Ok(())
 }
 
 /// Right-leg joint angles over the run's right-heel cycles against Winter's reference.
