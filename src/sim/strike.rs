@@ -29,7 +29,8 @@ pub struct PreImpact {
     pub posture: Posture,
     /// Striking heel velocity relative to the surface, m/s.
     pub heel_velocity: Vector2<f64>,
-    /// Linear momentum of every segment, `SegmentId::ALL` order, world frame, N·s.
+    /// Linear momentum of every segment, `SegmentId::ALL` order, world frame, N·s; zeros when no
+    /// unloaded foot was within 5 mm of the surface (no strike can follow such a state).
     pub segment_momentum: [Vector2<f64>; 7],
     /// Whether the support foot's heel and ball were loaded in the step before.
     pub support_heel_loaded: bool,

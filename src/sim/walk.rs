@@ -518,8 +518,16 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 world.set_stepping(c.multiple, c.substeps, c.relax_iterations);
             }
         }
+        // A strike needs an unloaded foot near the surface; only then are the touchdown
+        // prediction and the pre-impact momenta needed.
+        let near = SIDES.into_iter().enumerate().any(|(leg, side)| {
+            !state.legs[leg].touchdown
+                && FootPoint::ALL
+                    .iter()
+                    .any(|&p| world.contact_sphere_lowest_point(side, p).y < NEAR_SURFACE_M)
+        });
         let mut impact_step = false;
-        if o.align_impacts {
+        if o.align_impacts && near {
             // Event location: a heel that would touch within the coming step is first brought to
             // the surface by a short lead step, then struck in a short impact step that begins
             // with the contact (see `heel_touch_fraction` and docs/engine.md).
@@ -545,7 +553,11 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 }
             }
         }
-        let momenta = segment_momenta(&world);
+        let momenta = if near {
+            segment_momenta(&world)
+        } else {
+            [Vector2::zeros(); 7]
+        };
         previous = Some(SIDES.map(|front| {
             let support = front.other();
             PreImpact {
