@@ -11,6 +11,8 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::thread::JoinHandle;
 
 /// Schema encoding of every channel.
 pub const SCHEMA_ENCODING: &str = "jsonschema";
@@ -20,9 +22,12 @@ pub const MESSAGE_ENCODING: &str = "json";
 /// work of level 3, 1.5 times the file; docs/benchmarks.md).
 pub const ZSTD_LEVEL: i32 = -3;
 
-/// An MCAP log being written.
+/// An MCAP log being written. The calling thread serialises the messages; a writer thread owns
+/// the file and does the chunking, zstd compression and writing, so a walk does not wait for them.
 pub struct McapLog {
-    writer: Writer<BufWriter<File>>,
+    /// Batches of messages to the writer thread; `None` once finished.
+    sender: Option<SyncSender<Batch>>,
+    writer: Option<JoinHandle<Result<()>>>,
     /// The file written to until [`McapLog::finish`].
     temporary: PathBuf,
     /// The file's name once finished.
@@ -31,10 +36,23 @@ pub struct McapLog {
     channels: [u16; 6],
     /// Next sequence number of each topic.
     sequence: [u32; 6],
-    /// Serialisation buffer, reused.
-    buffer: Vec<u8>,
+    /// Messages serialised since the last batch was sent.
+    batch: Batch,
     messages: u64,
 }
+
+/// Serialised messages on their way to the writer thread: headers and the end of each message's
+/// bytes in `data`.
+#[derive(Default)]
+struct Batch {
+    headers: Vec<(MessageHeader, usize)>,
+    data: Vec<u8>,
+}
+
+/// A batch is sent once its data reaches this many bytes.
+const BATCH_BYTES: usize = 256 * 1024;
+/// Batches in flight before the calling thread waits for the writer.
+const BATCHES_IN_FLIGHT: usize = 8;
 
 fn failed(file: &Path, e: impl std::fmt::Display) -> Error {
     Error::Log {
@@ -52,8 +70,8 @@ pub fn temporary_path(path: &Path) -> PathBuf {
 
 impl McapLog {
     /// Starts the log that will be `path` (e.g. `run/run.mcap`; its folder must exist): creates
-    /// `path.tmp` and registers every channel of [`Topic::ALL`] with its schema. Chunks are
-    /// zstd-compressed on the calling thread (runs of a sweep already use every core).
+    /// `path.tmp`, registers every channel of [`Topic::ALL`] with its schema and starts the
+    /// writer thread.
     pub fn create(path: impl AsRef<Path>) -> Result<McapLog> {
         let path = path.as_ref().to_path_buf();
         let temporary = temporary_path(&path);
@@ -79,15 +97,49 @@ impl McapLog {
                 .add_channel(schema, topic.name(), MESSAGE_ENCODING, &BTreeMap::new())
                 .map_err(|e| failed(&temporary, e))?;
         }
+        let (sender, receiver) = sync_channel(BATCHES_IN_FLIGHT);
+        let file_name = temporary.clone();
+        let handle = std::thread::Builder::new()
+            .name("mcap writer".into())
+            .spawn(move || write_batches(writer, receiver, &file_name))
+            .map_err(|source| Error::Write {
+                file: temporary.clone(),
+                source,
+            })?;
         Ok(McapLog {
-            writer,
+            sender: Some(sender),
+            writer: Some(handle),
             temporary,
             path,
             channels,
             sequence: [0; 6],
-            buffer: Vec::with_capacity(4096),
+            batch: Batch::default(),
             messages: 0,
         })
+    }
+
+    /// Sends the pending batch to the writer thread.
+    fn send(&mut self) -> Result<()> {
+        let batch = std::mem::take(&mut self.batch);
+        let sender = self.sender.as_ref().expect("a log being written");
+        if sender.send(batch).is_err() {
+            // The writer stopped on an error: report it.
+            return Err(self
+                .join()
+                .err()
+                .unwrap_or_else(|| failed(&self.temporary, "the writer thread stopped")));
+        }
+        Ok(())
+    }
+
+    /// Waits for the writer thread and returns its result.
+    fn join(&mut self) -> Result<()> {
+        self.sender = None;
+        match self.writer.take().map(JoinHandle::join) {
+            Some(Ok(result)) => result,
+            Some(Err(_)) => Err(failed(&self.temporary, "the writer thread panicked")),
+            None => Ok(()),
+        }
     }
 
     /// Logs `message` on its channel at simulated time `t_s` (s, ≥ 0), which becomes both the
@@ -98,9 +150,8 @@ impl McapLog {
 
     /// Logs `message` at log time `time_ns` (ns of simulated time).
     pub fn write_at<M: LogMessage>(&mut self, time_ns: u64, message: &M) -> Result<()> {
-        self.buffer.clear();
         message
-            .write_json(&mut self.buffer)
+            .write_json(&mut self.batch.data)
             .map_err(|e| failed(&self.temporary, e))?;
         let k = M::TOPIC.index();
         let header = MessageHeader {
@@ -109,11 +160,12 @@ impl McapLog {
             log_time: time_ns,
             publish_time: time_ns,
         };
-        self.writer
-            .write_to_known_channel(&header, &self.buffer)
-            .map_err(|e| failed(&self.temporary, e))?;
+        self.batch.headers.push((header, self.batch.data.len()));
         self.sequence[k] = self.sequence[k].wrapping_add(1);
         self.messages += 1;
+        if self.batch.data.len() >= BATCH_BYTES {
+            self.send()?;
+        }
         Ok(())
     }
 
@@ -135,27 +187,48 @@ impl McapLog {
     /// Writes the summary, indexes and footer, flushes the file to disk and renames it to its
     /// final name; returns that name.
     pub fn finish(mut self) -> Result<PathBuf> {
-        self.writer
-            .finish()
-            .map_err(|e| failed(&self.temporary, e))?;
-        let McapLog {
-            writer,
-            temporary,
-            path,
-            ..
-        } = self;
-        let file = writer
-            .into_inner()
-            .into_inner()
-            .map_err(|e| failed(&temporary, e.error()))?;
-        file.sync_all().map_err(|source| Error::Write {
-            file: temporary.clone(),
+        if !self.batch.headers.is_empty() {
+            self.send()?;
+        }
+        self.join()?;
+        std::fs::rename(&self.temporary, &self.path).map_err(|source| Error::Write {
+            file: self.path.clone(),
             source,
         })?;
-        std::fs::rename(&temporary, &path).map_err(|source| Error::Write {
-            file: path.clone(),
-            source,
-        })?;
-        Ok(path)
+        Ok(self.path.clone())
     }
+}
+
+impl Drop for McapLog {
+    /// An unfinished log stops its writer thread and stays `NAME.mcap.tmp`.
+    fn drop(&mut self) {
+        let _ = self.join();
+    }
+}
+
+/// The writer thread: writes every batch received, then the summary, indexes and footer, and
+/// flushes the file to disk.
+fn write_batches(
+    mut writer: Writer<BufWriter<File>>,
+    batches: Receiver<Batch>,
+    file: &Path,
+) -> Result<()> {
+    for batch in batches {
+        let mut start = 0;
+        for (header, end) in &batch.headers {
+            writer
+                .write_to_known_channel(header, &batch.data[start..*end])
+                .map_err(|e| failed(file, e))?;
+            start = *end;
+        }
+    }
+    writer.finish().map_err(|e| failed(file, e))?;
+    let out = writer
+        .into_inner()
+        .into_inner()
+        .map_err(|e| failed(file, e.error()))?;
+    out.sync_all().map_err(|source| Error::Write {
+        file: file.to_path_buf(),
+        source,
+    })
 }
