@@ -330,13 +330,12 @@ impl Figure for ForcePlateFigure {
             .collect();
         let lines = [
             "Force of the surface on the body, total of both feet, in body weights (BW = m·g). Each \
-             1 ms sample is the force of the engine's last step; bin k holds the sample in \
-             (k − 1, k] ms after the strike."
+             1 ms sample is the mean force over its 1 ms (the engine steps' contact impulses summed); \
+             bin k holds the sample nearest k ms after the strike."
                 .to_string(),
             format!(
-                "The impact is resolved within one step: it shows (first-ms sample > \
-                 {IMPACT_SEEN_BW} BW) only when that step ends on a whole ms; the other strikes \
-                 show the rebound after it. Impact seen in:"
+                "The impact is resolved within one short engine step, so its sample is the impact \
+                 impulse spread over 1 ms. Strikes whose first-ms sample exceeds {IMPACT_SEEN_BW} BW:"
             ),
             seen.join(", "),
         ];
