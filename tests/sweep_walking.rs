@@ -33,12 +33,44 @@ fn walking_runs_land_in_the_summary_with_their_status() {
             "a walking row is completed or fell: {row}"
         );
     }
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let mut checked = 0;
     for spec in grid.runs().expect("grid") {
         let run = dir.join("runs").join(&spec.id);
         assert!(run.join("run.json").exists() && run.join("strikes.jsonl").exists());
+        // The `measured` row is the engine's own: its mean heel impulse and support-knee impulse
+        // are the means over the run's heel strikes of the records' engine values.
+        let text = std::fs::read_to_string(run.join("strikes.jsonl")).unwrap();
+        let records: Vec<serde_json::Value> = text
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .filter(|r: &serde_json::Value| r["first_contact"] != "ball")
+            .collect();
+        if records.is_empty() {
+            continue;
+        }
+        let mean = |f: &dyn Fn(&serde_json::Value) -> f64| {
+            records.iter().map(f).sum::<f64>() / records.len() as f64
+        };
+        let heel = mean(&|r| {
+            let v = &r["engine_heel_impulse"];
+            v[0].as_f64().unwrap().hypot(v[1].as_f64().unwrap())
+        });
+        let knee = mean(&|r| r["engine_internal"]["support_knee"].as_f64().unwrap());
+        let row: Vec<&str> = rows
+            .iter()
+            .map(|r| r.split(',').collect::<Vec<_>>())
+            .find(|r| r[0] == spec.id && r[col("law")] == "measured")
+            .expect("a measured row per run");
+        let cell = |name: &str| row[col(name)].parse::<f64>().unwrap();
+        assert!((cell("external_mean_n_s") - heel).abs() < 1e-9 * heel.max(1.0));
+        assert!((cell("support_knee_mean_n_s") - knee).abs() < 1e-9 * knee.max(1.0));
+        checked += 1;
         assert!(matches!(
             spec.surface,
             Surface::Ground | Surface::BeltKinematic
         ));
     }
+    assert!(checked >= 1, "no run had a heel strike");
 }

@@ -5,7 +5,7 @@
 use super::grid::{SurfaceKind, SweepGrid};
 use super::progress::Progress;
 use super::run::run_sweep;
-use super::walking::WalkRunner;
+use super::walking::{MEASURED, WalkRunner};
 use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -67,61 +67,82 @@ pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) ->
             })
         })
         .collect::<Result<_>>()?;
-    // (surface label, speed) → (status, strikes, ext, knee, ankle, error) for the `engine` law.
+    // (surface label, speed) → (status, strikes, ext, knee, ankle, error) for the `engine` law,
+    // and the same of the engine's own impulses (`measured`).
     let mut rows: BTreeMap<(String, String), [String; 6]> = BTreeMap::new();
+    let mut measured: BTreeMap<(String, String), [String; 6]> = BTreeMap::new();
     for record in reader.records() {
         let r = record.map_err(|e| Error::Parse {
             file: summary.clone(),
             message: e.to_string(),
         })?;
         let get = |k: usize| r.get(idx[k]).unwrap_or("").to_string();
-        if get(3) != "engine" && !get(3).is_empty() {
-            continue;
-        }
+        let table = match get(3).as_str() {
+            "engine" | "" => &mut rows,
+            MEASURED => &mut measured,
+            _ => continue,
+        };
         let surface = match get(2).as_str() {
             "" => get(0),
             mass => format!("{} {mass} kg", get(0)),
         };
-        rows.insert((surface, get(1)), [4, 5, 6, 7, 8, 9].map(get));
+        table.insert((surface, get(1)), [4, 5, 6, 7, 8, 9].map(get));
     }
     let number = |s: &str| s.parse::<f64>().ok();
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "Walking, {PAPER_WALK_S} s per run, every heel strike analysed (law `engine`, the one the \
-         engine follows); impulse magnitudes are means over a run's heel strikes, N·s"
+        "Walking, {PAPER_WALK_S} s per run, every heel strike analysed: closed form (law `engine`, \
+         the one the engine follows) / the engine's own (heel contact impulse; joints from the \
+         segments' momentum changes); impulse magnitudes are means over a run's heel strikes, N·s"
     );
     let _ = writeln!(
         t,
-        "{:<24}{:>7}{:>10}{:>8}{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}",
+        "{:<22}{:>6}{:>10}{:>8}{:>16}{:>16}{:>16}{:>14}{:>14}{:>9}",
         "surface",
         "speed",
         "status",
         "strikes",
-        "heel",
-        "s.knee",
-        "s.ankle",
+        "heel law/eng",
+        "s.knee law/eng",
+        "s.ankle law/eng",
         "knee T/G",
         "ankle T/G",
         "max err"
     );
     for ((surface, speed), v) in &rows {
-        let ground = rows.get(&("ground".to_string(), speed.clone()));
-        let ratio = |k: usize| match (ground.and_then(|g| number(&g[k])), number(&v[k])) {
-            (Some(g), Some(x)) if g > 0.0 => format!("{:.3}", x / g),
-            _ => "–".into(),
+        let key = (surface.clone(), speed.clone());
+        let ground_key = ("ground".to_string(), speed.clone());
+        let own = measured.get(&key);
+        let value = |row: Option<&[String; 6]>, k: usize| row.and_then(|r| number(&r[k]));
+        let pair = |k: usize| {
+            let show = |x: Option<f64>| x.map_or("–".into(), |x| format!("{x:.3}"));
+            format!("{}/{}", show(value(Some(v), k)), show(value(own, k)))
         };
-        let f = |k: usize| number(&v[k]).map_or("–".into(), |x| format!("{x:.4}"));
+        let ratio = |k: usize| {
+            let of = |row: Option<&[String; 6]>, ground: Option<&[String; 6]>| match (
+                value(ground, k),
+                value(row, k),
+            ) {
+                (Some(g), Some(x)) if g > 0.0 => format!("{:.2}", x / g),
+                _ => "–".into(),
+            };
+            format!(
+                "{}/{}",
+                of(Some(v), rows.get(&ground_key)),
+                of(own, measured.get(&ground_key))
+            )
+        };
         let _ = writeln!(
             t,
-            "{:<24}{:>7}{:>10}{:>8}{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}",
+            "{:<22}{:>6}{:>10}{:>8}{:>16}{:>16}{:>16}{:>14}{:>14}{:>9}",
             surface,
             speed,
             v[0],
             v[1],
-            f(2),
-            f(3),
-            f(4),
+            pair(2),
+            pair(3),
+            pair(4),
             ratio(3),
             ratio(4),
             number(&v[5]).map_or("–".into(), |x| format!("{:.1}%", 100.0 * x))

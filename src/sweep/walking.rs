@@ -43,9 +43,41 @@ pub fn is_heel_strike(first_contact: &str) -> bool {
     first_contact != "ball"
 }
 
+/// Name of the summary row of the engine's own impulses (its heel contact impulse and the
+/// internal impulses from the segments' momentum changes).
+pub const MEASURED: &str = "measured";
+
 /// Per-law summary of heel strikes: mean and spread of the impulse magnitudes, and the largest
-/// relative difference between the engine's heel impulse and the law's.
+/// relative difference between the engine's heel impulse and the law's; then a [`MEASURED`] row
+/// with the engine's own.
 pub fn summarise(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
+    let mut rows = summarise_laws(strikes, laws);
+    if let Some(measured) = summarise_engine(strikes) {
+        rows.push(measured);
+    }
+    rows
+}
+
+/// The engine's own impulses over the heel strikes.
+fn summarise_engine(strikes: &[StrikeRecord]) -> Option<LawSummary> {
+    let heel: Vec<&StrikeRecord> = strikes
+        .iter()
+        .filter(|s| is_heel_strike(&s.first_contact) && !s.engine_internal.is_empty())
+        .collect();
+    let stat =
+        |f: &dyn Fn(&StrikeRecord) -> f64| Stat::of(&heel.iter().map(|s| f(s)).collect::<Vec<_>>());
+    Some(LawSummary {
+        law: MEASURED.to_string(),
+        strikes: heel.len(),
+        external: stat(&|s| nalgebra::Vector2::from(s.engine_heel_impulse).norm())?,
+        external_normal: stat(&|s| s.engine_heel_impulse[1])?,
+        external_tangential: stat(&|s| s.engine_heel_impulse[0])?,
+        joints: JOINTS.map(|j| stat(&|s| s.engine_internal[j]).unwrap_or(Stat::single(f64::NAN))),
+        cross_check_error: None,
+    })
+}
+
+fn summarise_laws(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
     let heel: Vec<&StrikeRecord> = strikes
         .iter()
         .filter(|s| is_heel_strike(&s.first_contact))
