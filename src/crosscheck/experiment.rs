@@ -13,7 +13,7 @@
 //! the closed form describes. The uncorrected window values are kept in `raw`.
 
 use super::initial::pre_impact_velocity;
-use super::roles::outboard_segments;
+use super::roles::internal_impulses;
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SupportHold, World};
 use crate::error::{Error, Result};
 use crate::impulse::JOINTS;
@@ -230,14 +230,11 @@ pub fn measure(
             Some(xy(total - heel_impulse - contact_support)),
         ),
     };
-    let mut internal = BTreeMap::new();
-    for joint in JOINTS {
-        let outboard: Vector2<f64> = outboard_segments(joint, front)
-            .iter()
-            .map(|s| delta[s.index()])
-            .sum();
-        internal.insert(joint.to_string(), xy(outboard - heel_impulse));
-    }
+    let internal = JOINTS
+        .iter()
+        .zip(internal_impulses(&delta, front, heel_impulse))
+        .map(|(joint, f)| (joint.to_string(), xy(f)))
+        .collect();
     let momentum_change = SegmentId::ALL
         .iter()
         .map(|s| (s.name(), xy(delta[s.index()])))

@@ -5,6 +5,7 @@
 use crate::engine::SegmentId;
 use crate::impulse::JOINTS;
 use crate::posture::Side;
+use nalgebra::Vector2;
 
 /// The seven segments in the chain order of the closed form, for a striking leg `front`.
 pub fn chain(front: Side) -> [SegmentId; 7] {
@@ -29,4 +30,22 @@ pub fn outboard_segments(joint: &str, front: Side) -> Vec<SegmentId> {
         .position(|j| *j == joint)
         .expect("a known internal-impulse site");
     chain(front)[index..].to_vec()
+}
+
+/// Internal impulse at every site ([`JOINTS`] order) on the outer segment, N·s, by impulsive
+/// Newton–Euler: the momentum change of the segments outboard of the site (`change`,
+/// [`SegmentId::ALL`] order, less any smooth impulse such as weight) minus the external impulse on
+/// the striking foot, which is outboard of every site.
+pub fn internal_impulses(
+    change: &[Vector2<f64>; 7],
+    front: Side,
+    front_foot_external: Vector2<f64>,
+) -> [Vector2<f64>; 7] {
+    JOINTS.map(|joint| {
+        outboard_segments(joint, front)
+            .iter()
+            .map(|s| change[s.index()])
+            .sum::<Vector2<f64>>()
+            - front_foot_external
+    })
 }

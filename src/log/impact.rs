@@ -122,7 +122,12 @@ impl ImpactLaws {
     /// Evaluates every law on `system` for heel velocity `v_rel` relative to the surface (m/s),
     /// restitution `e` and friction `mu`.
     pub fn evaluate(system: &ImpactSystem, v_rel: Vector2<f64>, e: f64, mu: f64) -> ImpactLaws {
-        let law = |l: Law| LawImpulses::from(&evaluate_law(system, l, v_rel, e, mu));
+        ImpactLaws::from_outcomes(|l| evaluate_law(system, l, v_rel, e, mu))
+    }
+
+    /// The laws from their outcomes, `outcome(law)` called once per law.
+    pub fn from_outcomes(outcome: impl Fn(Law) -> LawOutcome) -> ImpactLaws {
+        let law = |l: Law| LawImpulses::from(&outcome(l));
         ImpactLaws {
             paper: law(Law::Paper),
             normal: law(Law::Normal),

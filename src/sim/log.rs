@@ -6,11 +6,11 @@ use super::state::{SIDES, posture_of};
 use super::strike::StrikeRecord;
 use crate::engine::{FootPoint, SegmentId, World};
 use crate::error::Result;
-use crate::impulse::{ImpactSystem, Law};
+use crate::impulse::Law;
 use crate::log::impact::{CrossCheck, EngineImpulses, Vec2};
 use crate::log::{
-    ContactPoint, ContactsMessage, ForcePlateMessage, ImpactLaws, ImpactMessage, JointImpulses,
-    JointState, JointsMessage, McapLog,
+    ContactPoint, ContactsMessage, ForcePlateMessage, ImpactMessage, JointImpulses, JointState,
+    JointsMessage, McapLog,
     scene::{ArrowKind, SceneArrow, SceneStyle, StickFigure, SurfaceView, scene_update},
     tf::{frame_transforms, posture_frames},
 };
@@ -218,67 +218,46 @@ impl PeriodSum {
     }
 }
 
-/// The closed-form side of a strike's `/impacts` message, evaluated at its pre-impact state.
-pub struct PendingImpact {
-    pub laws: ImpactLaws,
-}
-
-impl PendingImpact {
-    /// Evaluates every law at the strike's pre-impact posture and heel velocity.
-    pub fn new(
-        world: &World,
-        pre: &super::strike::PreImpact,
-        restitution: f64,
-        friction: f64,
-    ) -> PendingImpact {
-        let system = ImpactSystem::new(world.model(), &pre.posture, world.surface_kind());
-        PendingImpact {
-            laws: ImpactLaws::evaluate(&system, pre.heel_velocity, restitution, friction),
+/// A strike's `/impacts` message once its record is complete (its window, `window_s` s, has
+/// ended): the closed form and the engine's heel and joint impulses are the record's.
+pub fn impact_message(
+    world: &World,
+    record: &StrikeRecord,
+    window_s: f64,
+    restitution: f64,
+    friction: f64,
+) -> ImpactMessage {
+    let heel = Vector2::from(record.engine_heel_impulse);
+    let internal = record.engine_internal_vectors;
+    let surface = world.surface_kind();
+    ImpactMessage {
+        strike: record.index as u32,
+        time: record.time_s,
+        foot: match record.foot {
+            Side::Right => "right",
+            Side::Left => "left",
         }
-    }
-
-    /// The message once the strike's record is complete (its window, `window_s` s, has ended):
-    /// the engine's heel and joint impulses are the record's.
-    pub fn message(
-        &self,
-        world: &World,
-        record: &StrikeRecord,
-        window_s: f64,
-        restitution: f64,
-        friction: f64,
-    ) -> ImpactMessage {
-        let heel = Vector2::from(record.engine_heel_impulse);
-        let internal = record.engine_internal_vectors;
-        let surface = world.surface_kind();
-        ImpactMessage {
-            strike: record.index as u32,
-            time: record.time_s,
-            foot: match record.foot {
-                Side::Right => "right",
-                Side::Left => "left",
-            }
-            .into(),
-            surface: surface.name().into(),
-            belt_mass_kg: match surface {
-                crate::scenario::Surface::BeltInertial { mass_kg } => mass_kg,
-                _ => 0.0,
-            },
-            restitution,
-            friction,
-            heel_velocity_relative: Vec2 {
-                x: record.heel_velocity_m_per_s[0],
-                y: record.heel_velocity_m_per_s[1],
-            },
-            laws: self.laws,
-            engine: EngineImpulses {
-                external: heel.into(),
-                internal: JointImpulses::from_array(&internal),
-                window: window_s,
-            },
-            cross_check: CrossCheck {
-                law: Law::Engine.name().into(),
-                relative_error: record.engine_law_error,
-            },
-        }
+        .into(),
+        surface: surface.name().into(),
+        belt_mass_kg: match surface {
+            crate::scenario::Surface::BeltInertial { mass_kg } => mass_kg,
+            _ => 0.0,
+        },
+        restitution,
+        friction,
+        heel_velocity_relative: Vec2 {
+            x: record.heel_velocity_m_per_s[0],
+            y: record.heel_velocity_m_per_s[1],
+        },
+        laws: record.closed_form,
+        engine: EngineImpulses {
+            external: heel.into(),
+            internal: JointImpulses::from_array(&internal),
+            window: window_s,
+        },
+        cross_check: CrossCheck {
+            law: Law::Engine.name().into(),
+            relative_error: record.engine_law_error,
+        },
     }
 }

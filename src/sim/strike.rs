@@ -2,6 +2,7 @@
 //! engine's own impulse over the impact window, side by side.
 
 use crate::impulse::{ImpactSystem, JOINTS, Law, Regime, evaluate_law, measure::stack_measure};
+use crate::log::ImpactLaws;
 use crate::model::Model;
 use crate::posture::{Posture, PostureAngle, Side};
 use crate::scenario::Surface;
@@ -97,6 +98,9 @@ pub struct StrikeRecord {
     /// The engine's internal impulse vectors, `JOINTS` order, N·s (for the `/impacts` log).
     #[serde(skip)]
     pub engine_internal_vectors: [Vector2<f64>; 7],
+    /// Every law's external and internal impulse vectors (for the `/impacts` log).
+    #[serde(skip)]
+    pub closed_form: ImpactLaws,
     /// Impulse measure of the whole stack (eq 25).
     pub impulse_measure: f64,
 }
@@ -112,13 +116,18 @@ pub fn analyse_strike(
     laws: &[Law],
 ) -> StrikeRecord {
     let system = ImpactSystem::new(model, &pre.posture, surface);
+    // Every law once: the record keeps the requested ones, the `/impacts` log all of them.
+    let outcomes =
+        Law::ALL.map(|law| evaluate_law(&system, law, pre.heel_velocity, restitution, friction));
+    let outcome = |law: Law| {
+        let k = Law::ALL.iter().position(|&l| l == law).expect("a law");
+        outcomes[k].clone()
+    };
+    let closed_form = ImpactLaws::from_outcomes(outcome);
+    let engine_law_internal = outcome(Law::Engine).internal;
     let mut records = BTreeMap::new();
-    let mut engine_law_internal = [Vector2::zeros(); 7];
     for &law in laws {
-        let out = evaluate_law(&system, law, pre.heel_velocity, restitution, friction);
-        if law == Law::Engine {
-            engine_law_internal = out.internal;
-        }
+        let out = outcome(law);
         let f = out.external.vector;
         records.insert(
             law.name().to_string(),
@@ -160,6 +169,7 @@ pub fn analyse_strike(
         engine_internal_error: BTreeMap::new(),
         engine_law_internal,
         engine_internal_vectors: [Vector2::zeros(); 7],
+        closed_form,
         impulse_measure: stack_measure(&system.internal_map),
     }
 }
@@ -180,7 +190,9 @@ impl StrikeRecord {
     /// [`AGREEMENT_TOLERANCE`], from what the record shows of the engine's impact; None when it
     /// agrees. `friction` is the contacts' μ.
     pub fn disagreement(&self, friction: f64) -> Option<Disagreement> {
-        if self.engine_law_error <= AGREEMENT_TOLERANCE {
+        // Not evaluated (no `engine` law in the run) or within the tolerance.
+        let engine = self.laws.get(Law::Engine.name())?;
+        if self.engine_law_error.is_nan() || self.engine_law_error <= AGREEMENT_TOLERANCE {
             return None;
         }
         let [support_t, support_n] = self.engine_support_impulse;
@@ -194,7 +206,7 @@ impl StrikeRecord {
             "the support foot slid during the impact, |F_t| = μ·F_n (the closed form pins it)"
         } else if touch_fraction > LATE_CONTACT_FRACTION {
             "the heel touched in the last part of its step, where the engine cuts friction short"
-        } else if self.laws[Law::Engine.name()].regime == Regime::Slide {
+        } else if engine.regime == Regime::Slide {
             "the heel slides: rapier's friction sweep converges by μ·|K_nt|/K_nn per relax sweep"
         } else {
             "not identified"

@@ -1,13 +1,13 @@
 //! A walk: the controller drives the engine body for a set time on a surface; every heel strike is
 //! analysed as it happens; the run ends completed or fallen.
 
-use super::log::{PendingImpact, WalkLog};
+use super::log::{WalkLog, impact_message};
 use super::state::{
     SIDES, body_state, centre_of_mass, foot_normal_impulse, foot_point_velocity, posture_of,
     segment_momenta,
 };
 use super::strike::{AGREEMENT_TOLERANCE, Disagreement, PreImpact, StrikeRecord, analyse_strike};
-use crate::crosscheck::roles::outboard_segments;
+use crate::crosscheck::roles::internal_impulses;
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SurfaceSpec, World};
 use crate::error::{Error, Result};
 use crate::gait::{Controller, Gait, LegMode};
@@ -252,13 +252,7 @@ impl ImpactWindow {
             let mass = world.model().inertial(SegmentId::ALL[i].kind()).mass;
             now[i] - self.start_momentum[i] - mass * gravity * elapsed
         });
-        let internal = JOINTS.map(|joint| {
-            outboard_segments(joint, self.front)
-                .iter()
-                .map(|s| change[s.index()])
-                .sum::<Vector2<f64>>()
-                - self.front_foot
-        });
+        let internal = internal_impulses(&change, self.front, self.front_foot);
         record.engine_support_impulse = [self.support.x, self.support.y];
         record.finish(self.heel, self.steps, &internal);
     }
@@ -305,10 +299,7 @@ const ALIGNED_FRACTION: f64 = 0.1;
 /// step or just after it (where the step's acceleration may still bring it down).
 fn heel_touch_fraction(world: &World, side: Side, dt: f64) -> Option<f64> {
     let gap = world.contact_sphere_lowest_point(side, FootPoint::Heel).y;
-    let foot = SegmentId::Foot(side);
-    let (v, omega) = world.segment_velocity(foot);
-    let r = world.point_world(foot, world.model().heel_local()) - world.com_world(foot);
-    let v_y = v.y + omega * r.x;
+    let v_y = foot_point_velocity(world, side, FootPoint::Heel).y;
     let fraction = gap / (-v_y * dt);
     (gap > 0.0 && v_y < 0.0 && fraction < 1.0 + ALIGNED_FRACTION).then_some(fraction)
 }
@@ -347,8 +338,6 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     // (record, heel impulse, support-foot impulse, steps)
     let mut pending: Option<ImpactWindow> = None;
     let mut previous: Option<[PreImpact; 2]> = None;
-    // The strike whose `/impacts` message is pending (logs only).
-    let mut impact: Option<PendingImpact> = None;
     let mut status = Status::Completed;
     let mut stalled_s = 0.0;
     let mut samples: Vec<(f64, [[f64; 3]; 2])> = Vec::new();
@@ -389,7 +378,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 let index = window.index;
                 window.close(&world, &mut strikes[index]);
                 pending = None;
-                log_impact(&mut log, &mut impact, &world, &strikes[index], o)?;
+                log_impact(&mut log, &world, &strikes[index], o)?;
             }
         }
         if let Some(strike) = controller.update(&state) {
@@ -408,14 +397,6 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 );
                 strikes.push(record);
                 strikes[index].impact_step_s = last_step_dt;
-                if log.is_some() {
-                    impact = Some(PendingImpact::new(
-                        &world,
-                        &pre[strike.leg],
-                        o.restitution,
-                        o.friction,
-                    ));
-                }
                 let heel = world.contact_impulse(side, FootPoint::Heel).normal > 0.0;
                 let ball = world.contact_impulse(side, FootPoint::Ball).normal > 0.0;
                 strikes[index].first_contact = match (heel, ball) {
@@ -428,7 +409,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 window.add_step(&world);
                 if o.window_steps <= 1 {
                     window.close(&world, &mut strikes[index]);
-                    log_impact(&mut log, &mut impact, &world, &strikes[index], o)?;
+                    log_impact(&mut log, &world, &strikes[index], o)?;
                 } else {
                     pending = Some(window);
                 }
@@ -520,6 +501,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         }
         // A strike needs an unloaded foot near the surface; only then are the touchdown
         // prediction and the pre-impact momenta needed.
+        // (A height check only: it runs every step, `touchdown_near` would add a Jacobian.)
         let near = SIDES.into_iter().enumerate().any(|(leg, side)| {
             !state.legs[leg].touchdown
                 && FootPoint::ALL
@@ -598,7 +580,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     }
     if let Some(window) = pending {
         window.close(&world, &mut strikes[window.index]);
-        log_impact(&mut log, &mut impact, &world, &strikes[window.index], o)?;
+        log_impact(&mut log, &world, &strikes[window.index], o)?;
     }
 
     let simulated_s = world.time_s();
@@ -694,14 +676,19 @@ fn internal_error_median(strikes: &[StrikeRecord]) -> BTreeMap<String, f64> {
 /// Writes the `/impacts` message of a strike whose window has just ended in `world`.
 fn log_impact(
     log: &mut Option<WalkLog>,
-    impact: &mut Option<PendingImpact>,
     world: &World,
     record: &StrikeRecord,
     o: &WalkOptions,
 ) -> Result<()> {
-    if let (Some(log), Some(pending)) = (log.as_mut(), impact.take()) {
+    if let Some(log) = log.as_mut() {
         let window_s = world.time_s() - record.time_s;
-        log.impact(&pending.message(world, record, window_s, o.restitution, o.friction))?;
+        log.impact(&impact_message(
+            world,
+            record,
+            window_s,
+            o.restitution,
+            o.friction,
+        ))?;
     }
     Ok(())
 }
