@@ -71,13 +71,17 @@ enum Command {
         #[arg(long)]
         relax: Option<usize>,
         /// Steps away from heel strikes: `M,S,R` = M × dt with S substeps of R relax sweeps, or
-        /// `none` [default: 2,4,4; --fast: 2,3,1].
+        /// `none` [default: 2,4,4; --fast: 2,2,1].
         #[arg(long)]
         coarse: Option<String>,
         /// The fast step preset (fewer steps and sweeps, larger cross-check error;
-        /// docs/benchmarks.md); --dt, --substeps, --relax override it.
+        /// docs/benchmarks.md); --dt, --substeps, --relax, --coarse, --damping override it.
         #[arg(long)]
         fast: bool,
+        /// Knee and ankle damping: in the PD torques, or the engine's implicit joint dampers
+        /// (stable at long steps) [default: explicit; --fast: implicit].
+        #[arg(long, value_enum)]
+        damping: Option<Damping>,
         /// Steps over which the engine's heel impulse is integrated at a strike.
         #[arg(long, default_value_t = 1)]
         window_steps: usize,
@@ -241,6 +245,15 @@ enum Command {
     },
 }
 
+/// Knee and ankle damping of a walk.
+#[derive(Clone, Copy, ValueEnum)]
+enum Damping {
+    /// −kd·θ̇ in the joint torques, held over each step.
+    Explicit,
+    /// The engine's joint dampers, integrated implicitly.
+    Implicit,
+}
+
 /// Support hold of the cross-check.
 #[derive(Clone, Copy, ValueEnum)]
 enum Support {
@@ -281,6 +294,7 @@ fn run(cli: Cli) -> Result<()> {
             relax,
             coarse,
             fast,
+            damping,
             window_steps,
             out,
             trace,
@@ -295,7 +309,7 @@ fn run(cli: Cli) -> Result<()> {
                 duration_s: duration,
                 restitution,
                 friction,
-                step: step_settings(fast, dt, substeps, relax, coarse.as_deref())?,
+                step: step_settings(fast, dt, substeps, relax, coarse.as_deref(), damping)?,
                 window_steps,
                 trace,
                 mcap: !no_mcap,
@@ -478,7 +492,7 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 "walk" => {
                     let runner = WalkRunner::new(&gait, &model)
-                        .with_step(step_settings(fast, None, None, None, None)?);
+                        .with_step(step_settings(fast, None, None, None, None, None)?);
                     run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?
                 }
                 other => {
@@ -532,6 +546,7 @@ fn step_settings(
     substeps: Option<usize>,
     relax: Option<usize>,
     coarse: Option<&str>,
+    damping: Option<Damping>,
 ) -> Result<StepSettings> {
     let preset = if fast {
         StepSettings::FAST
@@ -566,6 +581,10 @@ fn step_settings(
         substeps: substeps.unwrap_or(preset.substeps),
         relax_iterations: relax.unwrap_or(preset.relax_iterations),
         coarse,
+        implicit_damping: match damping {
+            None => preset.implicit_damping,
+            Some(d) => matches!(d, Damping::Implicit),
+        },
     })
 }
 

@@ -48,6 +48,11 @@ pub struct World {
     /// Torque on each segment about its proximal joint (−τ on the parent), N·m, [`SegmentId::ALL`]
     /// order (the trunk's entry is unused); held until changed.
     joint_torques: [f64; 7],
+    /// Implicit viscous damping at each segment's proximal joint, N·m·s/rad (rapier's multibody
+    /// DOF damping), [`SegmentId::ALL`] order; held until changed.
+    joint_damping: [f64; 7],
+    /// The damping torque each joint applied over the last step (mean), N·m.
+    damping_torques: [f64; 7],
 }
 
 impl World {
@@ -212,6 +217,8 @@ impl World {
             last_step_s: settings.dt_s,
             last_drive_impulse: 0.0,
             joint_torques: [0.0; 7],
+            joint_damping: [0.0; 7],
+            damping_torques: [0.0; 7],
         };
         world.refresh();
         Ok(world)
@@ -295,10 +302,28 @@ impl World {
                 self.physics.bodies[self.body.bodies[parent.index()]].add_torque(-tau, true);
             }
         }
+        let damped = self.joint_damping.iter().any(|&d| d != 0.0);
+        let before = if damped {
+            self.joint_coordinates()
+        } else {
+            [0.0; 7]
+        };
         // rapier's last substep runs the multibody's forward kinematics at the final coordinates,
         // so link poses and body Jacobians are current here (a second pass changed no bit).
         self.physics.step_with_events(&self.hooks, &());
         self.last_step_s = dt;
+        // A DOF damper applies −d·v⁺ in every substep (v⁺ the substep's final velocity) and the
+        // coordinate advances by h·v⁺, so its impulse over the step is −d·Δq whatever the substeps.
+        if damped || self.damping_torques.iter().any(|&t| t != 0.0) {
+            let after = if damped {
+                self.joint_coordinates()
+            } else {
+                before
+            };
+            for i in 0..7 {
+                self.damping_torques[i] = -self.joint_damping[i] * (after[i] - before[i]) / dt;
+            }
+        }
     }
 
     /// From the next step on: steps of `multiple` × `dt_s` with `substeps` substeps of
@@ -333,9 +358,35 @@ impl World {
         self.joint_torques[segment.index()] = torque_n_m;
     }
 
-    /// The joint torque currently applied at a segment's proximal joint, N·m.
+    /// The torque at a segment's proximal joint over the last step, N·m (on the segment, −τ on
+    /// its parent): the explicit torque ([`World::set_joint_torque`]) plus the mean torque of the
+    /// joint's implicit damping ([`World::set_joint_damping`]).
     pub fn joint_torque(&self, segment: SegmentId) -> f64 {
-        self.joint_torques[segment.index()]
+        self.joint_torques[segment.index()] + self.damping_torques[segment.index()]
+    }
+
+    /// Sets a viscous damper at a segment's proximal joint from the next step on, N·m·s/rad:
+    /// τ = −d·θ̇ integrated implicitly by rapier (its multibody DOF damping, backward Euler), so
+    /// stable at any step for a light segment where an explicit −d·θ̇ held over a step is not
+    /// (a free foot: 2·I/d ≈ 0.9 ms at d = 30). The torque it applied is known after each step
+    /// ([`World::joint_torque`]). No-op for the trunk.
+    pub fn set_joint_damping(&mut self, segment: SegmentId, damping_n_m_s: f64) {
+        let Some(dof) = self.layout.joint_of(segment) else {
+            return;
+        };
+        self.joint_damping[segment.index()] = damping_n_m_s;
+        self.body.multibody_mut(&mut self.physics).damping_mut()[dof] = damping_n_m_s;
+    }
+
+    /// Each segment's proximal joint coordinate (the trunk's entry 0), rad.
+    fn joint_coordinates(&self) -> [f64; 7] {
+        let mb = self.body.multibody(&self.physics);
+        SegmentId::ALL.map(|s| match s.parent() {
+            Some(_) => mb
+                .link(self.body.links[s.index()])
+                .map_or(0.0, |l| l.joint().coords()[2]),
+            None => 0.0,
+        })
     }
 
     /// The segment velocity as the walking controller senses it: the link's rigid-body velocity,

@@ -7,7 +7,7 @@
 //! ankle = θ_foot − θ_shank (= ankle dorsiflexion). A torque τ acts on the child segment and −τ on
 //! the parent, about the joint.
 
-use super::params::{Gait, sample, slope};
+use super::params::{Gait, Pd, sample, slope};
 
 /// Right = 0, left = 1.
 pub const LEGS: [usize; 2] = [0, 1];
@@ -51,8 +51,12 @@ pub struct BodyState {
 /// Joint torques per leg, N·m, on the child about the joint (CCW +).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct JointTorques {
-    /// [hip, knee, ankle] for right, left.
+    /// [hip, knee, ankle] for right, left: the explicit torques.
     pub legs: [[f64; 3]; 2],
+    /// [hip, knee, ankle] for right, left: the joint dampers the engine must apply over the
+    /// step, N·m·s/rad (all 0 unless damping is implicit, see
+    /// [`Controller::set_implicit_damping`]).
+    pub damping: [[f64; 3]; 2],
 }
 
 /// Whether a leg carries the body or swings.
@@ -88,6 +92,8 @@ pub struct Controller {
     /// ∫(v_d − v) dt of the integral speed regulation, m; and the time it was last updated, s.
     speed_integral: f64,
     last_time: Option<f64>,
+    /// Knee and ankle damping left to the engine's implicit joint dampers.
+    implicit_damping: bool,
 }
 
 impl Controller {
@@ -106,6 +112,40 @@ impl Controller {
             last_strike: 0.0,
             speed_integral: 0.0,
             last_time: None,
+            implicit_damping: false,
+        }
+    }
+
+    /// From now on (`true`), leave the −kd·θ̇ of the knee PDs and the swing ankle's PD to the
+    /// engine: the torques omit it and [`JointTorques::damping`] gives the dampers. A free foot
+    /// is the segment whose explicit damper a long step destabilises (2·I/kd ≈ 0.9 ms at
+    /// kd = 30 N·m·s/rad). Where the PD saturates its torque limit, the torque is the limit and
+    /// no damper is asked for, as with explicit damping. The stance ankle (the gait is sensitive
+    /// to its damping: with an implicit damper the default gait falls within 5 s) and the hips
+    /// (damped on world-frame rates) keep their damping in the torques.
+    pub fn set_implicit_damping(&mut self, implicit: bool) {
+        self.implicit_damping = implicit;
+    }
+
+    /// A knee or ankle PD on (θd, θ̇d), τ = kp (θd − θ) + kd (θ̇d − θ̇) clamped at ±`max`:
+    /// (explicit torque, engine damper). With implicit damping and the PD inside its limit, the
+    /// −kd θ̇ is the damper's.
+    /// `damper`: whether the engine may damp this joint.
+    fn joint_pd(
+        &self,
+        gains: Pd,
+        target: [f64; 2],
+        angle: f64,
+        rate: f64,
+        max: f64,
+        damper: bool,
+    ) -> (f64, f64) {
+        let spring = gains.kp * (target[0] - angle) + gains.kd * target[1];
+        let tau = spring - gains.kd * rate;
+        if self.implicit_damping && damper && tau.abs() < max {
+            (spring.clamp(-max, max), gains.kd)
+        } else {
+            (tau.clamp(-max, max), 0.0)
         }
     }
 
@@ -235,35 +275,39 @@ impl Controller {
             lim.hip_n_m,
         );
         out.legs[swing][0] = swing_hip;
-        out.legs[swing][1] = pd(
+        (out.legs[swing][1], out.damping[swing][1]) = self.joint_pd(
             g.gains.knee,
-            -t.swing_knee_deg.to_radians(),
+            [-t.swing_knee_deg.to_radians(), 0.0],
             sw.knee,
             sw.knee_rate,
             lim.knee_n_m,
+            true,
         );
-        out.legs[swing][2] = pd(
+        (out.legs[swing][2], out.damping[swing][2]) = self.joint_pd(
             g.gains.ankle,
-            swing_ankle_deg.to_radians(),
+            [swing_ankle_deg.to_radians(), 0.0],
             sw.ankle,
             sw.ankle_rate,
             lim.ankle_n_m,
+            true,
         );
         let sl = &s.legs[stance];
         out.legs[stance][0] = (-torso - swing_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
-        out.legs[stance][1] = pd(
+        (out.legs[stance][1], out.damping[stance][1]) = self.joint_pd(
             g.gains.knee,
-            -stance_knee_deg.to_radians(),
+            [-stance_knee_deg.to_radians(), 0.0],
             sl.knee,
             sl.knee_rate,
             lim.knee_n_m,
+            true,
         );
-        out.legs[stance][2] = pd(
+        (out.legs[stance][2], out.damping[stance][2]) = self.joint_pd(
             g.gains.ankle,
-            stance_ankle_deg.to_radians(),
+            [stance_ankle_deg.to_radians(), 0.0],
             sl.ankle,
             sl.ankle_rate,
             lim.ankle_n_m,
+            false,
         );
         out
     }
@@ -334,12 +378,22 @@ impl Controller {
             let knee_rate_t = -slope(&g.knee_deg, pct).to_radians() * rate_scale;
             let ankle_t = sample(&g.ankle_deg, pct).to_radians();
             let ankle_rate_t = slope(&g.ankle_deg, pct).to_radians() * rate_scale;
-            let knee =
-                g.gains.knee.kp * (knee_t - l.knee) + g.gains.knee.kd * (knee_rate_t - l.knee_rate);
-            let ankle = g.gains.ankle.kp * (ankle_t - l.ankle)
-                + g.gains.ankle.kd * (ankle_rate_t - l.ankle_rate);
-            out.legs[leg][1] = knee.clamp(-lim.knee_n_m, lim.knee_n_m);
-            out.legs[leg][2] = ankle.clamp(-lim.ankle_n_m, lim.ankle_n_m);
+            (out.legs[leg][1], out.damping[leg][1]) = self.joint_pd(
+                g.gains.knee,
+                [knee_t, knee_rate_t],
+                l.knee,
+                l.knee_rate,
+                lim.knee_n_m,
+                true,
+            );
+            (out.legs[leg][2], out.damping[leg][2]) = self.joint_pd(
+                g.gains.ankle,
+                [ankle_t, ankle_rate_t],
+                l.ankle,
+                l.ankle_rate,
+                lim.ankle_n_m,
+                self.mode[leg] == LegMode::Swing,
+            );
             if self.mode[leg] == LegMode::Swing {
                 let d = s.com_x - stance_ankle_x;
                 let hip_t = trunk_target
@@ -389,5 +443,86 @@ impl Controller {
             }
         };
         s.legs[leg].ankle_x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// A mid-swing state of the right leg swinging, left in stance, rates on every joint.
+    fn state(time: f64) -> BodyState {
+        let leg = |hip: f64, knee: f64, ankle: f64, rate: f64| LegState {
+            hip,
+            hip_rate: rate,
+            knee,
+            knee_rate: -1.5 * rate,
+            ankle,
+            ankle_rate: 2.0 * rate,
+            thigh_angle: hip - 0.05,
+            thigh_rate: 0.8 * rate,
+            ankle_x: 0.0,
+            load_n: 0.0,
+            touchdown: false,
+        };
+        BodyState {
+            time,
+            trunk_angle: -0.05,
+            trunk_rate: 0.1,
+            com_x: 0.1,
+            com_vx: 1.2,
+            legs: [leg(0.3, -0.6, 0.1, 1.0), leg(-0.1, -0.1, 0.15, -0.7)],
+        }
+    }
+
+    /// Implicit damping moves −kd·θ̇ of the knees and the swing ankle out of the torque and into
+    /// the damper, and changes nothing else; a saturated PD keeps its limit and gets no damper.
+    #[test]
+    fn implicit_damping_moves_the_damping_term_only() {
+        for file in ["gaits/walk.toml", "gaits/walk_winter.toml"] {
+            let gait = Gait::load(Path::new(file)).expect("gait");
+            let mut c = Controller::new(&gait, 1.2, None);
+            c.mode = [LegMode::Swing, LegMode::Stance];
+            let s = state(0.2);
+            let explicit = c.torques(&s);
+            c.set_implicit_damping(true);
+            let implicit = c.torques(&s);
+            assert_eq!(explicit.damping, [[0.0; 3]; 2]);
+            let lim = [
+                gait.torque_limits.hip_n_m,
+                gait.torque_limits.knee_n_m,
+                gait.torque_limits.ankle_n_m,
+            ];
+            let mut damped = 0;
+            for leg in LEGS {
+                let l = &s.legs[leg];
+                let rates = [l.hip_rate, l.knee_rate, l.ankle_rate];
+                for j in 0..3 {
+                    let d = implicit.damping[leg][j];
+                    let may = j == 1 || (j == 2 && c.mode[leg] == LegMode::Swing);
+                    if d > 0.0 {
+                        damped += 1;
+                        assert!(may, "{file}: damper on leg {leg} joint {j}");
+                        let total = implicit.legs[leg][j] - d * rates[j];
+                        assert!(
+                            (total - explicit.legs[leg][j]).abs() < 1e-9,
+                            "{file} leg {leg} joint {j}: {total} vs {}",
+                            explicit.legs[leg][j]
+                        );
+                    } else {
+                        assert_eq!(implicit.legs[leg][j], explicit.legs[leg][j]);
+                        if may {
+                            assert_eq!(
+                                explicit.legs[leg][j].abs(),
+                                lim[j],
+                                "unsaturated, undamped"
+                            );
+                        }
+                    }
+                }
+            }
+            assert!(damped >= 2, "{file}: {damped} dampers");
+        }
     }
 }

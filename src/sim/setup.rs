@@ -62,6 +62,9 @@ pub struct StepSettings {
     pub relax_iterations: usize,
     /// Longer, cheaper steps away from heel strikes (the values above hold at every strike).
     pub coarse: Option<Coarse>,
+    /// Knee and ankle damping as the engine's implicit joint dampers instead of explicit torques
+    /// (`World::set_joint_damping`), at every step.
+    pub implicit_damping: bool,
 }
 
 impl StepSettings {
@@ -76,17 +79,21 @@ impl StepSettings {
             substeps: 4,
             relax_iterations: 4,
         }),
+        implicit_damping: false,
     };
-    /// `--fast`: as the default at strikes, 1 ms steps of 3 substeps of 1 sweep away from them.
+    /// `--fast`: as the default at strikes, 1 ms steps of 2 substeps of 1 sweep away from them,
+    /// with the knee and swing-ankle damping as the engine's implicit dampers there (explicit,
+    /// they need 3–4 substeps).
     pub const FAST: StepSettings = StepSettings {
         dt_s: 5e-4,
         substeps: 4,
         relax_iterations: 8,
         coarse: Some(Coarse {
             multiple: 2,
-            substeps: 3,
+            substeps: 2,
             relax_iterations: 1,
         }),
+        implicit_damping: true,
     };
     /// Every step 0.5 ms of 4 substeps of 8 relax sweeps (the cross-check's settings).
     pub const UNIFORM: StepSettings = StepSettings {
@@ -94,6 +101,7 @@ impl StepSettings {
         substeps: 4,
         relax_iterations: 8,
         coarse: None,
+        implicit_damping: false,
     };
 }
 
@@ -191,6 +199,7 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         trace: a.trace,
         mcap: a.mcap,
         coarse: a.step.coarse,
+        implicit_damping: a.step.implicit_damping,
         align_impacts: true,
     })
 }

@@ -50,6 +50,9 @@ pub struct WalkOptions {
     pub align_impacts: bool,
     /// Longer, cheaper steps away from heel strikes; `None`: every step at `engine`.
     pub coarse: Option<Coarse>,
+    /// Knee and ankle damping as the engine's implicit joint dampers (see
+    /// `Controller::set_implicit_damping`); the logged torques include the dampers'.
+    pub implicit_damping: bool,
 }
 
 /// Steps away from heel strikes: `multiple` × the engine's dt with their own solver sweeps.
@@ -136,6 +139,7 @@ pub struct RunSettings {
     pub substeps: usize,
     pub relax_iterations: usize,
     pub coarse: Option<Coarse>,
+    pub implicit_damping: bool,
     /// Share of the simulated time stepped at the engine's own settings (1 without `coarse`).
     pub fine_time_fraction: f64,
     pub window_steps: usize,
@@ -441,6 +445,19 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             };
             break;
         }
+        // A strike needs an unloaded foot near the surface; only then are the touchdown
+        // prediction and the pre-impact momenta needed.
+        // (A height check only: it runs every step, `touchdown_near` would add a Jacobian.)
+        let near = SIDES.into_iter().enumerate().any(|(leg, side)| {
+            !state.legs[leg].touchdown
+                && FootPoint::ALL
+                    .iter()
+                    .any(|&p| world.contact_sphere_lowest_point(side, p).y < NEAR_SURFACE_M)
+        });
+        // Implicit knee and ankle dampers only in steps that cannot hold an impact (nor lie in an
+        // impact window): in an impact step they would act on the impact, as a joint-space
+        // inertia of dt·kd, which the closed form does not have.
+        controller.set_implicit_damping(o.implicit_damping && !near && pending.is_none());
         let torques = controller.torques(&state);
         if o.trace && trace_due {
             let (com, comv) = centre_of_mass(&world);
@@ -471,6 +488,8 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             world.set_joint_torque(SegmentId::Thigh(side), torques.legs[leg][0]);
             world.set_joint_torque(SegmentId::Shank(side), torques.legs[leg][1]);
             world.set_joint_torque(SegmentId::Foot(side), torques.legs[leg][2]);
+            world.set_joint_damping(SegmentId::Shank(side), torques.damping[leg][1]);
+            world.set_joint_damping(SegmentId::Foot(side), torques.damping[leg][2]);
         }
         if let Some(c) = o.coarse {
             let m = u64::from(c.multiple);
@@ -499,15 +518,6 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 world.set_stepping(c.multiple, c.substeps, c.relax_iterations);
             }
         }
-        // A strike needs an unloaded foot near the surface; only then are the touchdown
-        // prediction and the pre-impact momenta needed.
-        // (A height check only: it runs every step, `touchdown_near` would add a Jacobian.)
-        let near = SIDES.into_iter().enumerate().any(|(leg, side)| {
-            !state.legs[leg].touchdown
-                && FootPoint::ALL
-                    .iter()
-                    .any(|&p| world.contact_sphere_lowest_point(side, p).y < NEAR_SURFACE_M)
-        });
         let mut impact_step = false;
         if o.align_impacts && near {
             // Event location: a heel that would touch within the coming step is first brought to
@@ -639,6 +649,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             substeps: o.engine.substeps,
             relax_iterations: o.engine.relax_iterations,
             coarse: o.coarse,
+            implicit_damping: o.implicit_damping,
             fine_time_fraction: if simulated_s > 0.0 {
                 fine_ticks as f64 * dt / simulated_s
             } else {
