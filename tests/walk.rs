@@ -6,7 +6,7 @@ use heelstrike::gait::params::Pd;
 use heelstrike::impulse::{JOINTS, Law, Regime};
 use heelstrike::scenario::Surface;
 use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
-use heelstrike::sim::{Status, walk};
+use heelstrike::sim::{PeakTorque, Status, walk};
 use std::path::Path;
 
 fn args(surface: Surface, duration_s: f64) -> WalkArgs<'static> {
@@ -189,7 +189,48 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
         if surface != Surface::Ground {
             assert!(s.drift_m.abs() <= 0.3, "{name}: drift {:.3} m", s.drift_m);
         }
+        within_torque_limits(&options.gait, &s.peak_joint_torque_n_m, name);
     }
+}
+
+/// Explicit torques are clamped at the gait's limits, and an implicit damper is asked for only
+/// where its PD is inside the limit: every torque applied (damper included) is within the limit.
+fn within_torque_limits(gait: &heelstrike::gait::params::Gait, peak: &PeakTorque, name: &str) {
+    let lim = &gait.torque_limits;
+    for (joint, p, l) in [
+        ("hip", peak.hip, lim.hip_n_m),
+        ("knee", peak.knee, lim.knee_n_m),
+        ("ankle", peak.ankle, lim.ankle_n_m),
+    ] {
+        assert!(
+            p > 0.0 && p <= l + 1e-9,
+            "{name}: {joint} peak {p} N·m, limit {l}"
+        );
+    }
+}
+
+/// `--fast` (1 ms steps of 2 substeps away from strikes, the knee and swing-ankle damping as the
+/// engine's implicit dampers there; explicit, these steps need 3 substeps): 10 s on the ground
+/// without a fall, every strike's heel impulse within 2 % of the `engine` law (the impact steps
+/// are the default's), the speed held, and the reported joint torques within the limits.
+#[test]
+fn fast_preset_walks_with_implicit_dampers() {
+    let mut a = args(Surface::Ground, 10.0);
+    a.step = StepSettings::FAST;
+    assert!(a.step.implicit_damping);
+    let options = walk_options(&a).expect("options");
+    let outcome = walk(&options, None).expect("runs");
+    let s = &outcome.summary;
+    assert_eq!(s.status, Status::Completed, "{:?}", s.status);
+    assert!(s.strikes >= 10);
+    assert_eq!(
+        s.strikes_within_2_percent, s.strikes,
+        "{:?}",
+        s.strikes_outside_2_percent
+    );
+    let target = options.speed_m_per_s;
+    assert!((s.mean_speed_m_per_s - target).abs() <= 0.03 * target);
+    within_torque_limits(&options.gait, &s.peak_joint_torque_n_m, "fast");
 }
 
 /// Where in a step the engine's heel contact begins decides how well rapier resolves the impact:

@@ -82,6 +82,48 @@ fn touchdown_near(world: &World, feet: &[Side], margin: f64) -> bool {
     })
 }
 
+/// Largest |joint torque| per joint kind over a run, N·m.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct PeakTorque {
+    pub hip: f64,
+    pub knee: f64,
+    pub ankle: f64,
+}
+
+impl PeakTorque {
+    fn add(&mut self, world: &World) {
+        for side in SIDES {
+            self.hip = self
+                .hip
+                .max(world.joint_torque(SegmentId::Thigh(side)).abs());
+            self.knee = self
+                .knee
+                .max(world.joint_torque(SegmentId::Shank(side)).abs());
+            self.ankle = self
+                .ankle
+                .max(world.joint_torque(SegmentId::Foot(side)).abs());
+        }
+    }
+}
+
+/// After every step: the right foot's vertical force sample, the torque peaks and the log.
+fn record_step(
+    world: &World,
+    right_grf: &mut Vec<(f64, f64)>,
+    peak_torque: &mut PeakTorque,
+    log: &mut Option<WalkLog>,
+) -> Result<()> {
+    right_grf.push((
+        world.time_s(),
+        foot_normal_impulse(world, Side::Right) / world.last_step_s(),
+    ));
+    peak_torque.add(world);
+    if let Some(log) = log.as_mut() {
+        log.after_step(world)?;
+    }
+    Ok(())
+}
+
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case", tag = "status")]
@@ -119,6 +161,9 @@ pub struct RunSummary {
     /// impulse, per site.
     pub internal_error_median: BTreeMap<String, f64>,
     pub cadence_steps_per_min: f64,
+    /// Largest |torque| applied at any hip, knee and ankle over the run (explicit torque plus
+    /// any implicit damper's), N·m: within the gait's limits unless a damper added to them.
+    pub peak_joint_torque_n_m: PeakTorque,
     pub realism: Option<Realism>,
     /// Vertical ground reaction under the right foot over its stances, in body weights.
     pub vertical_grf: Option<GrfShape>,
@@ -348,6 +393,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let mut strike_times: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let mut com_track: Vec<(f64, f64)> = Vec::new();
     let mut right_grf: Vec<(f64, f64)> = Vec::with_capacity(steps as usize);
+    let mut peak_torque = PeakTorque::default();
     let mut log = match out {
         Some(dir) if o.mcap => {
             std::fs::create_dir_all(dir).map_err(|source| Error::Write {
@@ -535,13 +581,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 let lead = f * next - ALIGNED_FRACTION * IMPACT_STEP_FRACTION * dt;
                 if lead > 0.0 {
                     world.step_short(lead);
-                    right_grf.push((
-                        world.time_s(),
-                        foot_normal_impulse(&world, Side::Right) / lead,
-                    ));
-                    if let Some(log) = log.as_mut() {
-                        log.after_step(&world)?;
-                    }
+                    record_step(&world, &mut right_grf, &mut peak_torque, &mut log)?;
                 }
             }
         }
@@ -573,13 +613,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             world.step();
         }
         last_step_dt = world.last_step_s();
-        right_grf.push((
-            world.time_s(),
-            foot_normal_impulse(&world, Side::Right) / world.last_step_s(),
-        ));
-        if let Some(log) = log.as_mut() {
-            log.after_step(&world)?;
-        }
+        record_step(&world, &mut right_grf, &mut peak_torque, &mut log)?;
         if !world.generalized_velocity().iter().all(|v| v.is_finite()) {
             status = Status::Fell {
                 time_s: world.time_s(),
@@ -626,6 +660,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         strikes_outside_2_percent: outside,
         internal_error_median: internal_error_median(&strikes),
         cadence_steps_per_min: cadence,
+        peak_joint_torque_n_m: peak_torque,
         realism,
         vertical_grf: {
             let mut all: Vec<f64> = strike_times.iter().flatten().copied().collect();
