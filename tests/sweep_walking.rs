@@ -74,3 +74,28 @@ fn walking_runs_land_in_the_summary_with_their_status() {
     }
     assert!(checked >= 1, "no run had a heel strike");
 }
+
+/// A sweep resumes only with the inputs it started with: the walking runner's description
+/// changes with the gait file's contents, the coarse steps and the damping.
+#[test]
+fn runner_description_follows_inputs_and_step_settings() {
+    use heelstrike::sim::setup::StepSettings;
+    use heelstrike::sweep::Runner;
+    use heelstrike::sweep::walking::WalkRunner;
+    let dir = std::env::temp_dir().join(format!("heelstrike-describe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let gait = dir.join("gait.toml");
+    std::fs::copy("gaits/walk.toml", &gait).unwrap();
+    let model = std::path::Path::new("models/so2008.toml");
+    let default = WalkRunner::new(&gait, model).describe();
+    assert_eq!(default, WalkRunner::new(&gait, model).describe());
+    let fast = WalkRunner::new(&gait, model)
+        .with_step(StepSettings::FAST)
+        .describe();
+    assert_ne!(default, fast, "--fast is another sweep");
+    let mut text = std::fs::read_to_string(&gait).unwrap();
+    text.push_str("\n# edited\n");
+    std::fs::write(&gait, text).unwrap();
+    assert_ne!(default, WalkRunner::new(&gait, model).describe());
+    let _ = std::fs::remove_dir_all(&dir);
+}

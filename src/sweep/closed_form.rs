@@ -3,7 +3,9 @@
 //! walking results.
 
 use super::grid::RunSpec;
-use super::runner::{LawSummary, RunOutcome, RunStatus, Runner, Stat};
+use super::runner::{
+    CODE_VERSION, LawSummary, RunOutcome, RunStatus, Runner, Stat, describe_input,
+};
 use super::table::write_atomic;
 use crate::error::Result;
 use crate::impulse::{JOINTS, analyse};
@@ -73,7 +75,10 @@ impl ClosedFormRunner {
 
 impl Runner for ClosedFormRunner {
     fn describe(&self) -> String {
-        format!("closed_form scenario={}", self.file.display())
+        format!(
+            "closed_form scenario={} version={CODE_VERSION}",
+            describe_input(&self.file)
+        )
     }
 
     fn run(&self, spec: &RunSpec, dir: &Path) -> Result<RunOutcome> {

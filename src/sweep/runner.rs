@@ -103,6 +103,20 @@ pub struct RunOutcome {
     pub note: String,
 }
 
+/// What a runner's description records of an input file: its path, and a CRC-32 of its
+/// contents, so that a sweep resumes only with the same inputs (an edited gait is another sweep).
+/// The crate version goes with it in the descriptions ([`CODE_VERSION`]); a code change within a
+/// version is not seen.
+pub fn describe_input(file: &Path) -> String {
+    match std::fs::read(file) {
+        Ok(bytes) => format!("{} (crc32 {:08x})", file.display(), crc32fast::hash(&bytes)),
+        Err(_) => format!("{} (unreadable)", file.display()),
+    }
+}
+
+/// The program version recorded in runner descriptions.
+pub const CODE_VERSION: &str = env!("CARGO_PKG_VERSION");
+
 /// Runs one point of a sweep. Implementations must be deterministic (the same spec gives the
 /// same outcome, whatever thread runs it) for the summary to be bit-identical across runs.
 ///

@@ -2,7 +2,9 @@
 //! restitution and duration), summarised per law over the run's heel strikes.
 
 use super::grid::RunSpec;
-use super::runner::{LawSummary, RunOutcome, RunStatus, Runner, Stat};
+use super::runner::{
+    CODE_VERSION, LawSummary, RunOutcome, RunStatus, Runner, Stat, describe_input,
+};
 use crate::error::Result;
 use crate::impulse::{JOINTS, Law};
 use crate::sim::setup::{StepSettings, WalkArgs, walk_options};
@@ -118,10 +120,19 @@ fn summarise_laws(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
 
 impl Runner for WalkRunner {
     fn describe(&self) -> String {
+        let coarse = self.step.coarse.map_or("none".to_string(), |c| {
+            format!("{},{},{}", c.multiple, c.substeps, c.relax_iterations)
+        });
+        let damping = if self.step.implicit_damping {
+            "implicit"
+        } else {
+            "explicit"
+        };
         format!(
-            "walking gait={} model={} friction={} dt={} substeps={} relax={}",
-            self.gait.display(),
-            self.model.display(),
+            "walking gait={} model={} friction={} dt={} substeps={} relax={} coarse={coarse} \
+             damping={damping} version={CODE_VERSION}",
+            describe_input(&self.gait),
+            describe_input(&self.model),
             self.friction,
             self.step.dt_s,
             self.step.substeps,
