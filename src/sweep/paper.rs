@@ -3,8 +3,10 @@
 //! ground ratios at the support knee and ankle.
 
 use super::grid::{SurfaceKind, SweepGrid};
+use super::manifest::{MANIFEST, Manifest};
 use super::progress::Progress;
 use super::run::run_sweep;
+use super::runner::Runner;
 use super::walking::{MEASURED, WalkRunner};
 use crate::error::{Error, Result};
 use std::collections::BTreeMap;
@@ -17,6 +19,40 @@ pub const PAPER_SPEEDS_M_PER_S: [f64; 4] = [0.8, 1.0, 1.2, 1.4];
 pub const PAPER_BELT_MASSES_KG: [f64; 2] = [20.0, 200.0];
 /// Simulated time of each walk, s.
 pub const PAPER_WALK_S: f64 = 20.0;
+
+/// The main job's walks always go to the same folder: one left by another version, gait or model
+/// is renamed to `<out>.superseded-<k>` (nothing is deleted) and the walks start afresh; a
+/// folder of this same sweep is resumed.
+fn set_aside_other_sweep(out: &Path, runner: &str, grid: &SweepGrid) -> Result<()> {
+    if !out.join(MANIFEST).exists() {
+        return Ok(());
+    }
+    // An unreadable manifest is another sweep too.
+    if let Ok(m) = Manifest::load(out)
+        && m.runner == runner
+        && &m.grid == grid
+        && m.shard.is_none()
+    {
+        return Ok(());
+    }
+    let name = out
+        .file_name()
+        .map_or_else(|| "walking".into(), |n| n.to_string_lossy().into_owned());
+    let aside = (1..)
+        .map(|k| out.with_file_name(format!("{name}.superseded-{k}")))
+        .find(|p| !p.exists())
+        .expect("a free name");
+    std::fs::rename(out, &aside).map_err(|source| Error::Write {
+        file: aside.clone(),
+        source,
+    })?;
+    eprintln!(
+        "{} held walks of another version, gait or model; moved to {}",
+        out.display(),
+        aside.display()
+    );
+    Ok(())
+}
 
 /// Runs the walks into `out` (a sweep folder; resumable) and returns the comparison table.
 pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) -> Result<String> {
@@ -32,6 +68,7 @@ pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) ->
         duration_s: PAPER_WALK_S,
     };
     let runner = WalkRunner::new(gait, model);
+    set_aside_other_sweep(out, &runner.describe(), &grid)?;
     let report = run_sweep(&grid, &runner, out, jobs, None, Progress::Auto)?;
     let summary = out.join("summary.csv");
     let mut reader = csv::Reader::from_path(&summary).map_err(|e| Error::Parse {
@@ -157,4 +194,56 @@ pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) ->
         summary.display()
     );
     Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid() -> SweepGrid {
+        SweepGrid {
+            speeds_m_per_s: vec![1.2],
+            surfaces: vec![SurfaceKind::Ground],
+            belt_masses_kg: vec![],
+            restitutions: None,
+            duration_s: 1.0,
+        }
+    }
+
+    /// A folder of the same sweep stays (it is resumed); one of another sweep is renamed aside,
+    /// whole, and a second stale folder gets the next free name.
+    #[test]
+    fn another_sweeps_folder_is_set_aside_not_deleted() {
+        let root = std::env::temp_dir().join(format!("heelstrike-aside-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let out = root.join("walking");
+        let write = |runner: &str| {
+            std::fs::create_dir_all(&out).unwrap();
+            let m = Manifest {
+                runner: runner.into(),
+                grid: grid(),
+                shard: None,
+                runs: vec![],
+            };
+            std::fs::write(out.join(MANIFEST), m.text()).unwrap();
+            std::fs::write(out.join("kept.txt"), runner).unwrap();
+        };
+        write("this");
+        set_aside_other_sweep(&out, "this", &grid()).unwrap();
+        assert!(
+            out.join("kept.txt").exists(),
+            "the same sweep is resumed in place"
+        );
+        for k in 1..=2 {
+            write("older");
+            set_aside_other_sweep(&out, "this", &grid()).unwrap();
+            assert!(!out.exists());
+            let aside = root.join(format!("walking.superseded-{k}"));
+            assert_eq!(
+                std::fs::read_to_string(aside.join("kept.txt")).unwrap(),
+                "older"
+            );
+        }
+        let _ = std::fs::remove_dir_all(&root);
+    }
 }
