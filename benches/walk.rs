@@ -19,17 +19,15 @@ fn walk_60_s(c: &mut Criterion) {
         ("fast, no log", StepSettings::FAST, false),
     ] {
         let options = walk_options(&WalkArgs {
-            gait: Path::new("gaits/walk.toml"),
-            model: Path::new("models/so2008.toml"),
-            surface: Surface::Ground,
             speed_m_per_s: Some(1.2),
-            duration_s: 60.0,
-            restitution: None,
-            friction: 0.8,
             step,
-            window_steps: 1,
-            trace: false,
             mcap,
+            ..WalkArgs::new(
+                Path::new("gaits/walk.toml"),
+                Path::new("models/so2008.toml"),
+                Surface::Ground,
+                60.0,
+            )
         })
         .expect("options");
         group.bench_function(name, |b| {

@@ -10,19 +10,12 @@ use heelstrike::sim::{PeakTorque, Status, walk};
 use std::path::Path;
 
 fn args(surface: Surface, duration_s: f64) -> WalkArgs<'static> {
-    WalkArgs {
-        gait: Path::new("gaits/walk.toml"),
-        model: Path::new("models/so2008.toml"),
+    WalkArgs::new(
+        Path::new("gaits/walk.toml"),
+        Path::new("models/so2008.toml"),
         surface,
-        speed_m_per_s: None,
         duration_s,
-        restitution: None,
-        friction: 0.8,
-        step: StepSettings::DEFAULT,
-        window_steps: 1,
-        trace: false,
-        mcap: false,
-    }
+    )
 }
 
 fn out_dir(name: &str) -> std::path::PathBuf {

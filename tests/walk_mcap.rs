@@ -3,7 +3,7 @@
 //! `/impacts` message per strike record at its time, valid against its schema.
 
 use heelstrike::scenario::Surface;
-use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
+use heelstrike::sim::setup::{WalkArgs, walk_options};
 use heelstrike::sim::walk;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -12,17 +12,13 @@ use std::path::Path;
 fn a_walk_writes_a_finished_log_with_every_channel() {
     let duration_s = 2.0;
     let options = walk_options(&WalkArgs {
-        gait: Path::new("gaits/walk.toml"),
-        model: Path::new("models/so2008.toml"),
-        surface: Surface::BeltKinematic,
-        speed_m_per_s: None,
-        duration_s,
-        restitution: None,
-        friction: 0.8,
-        step: StepSettings::DEFAULT,
-        window_steps: 1,
-        trace: false,
         mcap: true,
+        ..WalkArgs::new(
+            Path::new("gaits/walk.toml"),
+            Path::new("models/so2008.toml"),
+            Surface::BeltKinematic,
+            duration_s,
+        )
     })
     .expect("options");
     let dir = std::env::temp_dir().join(format!("heelstrike-walk-mcap-{}", std::process::id()));

@@ -125,6 +125,26 @@ pub struct WalkArgs<'a> {
     pub mcap: bool,
 }
 
+impl<'a> WalkArgs<'a> {
+    /// The `simulate` defaults for a walk of `duration_s` on `surface`: the gait's speed, the
+    /// paper's restitution, μ 0.8, the default steps, a one-step impact window, no trace, no log.
+    pub fn new(gait: &'a Path, model: &'a Path, surface: Surface, duration_s: f64) -> Self {
+        WalkArgs {
+            gait,
+            model,
+            surface,
+            speed_m_per_s: None,
+            duration_s,
+            restitution: None,
+            friction: 0.8,
+            step: StepSettings::DEFAULT,
+            window_steps: 1,
+            trace: false,
+            mcap: false,
+        }
+    }
+}
+
 /// Loads and checks everything a walk needs.
 pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
     let gait = Gait::load(a.gait)?;

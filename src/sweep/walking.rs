@@ -142,17 +142,12 @@ impl Runner for WalkRunner {
 
     fn run(&self, spec: &RunSpec, dir: &Path) -> Result<RunOutcome> {
         let options = walk_options(&WalkArgs {
-            gait: &self.gait,
-            model: &self.model,
-            surface: spec.surface,
             speed_m_per_s: Some(spec.speed_m_per_s),
-            duration_s: spec.duration_s,
             restitution: Some(spec.restitution),
             friction: self.friction,
             step: self.step,
-            window_steps: 1,
-            trace: false,
             mcap: true,
+            ..WalkArgs::new(&self.gait, &self.model, spec.surface, spec.duration_s)
         })?;
         let outcome = walk(&options, Some(dir))?;
         let status = match outcome.summary.status {
