@@ -85,6 +85,9 @@ pub struct Controller {
     cycle_start: [f64; 2],
     /// SIMBICON states: time of the last strike (start of the current swing), s.
     last_strike: f64,
+    /// In double support (`states.push_off_s` > 0): the trailing leg, which pushes off until it
+    /// lifts into the swing.
+    push_off_leg: Option<usize>,
     /// ∫(v_d − v) dt of the integral speed regulation, m; and the time it was last updated, s.
     speed_integral: f64,
     last_time: Option<f64>,
@@ -104,6 +107,7 @@ impl Controller {
             mode: [LegMode::Stance, LegMode::Stance],
             cycle_start: [0.0, -0.5 * period],
             last_strike: 0.0,
+            push_off_leg: None,
             speed_integral: 0.0,
             last_time: None,
         }
@@ -135,6 +139,21 @@ impl Controller {
                 LegMode::Swing => LegMode::Stance,
             };
             self.last_strike = time;
+            self.push_off_leg = None;
+        }
+    }
+
+    /// The trailing leg while it pushes off in double support.
+    pub fn push_off_leg(&self) -> Option<usize> {
+        self.push_off_leg
+    }
+
+    /// Time since the swing leg lifted off: since the last strike, less the double support.
+    fn swing_time(&self, time: f64) -> f64 {
+        let since = time - self.last_strike;
+        match &self.gait.states {
+            Some(st) if st.push_off_s > 0.0 => since - st.push_off_s,
+            _ => since,
         }
     }
 
@@ -143,7 +162,7 @@ impl Controller {
         self.gait
             .states
             .as_ref()
-            .is_some_and(|st| time - self.last_strike >= st.early_s)
+            .is_some_and(|st| self.swing_time(time) >= st.early_s)
     }
 
     /// SIMBICON transitions: the swing foot's touchdown (after `min_swing_s`) swaps the legs.
@@ -157,10 +176,23 @@ impl Controller {
             self.speed_integral = (self.speed_integral + (self.desired_speed(s) - s.com_vx) * dt)
                 .clamp(-bound, bound);
         }
+        if let Some(trail) = self.push_off_leg {
+            // End of double support: the trailing leg lifts into the early swing.
+            if s.time - self.last_strike >= st.push_off_s {
+                self.mode[trail] = LegMode::Swing;
+                self.push_off_leg = None;
+            }
+            return None;
+        }
         let swing = LEGS.into_iter().find(|&l| self.mode[l] == LegMode::Swing)?;
-        if s.legs[swing].touchdown && s.time - self.last_strike >= st.min_swing_s {
+        if s.legs[swing].touchdown && self.swing_time(s.time) >= st.min_swing_s {
             self.mode[swing] = LegMode::Stance;
-            self.mode[1 - swing] = LegMode::Swing;
+            if st.push_off_s > 0.0 {
+                // Double support: the trailing leg stays down (in stance) and pushes off.
+                self.push_off_leg = Some(1 - swing);
+            } else {
+                self.mode[1 - swing] = LegMode::Swing;
+            }
             self.cycle_start[swing] = s.time;
             self.cycle_start[1 - swing] = s.time - 0.5 * self.period;
             self.last_strike = s.time;
@@ -193,22 +225,29 @@ impl Controller {
         let st = g.states.as_ref().expect("states");
         let lim = &g.torque_limits;
         let since = s.time - self.last_strike;
+        // The swing states run from the lift-off (the strike, without double support).
+        let swing_since = self.swing_time(s.time);
         let t = match st.terminal {
-            Some(terminal) if since >= st.early_s + st.late_s => terminal,
+            Some(terminal) if swing_since >= st.early_s + st.late_s => terminal,
             _ if self.late(s.time) => st.late,
             _ => st.early,
         };
         let trunk_target = -self.lean(s);
         let torso =
             g.gains.torso.kp * (trunk_target - s.trunk_angle) - g.gains.torso.kd * s.trunk_rate;
-        let swing = if self.mode[0] == LegMode::Swing { 0 } else { 1 };
+        let swing = match self.push_off_leg {
+            Some(trail) => trail,
+            None if self.mode[0] == LegMode::Swing => 0,
+            None => 1,
+        };
         let stance = 1 - swing;
         let v_d = self.desired_speed(s);
         let d = s.com_x - s.legs[stance].ankle_x;
         let pd = |gains: super::params::Pd, target: f64, angle: f64, rate: f64, max: f64| {
             (gains.kp * (target - angle) - gains.kd * rate).clamp(-max, max)
         };
-        // Both legs' curves run on the clock of the last strike (the stance leg's heel strike).
+        // The stance curves run on the clock of the last strike (the stance leg's heel strike),
+        // the swing curve on the swing's clock (the same without double support).
         let curves = st.curves.as_ref();
         let (stance_knee_deg, stance_ankle_deg) = match curves {
             Some(c) => (
@@ -218,10 +257,59 @@ impl Controller {
             None => (t.stance_knee_deg, t.stance_ankle_deg),
         };
         let swing_ankle_deg = match curves.and_then(|c| c.swing_ankle_deg.as_ref()) {
-            Some(c) => sample(c, since),
+            Some(c) => sample(c, swing_since),
             None => t.swing_ankle_deg,
         };
         let mut out = JointTorques::default();
+        if let (Some(trail), Some(po)) = (self.push_off_leg, st.push_off.as_ref()) {
+            // Double support: the trailing leg pushes off; the front (stance) leg follows the
+            // stance curves and its hip holds the torso, less the trailing hip's share.
+            let tl = &s.legs[trail];
+            let hip_gains = super::params::Pd {
+                kp: po.hip_gain_scale * g.gains.swing_hip.kp,
+                kd: po.hip_gain_scale * g.gains.swing_hip.kd,
+            };
+            let trail_hip = (pd(
+                hip_gains,
+                po.hip_deg.to_radians(),
+                tl.thigh_angle,
+                tl.thigh_rate,
+                lim.hip_n_m,
+            ) - po.torso_share * torso)
+                .clamp(-lim.hip_n_m, lim.hip_n_m);
+            out.legs[trail][0] = trail_hip;
+            out.legs[trail][1] = pd(
+                g.gains.knee,
+                -po.knee_deg.to_radians(),
+                tl.knee,
+                tl.knee_rate,
+                lim.knee_n_m,
+            );
+            out.legs[trail][2] = pd(
+                g.gains.ankle,
+                po.ankle_deg.to_radians(),
+                tl.ankle,
+                tl.ankle_rate,
+                lim.ankle_n_m,
+            );
+            let fl = &s.legs[stance];
+            out.legs[stance][0] = (-torso - trail_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
+            out.legs[stance][1] = pd(
+                g.gains.knee,
+                -stance_knee_deg.to_radians(),
+                fl.knee,
+                fl.knee_rate,
+                lim.knee_n_m,
+            );
+            out.legs[stance][2] = pd(
+                g.gains.ankle,
+                stance_ankle_deg.to_radians(),
+                fl.ankle,
+                fl.ankle_rate,
+                lim.ankle_n_m,
+            );
+            return out;
+        }
         let sw = &s.legs[swing];
         let hip_t = t.swing_hip_deg.to_radians()
             + t.c_d * d

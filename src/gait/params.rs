@@ -101,6 +101,39 @@ pub struct States {
     /// replace the states' constant targets of the same joints.
     #[serde(default)]
     pub curves: Option<StateCurves>,
+    /// Double support (pre-swing), s: after a heel strike the trailing leg stays down this long as
+    /// a loaded push-off leg with the `push_off` targets, then lifts into the early swing. The
+    /// swing states (`early_s`, `late_s`) and `min_swing_s` then run from the lift-off. 0 (the
+    /// default): the trailing leg swings at the strike.
+    #[serde(default)]
+    pub push_off_s: f64,
+    /// Targets of the trailing leg in double support (required when `push_off_s` > 0).
+    #[serde(default)]
+    pub push_off: Option<PushOffTargets>,
+}
+
+/// The trailing (push-off) leg in double support, clinical degrees. Its hip tracks a world-frame
+/// thigh angle with the swing-hip gains scaled by `hip_gain_scale`; the front leg's stance hip holds
+/// the torso, less the `torso_share` of the torso torque that the trailing hip applies.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PushOffTargets {
+    /// World-frame thigh angle target, degrees (flexion +).
+    pub hip_deg: f64,
+    /// Knee flexion target, degrees.
+    pub knee_deg: f64,
+    /// Ankle dorsiflexion target, degrees (push-off: negative, plantarflexion).
+    pub ankle_deg: f64,
+    /// Factor on the swing-hip gains for the trailing hip (0: no thigh tracking).
+    #[serde(default = "one")]
+    pub hip_gain_scale: f64,
+    /// Fraction of the torso torque applied through the trailing hip, in [0, 1].
+    #[serde(default)]
+    pub torso_share: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// Targets over the time since the last heel strike, which is the start of the stance leg's stance
@@ -260,6 +293,43 @@ impl Gait {
                         ));
                     }
                 }
+            }
+            non_negative("states.push_off_s", st.push_off_s)?;
+            match &st.push_off {
+                Some(po) => {
+                    for (name, v) in [
+                        ("hip_deg", po.hip_deg),
+                        ("knee_deg", po.knee_deg),
+                        ("ankle_deg", po.ankle_deg),
+                    ] {
+                        if !v.is_finite() || v.abs() > 180.0 {
+                            return Err(Error::invalid(
+                                file,
+                                format!("states.push_off.{name}"),
+                                v,
+                                "must be an angle within ±180°",
+                            ));
+                        }
+                    }
+                    non_negative("states.push_off.hip_gain_scale", po.hip_gain_scale)?;
+                    if !(0.0..=1.0).contains(&po.torso_share) {
+                        return Err(Error::invalid(
+                            file,
+                            "states.push_off.torso_share",
+                            po.torso_share,
+                            "must be a fraction in [0, 1]",
+                        ));
+                    }
+                }
+                None if st.push_off_s > 0.0 => {
+                    return Err(Error::invalid(
+                        file,
+                        "states.push_off_s",
+                        st.push_off_s,
+                        "a double-support phase needs a [states.push_off] table of targets",
+                    ));
+                }
+                None => {}
             }
             if let Some(sc) = &st.curves {
                 validate_time_curve(file, "states.curves.stance_knee_deg", &sc.stance_knee_deg)?;
