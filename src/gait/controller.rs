@@ -479,3 +479,147 @@ impl Controller {
         s.legs[leg].ankle_x
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::params::PushOffTargets;
+    use std::path::Path;
+
+    fn default_gait() -> Gait {
+        Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads")
+    }
+
+    fn with_push_off(mut gait: Gait, push_off_s: f64) -> Gait {
+        let st = gait.states.as_mut().expect("states");
+        st.push_off_s = push_off_s;
+        st.push_off = Some(PushOffTargets {
+            hip_deg: 10.0,
+            knee_deg: 35.0,
+            ankle_deg: -20.0,
+            hip_gain_scale: 0.5,
+            torso_share: 0.0,
+        });
+        gait
+    }
+
+    /// A synthetic body: smoothly varying angles and rates, the given legs loaded.
+    fn body(time: f64, down: [bool; 2]) -> BodyState {
+        let leg = |phase: f64, down: bool| LegState {
+            hip: 0.3 * (5.0 * time + phase).sin(),
+            hip_rate: 1.5 * (5.0 * time + phase).cos(),
+            knee: -0.4 * (3.0 * time + phase).sin().abs(),
+            knee_rate: 0.7 * (3.0 * time + phase).cos(),
+            ankle: 0.2 * (4.0 * time + phase).sin(),
+            ankle_rate: 0.8 * (4.0 * time + phase).cos(),
+            thigh_angle: 0.35 * (5.0 * time + phase).sin(),
+            thigh_rate: 1.75 * (5.0 * time + phase).cos(),
+            ankle_x: 1.2 * time + 0.1 * phase,
+            load_n: if down { 400.0 } else { 0.0 },
+            touchdown: down,
+        };
+        BodyState {
+            time,
+            trunk_angle: -0.05 + 0.02 * (7.0 * time).sin(),
+            trunk_rate: 0.14 * (7.0 * time).cos(),
+            com_x: 1.2 * time + 0.05,
+            com_vx: 1.2 + 0.1 * (6.0 * time).sin(),
+            legs: [leg(0.0, down[0]), leg(std::f64::consts::PI, down[1])],
+        }
+    }
+
+    /// Runs both controllers over the same states (1 ms steps, a touchdown of the swing leg every
+    /// 0.45 s) and returns whether every strike and torque agreed, bit for bit.
+    fn agree(a: &mut Controller, b: &mut Controller) {
+        for i in 0..2000 {
+            let time = i as f64 * 1e-3;
+            let swing = LEGS.into_iter().find(|&l| a.mode(l) == LegMode::Swing);
+            let mut down = [true, true];
+            if let Some(l) = swing {
+                down[l] = (time % 0.45) > 0.4;
+            }
+            let s = body(time, down);
+            assert_eq!(a.update(&s), b.update(&s), "strike at {time} s");
+            assert_eq!(a.torques(&s), b.torques(&s), "torques at {time} s");
+            assert_eq!(a.push_off_leg(), None);
+        }
+    }
+
+    #[test]
+    fn without_push_off_the_torques_are_those_of_the_gait_without_the_field() {
+        let gait = default_gait();
+        assert_eq!(gait.states.as_ref().unwrap().push_off_s, 0.0);
+        assert!(gait.states.as_ref().unwrap().push_off.is_none());
+        // A push-off table with push_off_s = 0 is inactive.
+        let zero = with_push_off(gait.clone(), 0.0);
+        let mut a = Controller::new(&gait, 1.2, None);
+        let mut b = Controller::new(&zero, 1.2, None);
+        a.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        b.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        agree(&mut a, &mut b);
+    }
+
+    #[test]
+    fn in_double_support_the_trailing_leg_gets_the_push_off_targets() {
+        let gait = with_push_off(default_gait(), 0.1);
+        let st = gait.states.clone().unwrap();
+        let po = st.push_off.unwrap();
+        let mut c = Controller::new(&gait, 1.2, None);
+        c.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        assert_eq!((c.mode(0), c.mode(1)), (LegMode::Stance, LegMode::Swing));
+        // The left foot strikes at 0.3 s: the right leg stays down and pushes off.
+        let strike = c.update(&body(0.3, [true, true])).expect("a strike");
+        assert_eq!((strike.leg, strike.time), (1, 0.3));
+        assert_eq!(c.push_off_leg(), Some(0));
+        assert_eq!((c.mode(0), c.mode(1)), (LegMode::Stance, LegMode::Stance));
+        let s = body(0.35, [true, true]);
+        assert_eq!(c.update(&s), None);
+        let out = c.torques(&s);
+        let (g, lim, r) = (&gait.gains, &gait.torque_limits, &s.legs[0]);
+        let knee = (g.knee.kp * (-po.knee_deg.to_radians() - r.knee) - g.knee.kd * r.knee_rate)
+            .clamp(-lim.knee_n_m, lim.knee_n_m);
+        let ankle = (g.ankle.kp * (po.ankle_deg.to_radians() - r.ankle)
+            - g.ankle.kd * r.ankle_rate)
+            .clamp(-lim.ankle_n_m, lim.ankle_n_m);
+        let hip = (po.hip_gain_scale
+            * (g.swing_hip.kp * (po.hip_deg.to_radians() - r.thigh_angle)
+                - g.swing_hip.kd * r.thigh_rate))
+            .clamp(-lim.hip_n_m, lim.hip_n_m);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+        assert!(
+            out.legs[0]
+                .iter()
+                .zip([hip, knee, ankle])
+                .all(|(&a, b)| close(a, b)),
+            "{:?} vs {:?}",
+            out.legs[0],
+            [hip, knee, ankle]
+        );
+        // The front (left) leg: stance curves at 0.05 s since its strike; its hip holds the torso.
+        let curves = st.curves.as_ref().unwrap();
+        let l = &s.legs[1];
+        let front_knee = (g.knee.kp
+            * (-sample(&curves.stance_knee_deg, 0.05).to_radians() - l.knee)
+            - g.knee.kd * l.knee_rate)
+            .clamp(-lim.knee_n_m, lim.knee_n_m);
+        assert!(close(out.legs[1][1], front_knee));
+        let torso = g.torso.kp * (-c.lean(&s) - s.trunk_angle) - g.torso.kd * s.trunk_rate;
+        assert_eq!(
+            out.legs[1][0],
+            (-torso - hip).clamp(-lim.hip_n_m, lim.hip_n_m)
+        );
+        // After push_off_s the right leg lifts into the early swing; the swing clock starts then.
+        assert_eq!(c.update(&body(0.4, [true, true])), None);
+        assert_eq!((c.mode(0), c.mode(1)), (LegMode::Swing, LegMode::Stance));
+        assert_eq!(c.push_off_leg(), None);
+        assert!(!c.late(0.4 + st.early_s - 1e-3) && c.late(0.4 + st.early_s + 1e-3));
+        // A right contact before min_swing_s after the lift-off is no strike; after it, it is.
+        assert_eq!(
+            c.update(&body(0.4 + st.min_swing_s - 1e-3, [true, true])),
+            None
+        );
+        let strike = c.update(&body(0.4 + st.min_swing_s + 1e-3, [true, true]));
+        assert_eq!(strike.map(|s| s.leg), Some(0));
+        assert_eq!(c.push_off_leg(), Some(1));
+    }
+}

@@ -473,3 +473,59 @@ pub fn slope(curve: &Curve, percent: f64) -> f64 {
     let (a, b) = (curve[i - 1], curve[i]);
     (b[1] - a[1]) / (b[0] - a[0])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn default_gait() -> Gait {
+        Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads")
+    }
+
+    #[test]
+    fn a_negative_push_off_time_is_rejected_by_name() {
+        let mut gait = default_gait();
+        let st = gait.states.as_mut().unwrap();
+        st.push_off_s = -0.1;
+        st.push_off = Some(PushOffTargets {
+            hip_deg: 10.0,
+            knee_deg: 35.0,
+            ankle_deg: -20.0,
+            hip_gain_scale: 1.0,
+            torso_share: 0.0,
+        });
+        let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
+        assert!(
+            err.contains("states.push_off_s") && err.contains("-0.1"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_push_off_time_needs_push_off_targets() {
+        let mut gait = default_gait();
+        gait.states.as_mut().unwrap().push_off_s = 0.1;
+        let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
+        assert!(
+            err.contains("states.push_off_s") && err.contains("[states.push_off]"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn push_off_fields_are_optional_in_the_file() {
+        let text = std::fs::read_to_string("gaits/walk.toml").unwrap();
+        let text = text.replace(
+            "[gains]",
+            "[states.push_off]\nhip_deg = 10.0\nknee_deg = 35.0\nankle_deg = -20.0\n\n[gains]",
+        );
+        let text = text.replace("late_s = 0.0587", "late_s = 0.0587\npush_off_s = 0.08");
+        let gait: Gait = toml::from_str(&text).unwrap();
+        gait.validate(Path::new("g.toml")).unwrap();
+        let st = gait.states.unwrap();
+        assert_eq!(st.push_off_s, 0.08);
+        let po = st.push_off.unwrap();
+        assert_eq!((po.hip_gain_scale, po.torso_share), (1.0, 0.0));
+        assert!(default_gait().states.unwrap().push_off.is_none());
+    }
+}
