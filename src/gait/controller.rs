@@ -89,6 +89,9 @@ pub struct Controller {
     cycle_start: [f64; 2],
     /// SIMBICON states: time of the last strike (start of the current swing), s.
     last_strike: f64,
+    /// In double support (`states.push_off_s` > 0): the trailing leg, which pushes off until it
+    /// lifts into the swing.
+    push_off_leg: Option<usize>,
     /// ∫(v_d − v) dt of the integral speed regulation, m; and the time it was last updated, s.
     speed_integral: f64,
     last_time: Option<f64>,
@@ -110,6 +113,7 @@ impl Controller {
             mode: [LegMode::Stance, LegMode::Stance],
             cycle_start: [0.0, -0.5 * period],
             last_strike: 0.0,
+            push_off_leg: None,
             speed_integral: 0.0,
             last_time: None,
             implicit_damping: false,
@@ -175,6 +179,21 @@ impl Controller {
                 LegMode::Swing => LegMode::Stance,
             };
             self.last_strike = time;
+            self.push_off_leg = None;
+        }
+    }
+
+    /// The trailing leg while it pushes off in double support.
+    pub fn push_off_leg(&self) -> Option<usize> {
+        self.push_off_leg
+    }
+
+    /// Time since the swing leg lifted off: since the last strike, less the double support.
+    fn swing_time(&self, time: f64) -> f64 {
+        let since = time - self.last_strike;
+        match &self.gait.states {
+            Some(st) if st.push_off_s > 0.0 => since - st.push_off_s,
+            _ => since,
         }
     }
 
@@ -183,7 +202,7 @@ impl Controller {
         self.gait
             .states
             .as_ref()
-            .is_some_and(|st| time - self.last_strike >= st.early_s)
+            .is_some_and(|st| self.swing_time(time) >= st.early_s)
     }
 
     /// SIMBICON transitions: the swing foot's touchdown (after `min_swing_s`) swaps the legs.
@@ -197,10 +216,23 @@ impl Controller {
             self.speed_integral = (self.speed_integral + (self.desired_speed(s) - s.com_vx) * dt)
                 .clamp(-bound, bound);
         }
+        if let Some(trail) = self.push_off_leg {
+            // End of double support: the trailing leg lifts into the early swing.
+            if s.time - self.last_strike >= st.push_off_s {
+                self.mode[trail] = LegMode::Swing;
+                self.push_off_leg = None;
+            }
+            return None;
+        }
         let swing = LEGS.into_iter().find(|&l| self.mode[l] == LegMode::Swing)?;
-        if s.legs[swing].touchdown && s.time - self.last_strike >= st.min_swing_s {
+        if s.legs[swing].touchdown && self.swing_time(s.time) >= st.min_swing_s {
             self.mode[swing] = LegMode::Stance;
-            self.mode[1 - swing] = LegMode::Swing;
+            if st.push_off_s > 0.0 {
+                // Double support: the trailing leg stays down (in stance) and pushes off.
+                self.push_off_leg = Some(1 - swing);
+            } else {
+                self.mode[1 - swing] = LegMode::Swing;
+            }
             self.cycle_start[swing] = s.time;
             self.cycle_start[1 - swing] = s.time - 0.5 * self.period;
             self.last_strike = s.time;
@@ -233,22 +265,29 @@ impl Controller {
         let st = g.states.as_ref().expect("states");
         let lim = &g.torque_limits;
         let since = s.time - self.last_strike;
+        // The swing states run from the lift-off (the strike, without double support).
+        let swing_since = self.swing_time(s.time);
         let t = match st.terminal {
-            Some(terminal) if since >= st.early_s + st.late_s => terminal,
+            Some(terminal) if swing_since >= st.early_s + st.late_s => terminal,
             _ if self.late(s.time) => st.late,
             _ => st.early,
         };
         let trunk_target = -self.lean(s);
         let torso =
             g.gains.torso.kp * (trunk_target - s.trunk_angle) - g.gains.torso.kd * s.trunk_rate;
-        let swing = if self.mode[0] == LegMode::Swing { 0 } else { 1 };
+        let swing = match self.push_off_leg {
+            Some(trail) => trail,
+            None if self.mode[0] == LegMode::Swing => 0,
+            None => 1,
+        };
         let stance = 1 - swing;
         let v_d = self.desired_speed(s);
         let d = s.com_x - s.legs[stance].ankle_x;
         let pd = |gains: super::params::Pd, target: f64, angle: f64, rate: f64, max: f64| {
             (gains.kp * (target - angle) - gains.kd * rate).clamp(-max, max)
         };
-        // Both legs' curves run on the clock of the last strike (the stance leg's heel strike).
+        // The stance curves run on the clock of the last strike (the stance leg's heel strike),
+        // the swing curve on the swing's clock (the same without double support).
         let curves = st.curves.as_ref();
         let (stance_knee_deg, stance_ankle_deg) = match curves {
             Some(c) => (
@@ -258,10 +297,59 @@ impl Controller {
             None => (t.stance_knee_deg, t.stance_ankle_deg),
         };
         let swing_ankle_deg = match curves.and_then(|c| c.swing_ankle_deg.as_ref()) {
-            Some(c) => sample(c, since),
+            Some(c) => sample(c, swing_since),
             None => t.swing_ankle_deg,
         };
         let mut out = JointTorques::default();
+        if let (Some(trail), Some(po)) = (self.push_off_leg, st.push_off.as_ref()) {
+            // Double support: the trailing leg pushes off; the front (stance) leg follows the
+            // stance curves and its hip holds the torso, less the trailing hip's share.
+            let tl = &s.legs[trail];
+            let hip_gains = super::params::Pd {
+                kp: po.hip_gain_scale * g.gains.swing_hip.kp,
+                kd: po.hip_gain_scale * g.gains.swing_hip.kd,
+            };
+            let trail_hip = (pd(
+                hip_gains,
+                po.hip_deg.to_radians(),
+                tl.thigh_angle,
+                tl.thigh_rate,
+                lim.hip_n_m,
+            ) - po.torso_share * torso)
+                .clamp(-lim.hip_n_m, lim.hip_n_m);
+            out.legs[trail][0] = trail_hip;
+            out.legs[trail][1] = pd(
+                g.gains.knee,
+                -po.knee_deg.to_radians(),
+                tl.knee,
+                tl.knee_rate,
+                lim.knee_n_m,
+            );
+            out.legs[trail][2] = pd(
+                g.gains.ankle,
+                po.ankle_deg.to_radians(),
+                tl.ankle,
+                tl.ankle_rate,
+                lim.ankle_n_m,
+            );
+            let fl = &s.legs[stance];
+            out.legs[stance][0] = (-torso - trail_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
+            out.legs[stance][1] = pd(
+                g.gains.knee,
+                -stance_knee_deg.to_radians(),
+                fl.knee,
+                fl.knee_rate,
+                lim.knee_n_m,
+            );
+            out.legs[stance][2] = pd(
+                g.gains.ankle,
+                stance_ankle_deg.to_radians(),
+                fl.ankle,
+                fl.ankle_rate,
+                lim.ankle_n_m,
+            );
+            return out;
+        }
         let sw = &s.legs[swing];
         let hip_t = t.swing_hip_deg.to_radians()
             + t.c_d * d
@@ -524,5 +612,144 @@ mod tests {
             }
             assert!(damped >= 2, "{file}: {damped} dampers");
         }
+    }
+
+    use crate::gait::params::PushOffTargets;
+
+    fn default_gait() -> Gait {
+        Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads")
+    }
+
+    fn with_push_off(mut gait: Gait, push_off_s: f64) -> Gait {
+        let st = gait.states.as_mut().expect("states");
+        st.push_off_s = push_off_s;
+        st.push_off = Some(PushOffTargets {
+            hip_deg: 10.0,
+            knee_deg: 35.0,
+            ankle_deg: -20.0,
+            hip_gain_scale: 0.5,
+            torso_share: 0.0,
+        });
+        gait
+    }
+
+    /// A synthetic body: smoothly varying angles and rates, the given legs loaded.
+    fn body(time: f64, down: [bool; 2]) -> BodyState {
+        let leg = |phase: f64, down: bool| LegState {
+            hip: 0.3 * (5.0 * time + phase).sin(),
+            hip_rate: 1.5 * (5.0 * time + phase).cos(),
+            knee: -0.4 * (3.0 * time + phase).sin().abs(),
+            knee_rate: 0.7 * (3.0 * time + phase).cos(),
+            ankle: 0.2 * (4.0 * time + phase).sin(),
+            ankle_rate: 0.8 * (4.0 * time + phase).cos(),
+            thigh_angle: 0.35 * (5.0 * time + phase).sin(),
+            thigh_rate: 1.75 * (5.0 * time + phase).cos(),
+            ankle_x: 1.2 * time + 0.1 * phase,
+            load_n: if down { 400.0 } else { 0.0 },
+            touchdown: down,
+        };
+        BodyState {
+            time,
+            trunk_angle: -0.05 + 0.02 * (7.0 * time).sin(),
+            trunk_rate: 0.14 * (7.0 * time).cos(),
+            com_x: 1.2 * time + 0.05,
+            com_vx: 1.2 + 0.1 * (6.0 * time).sin(),
+            legs: [leg(0.0, down[0]), leg(std::f64::consts::PI, down[1])],
+        }
+    }
+
+    /// Runs both controllers over the same states (1 ms steps, a touchdown of the swing leg every
+    /// 0.45 s) and returns whether every strike and torque agreed, bit for bit.
+    fn agree(a: &mut Controller, b: &mut Controller) {
+        for i in 0..2000 {
+            let time = i as f64 * 1e-3;
+            let swing = LEGS.into_iter().find(|&l| a.mode(l) == LegMode::Swing);
+            let mut down = [true, true];
+            if let Some(l) = swing {
+                down[l] = (time % 0.45) > 0.4;
+            }
+            let s = body(time, down);
+            assert_eq!(a.update(&s), b.update(&s), "strike at {time} s");
+            assert_eq!(a.torques(&s), b.torques(&s), "torques at {time} s");
+            assert_eq!(a.push_off_leg(), None);
+        }
+    }
+
+    #[test]
+    fn without_push_off_the_torques_are_those_of_the_gait_without_the_field() {
+        let gait = default_gait();
+        assert_eq!(gait.states.as_ref().unwrap().push_off_s, 0.0);
+        assert!(gait.states.as_ref().unwrap().push_off.is_none());
+        // A push-off table with push_off_s = 0 is inactive.
+        let zero = with_push_off(gait.clone(), 0.0);
+        let mut a = Controller::new(&gait, 1.2, None);
+        let mut b = Controller::new(&zero, 1.2, None);
+        a.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        b.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        agree(&mut a, &mut b);
+    }
+
+    #[test]
+    fn in_double_support_the_trailing_leg_gets_the_push_off_targets() {
+        let gait = with_push_off(default_gait(), 0.1);
+        let st = gait.states.clone().unwrap();
+        let po = st.push_off.unwrap();
+        let mut c = Controller::new(&gait, 1.2, None);
+        c.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        assert_eq!((c.mode(0), c.mode(1)), (LegMode::Stance, LegMode::Swing));
+        // The left foot strikes at 0.3 s: the right leg stays down and pushes off.
+        let strike = c.update(&body(0.3, [true, true])).expect("a strike");
+        assert_eq!((strike.leg, strike.time), (1, 0.3));
+        assert_eq!(c.push_off_leg(), Some(0));
+        assert_eq!((c.mode(0), c.mode(1)), (LegMode::Stance, LegMode::Stance));
+        let s = body(0.35, [true, true]);
+        assert_eq!(c.update(&s), None);
+        let out = c.torques(&s);
+        let (g, lim, r) = (&gait.gains, &gait.torque_limits, &s.legs[0]);
+        let knee = (g.knee.kp * (-po.knee_deg.to_radians() - r.knee) - g.knee.kd * r.knee_rate)
+            .clamp(-lim.knee_n_m, lim.knee_n_m);
+        let ankle = (g.ankle.kp * (po.ankle_deg.to_radians() - r.ankle)
+            - g.ankle.kd * r.ankle_rate)
+            .clamp(-lim.ankle_n_m, lim.ankle_n_m);
+        let hip = (po.hip_gain_scale
+            * (g.swing_hip.kp * (po.hip_deg.to_radians() - r.thigh_angle)
+                - g.swing_hip.kd * r.thigh_rate))
+            .clamp(-lim.hip_n_m, lim.hip_n_m);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+        assert!(
+            out.legs[0]
+                .iter()
+                .zip([hip, knee, ankle])
+                .all(|(&a, b)| close(a, b)),
+            "{:?} vs {:?}",
+            out.legs[0],
+            [hip, knee, ankle]
+        );
+        // The front (left) leg: stance curves at 0.05 s since its strike; its hip holds the torso.
+        let curves = st.curves.as_ref().unwrap();
+        let l = &s.legs[1];
+        let front_knee = (g.knee.kp
+            * (-sample(&curves.stance_knee_deg, 0.05).to_radians() - l.knee)
+            - g.knee.kd * l.knee_rate)
+            .clamp(-lim.knee_n_m, lim.knee_n_m);
+        assert!(close(out.legs[1][1], front_knee));
+        let torso = g.torso.kp * (-c.lean(&s) - s.trunk_angle) - g.torso.kd * s.trunk_rate;
+        assert_eq!(
+            out.legs[1][0],
+            (-torso - hip).clamp(-lim.hip_n_m, lim.hip_n_m)
+        );
+        // After push_off_s the right leg lifts into the early swing; the swing clock starts then.
+        assert_eq!(c.update(&body(0.4, [true, true])), None);
+        assert_eq!((c.mode(0), c.mode(1)), (LegMode::Swing, LegMode::Stance));
+        assert_eq!(c.push_off_leg(), None);
+        assert!(!c.late(0.4 + st.early_s - 1e-3) && c.late(0.4 + st.early_s + 1e-3));
+        // A right contact before min_swing_s after the lift-off is no strike; after it, it is.
+        assert_eq!(
+            c.update(&body(0.4 + st.min_swing_s - 1e-3, [true, true])),
+            None
+        );
+        let strike = c.update(&body(0.4 + st.min_swing_s + 1e-3, [true, true]));
+        assert_eq!(strike.map(|s| s.leg), Some(0));
+        assert_eq!(c.push_off_leg(), Some(1));
     }
 }

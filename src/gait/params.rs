@@ -101,6 +101,39 @@ pub struct States {
     /// replace the states' constant targets of the same joints.
     #[serde(default)]
     pub curves: Option<StateCurves>,
+    /// Double support (pre-swing), s: after a heel strike the trailing leg stays down this long as
+    /// a loaded push-off leg with the `push_off` targets, then lifts into the early swing. The
+    /// swing states (`early_s`, `late_s`) and `min_swing_s` then run from the lift-off. 0 (the
+    /// default): the trailing leg swings at the strike.
+    #[serde(default)]
+    pub push_off_s: f64,
+    /// Targets of the trailing leg in double support (required when `push_off_s` > 0).
+    #[serde(default)]
+    pub push_off: Option<PushOffTargets>,
+}
+
+/// The trailing (push-off) leg in double support, clinical degrees. Its hip tracks a world-frame
+/// thigh angle with the swing-hip gains scaled by `hip_gain_scale`; the front leg's stance hip holds
+/// the torso, less the `torso_share` of the torso torque that the trailing hip applies.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PushOffTargets {
+    /// World-frame thigh angle target, degrees (flexion +).
+    pub hip_deg: f64,
+    /// Knee flexion target, degrees.
+    pub knee_deg: f64,
+    /// Ankle dorsiflexion target, degrees (push-off: negative, plantarflexion).
+    pub ankle_deg: f64,
+    /// Factor on the swing-hip gains for the trailing hip (0: no thigh tracking).
+    #[serde(default = "one")]
+    pub hip_gain_scale: f64,
+    /// Fraction of the torso torque applied through the trailing hip, in [0, 1].
+    #[serde(default)]
+    pub torso_share: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// Targets over the time since the last heel strike, which is the start of the stance leg's stance
@@ -261,6 +294,43 @@ impl Gait {
                     }
                 }
             }
+            non_negative("states.push_off_s", st.push_off_s)?;
+            match &st.push_off {
+                Some(po) => {
+                    for (name, v) in [
+                        ("hip_deg", po.hip_deg),
+                        ("knee_deg", po.knee_deg),
+                        ("ankle_deg", po.ankle_deg),
+                    ] {
+                        if !v.is_finite() || v.abs() > 180.0 {
+                            return Err(Error::invalid(
+                                file,
+                                format!("states.push_off.{name}"),
+                                v,
+                                "must be an angle within ±180°",
+                            ));
+                        }
+                    }
+                    non_negative("states.push_off.hip_gain_scale", po.hip_gain_scale)?;
+                    if !(0.0..=1.0).contains(&po.torso_share) {
+                        return Err(Error::invalid(
+                            file,
+                            "states.push_off.torso_share",
+                            po.torso_share,
+                            "must be a fraction in [0, 1]",
+                        ));
+                    }
+                }
+                None if st.push_off_s > 0.0 => {
+                    return Err(Error::invalid(
+                        file,
+                        "states.push_off_s",
+                        st.push_off_s,
+                        "a double-support phase needs a [states.push_off] table of targets",
+                    ));
+                }
+                None => {}
+            }
             if let Some(sc) = &st.curves {
                 validate_time_curve(file, "states.curves.stance_knee_deg", &sc.stance_knee_deg)?;
                 validate_time_curve(file, "states.curves.stance_ankle_deg", &sc.stance_ankle_deg)?;
@@ -402,4 +472,60 @@ pub fn slope(curve: &Curve, percent: f64) -> f64 {
     let i = curve.partition_point(|p| p[0] <= percent);
     let (a, b) = (curve[i - 1], curve[i]);
     (b[1] - a[1]) / (b[0] - a[0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn default_gait() -> Gait {
+        Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads")
+    }
+
+    #[test]
+    fn a_negative_push_off_time_is_rejected_by_name() {
+        let mut gait = default_gait();
+        let st = gait.states.as_mut().unwrap();
+        st.push_off_s = -0.1;
+        st.push_off = Some(PushOffTargets {
+            hip_deg: 10.0,
+            knee_deg: 35.0,
+            ankle_deg: -20.0,
+            hip_gain_scale: 1.0,
+            torso_share: 0.0,
+        });
+        let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
+        assert!(
+            err.contains("states.push_off_s") && err.contains("-0.1"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_push_off_time_needs_push_off_targets() {
+        let mut gait = default_gait();
+        gait.states.as_mut().unwrap().push_off_s = 0.1;
+        let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
+        assert!(
+            err.contains("states.push_off_s") && err.contains("[states.push_off]"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn push_off_fields_are_optional_in_the_file() {
+        let text = std::fs::read_to_string("gaits/walk.toml").unwrap();
+        let text = text.replace(
+            "[gains]",
+            "[states.push_off]\nhip_deg = 10.0\nknee_deg = 35.0\nankle_deg = -20.0\n\n[gains]",
+        );
+        let text = text.replace("late_s = 0.0587", "late_s = 0.0587\npush_off_s = 0.08");
+        let gait: Gait = toml::from_str(&text).unwrap();
+        gait.validate(Path::new("g.toml")).unwrap();
+        let st = gait.states.unwrap();
+        assert_eq!(st.push_off_s, 0.08);
+        let po = st.push_off.unwrap();
+        assert_eq!((po.hip_gain_scale, po.torso_share), (1.0, 0.0));
+        assert!(default_gait().states.unwrap().push_off.is_none());
+    }
 }
