@@ -70,6 +70,8 @@ pub struct Gait {
 /// strike), which is the next strike; with a `terminal` state, `late` lasts `late_s` and
 /// `terminal` runs until the touchdown. Angles are clinical degrees (hip flexion +, knee flexion +,
 /// ankle dorsiflexion +); the swing hip is a world-frame thigh angle, the others are relative.
+/// With `push_off_s` > 0 the trailing leg first pushes off in double support and the swing's
+/// times (`early_s`, `late_s`, `min_swing_s`) count from its lift-off.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct States {
@@ -149,7 +151,8 @@ pub struct StateCurves {
     pub stance_knee_deg: Curve,
     /// Stance ankle dorsiflexion target, degrees.
     pub stance_ankle_deg: Curve,
-    /// Swing ankle dorsiflexion target, degrees (without it, the states' `swing_ankle_deg`).
+    /// Swing ankle dorsiflexion target, degrees (without it, the states' `swing_ankle_deg`); over
+    /// the time since the lift-off, which is the strike without a push-off phase.
     #[serde(default)]
     pub swing_ankle_deg: Option<Curve>,
 }
