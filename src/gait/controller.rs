@@ -300,6 +300,10 @@ impl Controller {
             Some(c) => sample(c, swing_since),
             None => t.swing_ankle_deg,
         };
+        let swing_knee_deg = match curves.and_then(|c| c.swing_knee_deg.as_ref()) {
+            Some(c) => sample(c, swing_since),
+            None => t.swing_knee_deg,
+        };
         let mut out = JointTorques::default();
         if let (Some(trail), Some(po)) = (self.push_off_leg, st.push_off.as_ref()) {
             // Double support: the trailing leg pushes off; the front (stance) leg follows the
@@ -365,7 +369,7 @@ impl Controller {
         out.legs[swing][0] = swing_hip;
         (out.legs[swing][1], out.damping[swing][1]) = self.joint_pd(
             g.gains.knee,
-            [-t.swing_knee_deg.to_radians(), 0.0],
+            [-swing_knee_deg.to_radians(), 0.0],
             sw.knee,
             sw.knee_rate,
             lim.knee_n_m,
@@ -751,5 +755,48 @@ mod tests {
         let strike = c.update(&body(0.4 + st.min_swing_s + 1e-3, [true, true]));
         assert_eq!(strike.map(|s| s.leg), Some(0));
         assert_eq!(c.push_off_leg(), Some(1));
+    }
+}
+
+#[cfg(test)]
+mod swing_knee_curve_tests {
+    use super::*;
+    use std::path::Path;
+
+    /// With `[states.curves] swing_knee_deg`, the swing knee tracks the curve in every state
+    /// instead of the states' own targets.
+    #[test]
+    fn a_swing_knee_curve_replaces_the_states_targets() {
+        let mut gait = Gait::load(Path::new("gaits/walk.toml")).expect("gait");
+        let curves = gait.states.as_mut().unwrap().curves.as_mut().unwrap();
+        curves.swing_knee_deg = Some(vec![[0.0, 40.0], [1.0, 40.0]]);
+        let mut c = Controller::new(&gait, 1.2, None);
+        c.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        let (g, lim) = (&gait.gains.knee, gait.torque_limits.knee_n_m);
+        let mut checked = 0;
+        for i in 0..600 {
+            let time = i as f64 * 1e-3;
+            let mut s = BodyState {
+                time,
+                com_vx: 1.2,
+                ..Default::default()
+            };
+            for (leg, l) in s.legs.iter_mut().enumerate() {
+                l.knee = -0.3 - 0.1 * leg as f64;
+                l.knee_rate = 0.5;
+                l.touchdown = true;
+                l.load_n = 400.0;
+            }
+            c.update(&s);
+            let t = c.torques(&s);
+            for leg in LEGS.into_iter().filter(|&l| c.mode(l) == LegMode::Swing) {
+                let l = &s.legs[leg];
+                let want =
+                    (g.kp * (-40f64.to_radians() - l.knee) - g.kd * l.knee_rate).clamp(-lim, lim);
+                assert_eq!(t.legs[leg][1], want, "swing knee at {time} s");
+                checked += 1;
+            }
+        }
+        assert!(checked > 100, "{checked} swing steps");
     }
 }

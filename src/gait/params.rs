@@ -155,6 +155,10 @@ pub struct StateCurves {
     /// the time since the lift-off, which is the strike without a push-off phase.
     #[serde(default)]
     pub swing_ankle_deg: Option<Curve>,
+    /// Swing knee flexion target, degrees (without it, the states' `swing_knee_deg`); over the
+    /// time since the lift-off, as `swing_ankle_deg`.
+    #[serde(default)]
+    pub swing_knee_deg: Option<Curve>,
 }
 
 /// Targets and balance gains of one SIMBICON state (degrees, clinical conventions).
@@ -339,6 +343,9 @@ impl Gait {
                 validate_time_curve(file, "states.curves.stance_ankle_deg", &sc.stance_ankle_deg)?;
                 if let Some(c) = &sc.swing_ankle_deg {
                     validate_time_curve(file, "states.curves.swing_ankle_deg", c)?;
+                }
+                if let Some(c) = &sc.swing_knee_deg {
+                    validate_time_curve(file, "states.curves.swing_knee_deg", c)?;
                 }
             }
         }
