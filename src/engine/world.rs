@@ -314,16 +314,12 @@ impl World {
         self.last_step_s = dt;
         // A DOF damper applies −d·v⁺ in every substep (v⁺ the substep's final velocity) and the
         // coordinate advances by h·v⁺, so its impulse over the step is −d·Δq whatever the substeps.
-        if damped || self.damping_torques.iter().any(|&t| t != 0.0) {
-            let after = if damped {
-                self.joint_coordinates()
-            } else {
-                before
-            };
-            for i in 0..7 {
-                self.damping_torques[i] = -self.joint_damping[i] * (after[i] - before[i]) / dt;
-            }
-        }
+        self.damping_torques = if damped {
+            let after = self.joint_coordinates();
+            std::array::from_fn(|i| -self.joint_damping[i] * (after[i] - before[i]) / dt)
+        } else {
+            [0.0; 7]
+        };
     }
 
     /// From the next step on: steps of `multiple` × `dt_s` with `substeps` substeps of

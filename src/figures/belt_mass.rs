@@ -4,7 +4,7 @@
 
 use super::font::FAMILY as F;
 use super::palette;
-use super::render::{DrawResult, Figure};
+use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::site_label;
 use crate::error::Result;
 use crate::impulse::Law;
@@ -169,13 +169,7 @@ impl Figure for BeltMassFigure {
                     ))?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.9))
-                .border_style(BLACK)
-                .label_font((F, palette::NOTE))
-                .draw()?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         Ok(())
     }

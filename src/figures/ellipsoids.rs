@@ -4,7 +4,7 @@
 
 use super::font::FAMILY as F;
 use super::palette;
-use super::render::{DrawResult, Figure};
+use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::{site_label, site_point, surface_label};
 use super::stick::{draw_body, draw_surface, equal_aspect};
 use crate::impulse::analysis::Analysis;
@@ -127,13 +127,7 @@ impl Figure for EllipsoidFigure {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((F, palette::NOTE))
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
 
         // Each site alone, at its own scale.
         let right = right.margin(30, 10, 10, 10);

@@ -5,7 +5,7 @@
 
 use super::font::FAMILY as F;
 use super::palette;
-use super::render::{DrawResult, Figure};
+use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::surface_label;
 use super::walks::{WalkRun, read_force_plate};
 use crate::error::Result;
@@ -227,13 +227,7 @@ fn panel<DB: DrawingBackend>(
         BLACK.mix(0.6).stroke_width(1),
     ))?;
     if legend {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((F, palette::NOTE))
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     Ok(())
 }

@@ -48,3 +48,18 @@ pub fn render(figure: &impl Figure, dir: &Path) -> Result<Vec<PathBuf>> {
     }
     Ok(vec![png, svg])
 }
+
+/// Draws a chart's series labels in the figures' style (white box, black border, note font) at
+/// `position`.
+pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> DrawResult<DB> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((font::FAMILY, super::palette::NOTE))
+        .draw()
+}

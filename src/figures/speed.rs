@@ -3,7 +3,7 @@
 
 use super::font::FAMILY as F;
 use super::palette;
-use super::render::{DrawResult, Figure};
+use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::{site_label, surface_label};
 use crate::error::Result;
 use crate::impulse::Law;
@@ -169,13 +169,7 @@ impl Figure for SpeedFigure {
                             + PathElement::new(vec![(0, 0), (6, 0)], BLACK.stroke_width(2))
                             + PathElement::new(vec![(10, 0), (16, 0)], BLACK.stroke_width(2))
                     });
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperLeft)
-                    .background_style(WHITE.mix(0.9))
-                    .border_style(BLACK)
-                    .label_font((F, palette::NOTE))
-                    .draw()?;
+                draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
             }
         }
         Ok(())

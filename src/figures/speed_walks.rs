@@ -5,7 +5,7 @@
 
 use super::font::FAMILY as F;
 use super::palette;
-use super::render::{DrawResult, Figure};
+use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::{site_label, surface_label};
 use super::walks::WalkRun;
 use crate::impulse::{JOINTS, Law};
@@ -297,13 +297,7 @@ impl Figure for WalkSpeedFigure {
                     }
                 }
                 if row == 0 && col == 0 {
-                    chart
-                        .configure_series_labels()
-                        .position(SeriesLabelPosition::UpperLeft)
-                        .background_style(WHITE.mix(0.9))
-                        .border_style(BLACK)
-                        .label_font((F, palette::NOTE))
-                        .draw()?;
+                    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
                 }
             }
         }

@@ -305,6 +305,25 @@ impl Controller {
             None => t.swing_knee_deg,
         };
         let mut out = JointTorques::default();
+        // The stance (front) leg's knee and ankle follow the stance curves, in single and double
+        // support alike.
+        let sl = &s.legs[stance];
+        (out.legs[stance][1], out.damping[stance][1]) = self.joint_pd(
+            g.gains.knee,
+            [-stance_knee_deg.to_radians(), 0.0],
+            sl.knee,
+            sl.knee_rate,
+            lim.knee_n_m,
+            true,
+        );
+        (out.legs[stance][2], out.damping[stance][2]) = self.joint_pd(
+            g.gains.ankle,
+            [stance_ankle_deg.to_radians(), 0.0],
+            sl.ankle,
+            sl.ankle_rate,
+            lim.ankle_n_m,
+            false,
+        );
         if let (Some(trail), Some(po)) = (self.push_off_leg, st.push_off.as_ref()) {
             // Double support: the trailing leg pushes off; the front (stance) leg follows the
             // stance curves and its hip holds the torso, less the trailing hip's share.
@@ -322,36 +341,25 @@ impl Controller {
             ) - po.torso_share * torso)
                 .clamp(-lim.hip_n_m, lim.hip_n_m);
             out.legs[trail][0] = trail_hip;
-            out.legs[trail][1] = pd(
+            // The trailing foot is down: its ankle damping stays in the torque, as the stance
+            // ankle's does.
+            (out.legs[trail][1], out.damping[trail][1]) = self.joint_pd(
                 g.gains.knee,
-                -po.knee_deg.to_radians(),
+                [-po.knee_deg.to_radians(), 0.0],
                 tl.knee,
                 tl.knee_rate,
                 lim.knee_n_m,
+                true,
             );
-            out.legs[trail][2] = pd(
+            (out.legs[trail][2], out.damping[trail][2]) = self.joint_pd(
                 g.gains.ankle,
-                po.ankle_deg.to_radians(),
+                [po.ankle_deg.to_radians(), 0.0],
                 tl.ankle,
                 tl.ankle_rate,
                 lim.ankle_n_m,
+                false,
             );
-            let fl = &s.legs[stance];
             out.legs[stance][0] = (-torso - trail_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
-            out.legs[stance][1] = pd(
-                g.gains.knee,
-                -stance_knee_deg.to_radians(),
-                fl.knee,
-                fl.knee_rate,
-                lim.knee_n_m,
-            );
-            out.legs[stance][2] = pd(
-                g.gains.ankle,
-                stance_ankle_deg.to_radians(),
-                fl.ankle,
-                fl.ankle_rate,
-                lim.ankle_n_m,
-            );
             return out;
         }
         let sw = &s.legs[swing];
@@ -383,24 +391,7 @@ impl Controller {
             lim.ankle_n_m,
             true,
         );
-        let sl = &s.legs[stance];
         out.legs[stance][0] = (-torso - swing_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
-        (out.legs[stance][1], out.damping[stance][1]) = self.joint_pd(
-            g.gains.knee,
-            [-stance_knee_deg.to_radians(), 0.0],
-            sl.knee,
-            sl.knee_rate,
-            lim.knee_n_m,
-            true,
-        );
-        (out.legs[stance][2], out.damping[stance][2]) = self.joint_pd(
-            g.gains.ankle,
-            [stance_ankle_deg.to_radians(), 0.0],
-            sl.ankle,
-            sl.ankle_rate,
-            lim.ankle_n_m,
-            false,
-        );
         out
     }
 

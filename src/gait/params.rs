@@ -228,6 +228,17 @@ impl Gait {
     pub fn validate(&self, file: &Path) -> Result<()> {
         let positive = |field: &str, v: f64| require_positive(file, field, v);
         let non_negative = |field: &str, v: f64| require_non_negative(file, field, v);
+        let angle = |field: String, v: f64| -> Result<()> {
+            if !v.is_finite() || v.abs() > 180.0 {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    v,
+                    "must be an angle within ±180°",
+                ));
+            }
+            Ok(())
+        };
         let percent = |field: &str, v: f64| -> Result<()> {
             if !v.is_finite() || !(0.0..=100.0).contains(&v) {
                 return Err(Error::invalid(
@@ -291,14 +302,7 @@ impl Gait {
                     ("stance_knee_deg", t.stance_knee_deg),
                     ("stance_ankle_deg", t.stance_ankle_deg),
                 ] {
-                    if !v.is_finite() || v.abs() > 180.0 {
-                        return Err(Error::invalid(
-                            file,
-                            format!("states.{state}.{name}"),
-                            v,
-                            "must be finite (and an angle within ±180°)",
-                        ));
-                    }
+                    angle(format!("states.{state}.{name}"), v)?;
                 }
             }
             non_negative("states.push_off_s", st.push_off_s)?;
@@ -309,14 +313,7 @@ impl Gait {
                         ("knee_deg", po.knee_deg),
                         ("ankle_deg", po.ankle_deg),
                     ] {
-                        if !v.is_finite() || v.abs() > 180.0 {
-                            return Err(Error::invalid(
-                                file,
-                                format!("states.push_off.{name}"),
-                                v,
-                                "must be an angle within ±180°",
-                            ));
-                        }
+                        angle(format!("states.push_off.{name}"), v)?;
                     }
                     non_negative("states.push_off.hip_gain_scale", po.hip_gain_scale)?;
                     if !(0.0..=1.0).contains(&po.torso_share) {
