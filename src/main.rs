@@ -585,6 +585,7 @@ fn step_settings(
             None => preset.implicit_damping,
             Some(d) => matches!(d, Damping::Implicit),
         },
+        ccd: preset.ccd,
     })
 }
 

@@ -34,6 +34,10 @@ pub struct EngineSettings {
     pub drive: DriveSettings,
     /// Rapier's contact recycling (reuses contact points for small motions; freezes lever arms).
     pub contact_recycling: bool,
+    /// Rapier's continuous collision detection (`max_ccd_substeps` 1, its default; off: 0). A
+    /// walk's feet move ≤ 3 mm a step against 20 mm of predictive contact distance, and turning
+    /// it off changes no bit of the 14 `--fast` runs in docs/benchmarks.md.
+    pub ccd: bool,
 }
 
 impl Default for EngineSettings {
@@ -60,6 +64,7 @@ impl Default for EngineSettings {
             support: SupportHold::Surface,
             drive: DriveSettings::default(),
             contact_recycling: false,
+            ccd: true,
         }
     }
 }

@@ -104,6 +104,9 @@ impl World {
         params.num_internal_stabilization_iterations = settings.relax_iterations;
         params.friction_in_bias_pass = settings.friction_in_bias_pass;
         params.contact_recycling = settings.contact_recycling;
+        if !settings.ccd {
+            params.max_ccd_substeps = 0;
+        }
 
         let placement = Placement::new(model, posture, front);
         let surface_material = ContactMaterial {

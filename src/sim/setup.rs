@@ -65,6 +65,8 @@ pub struct StepSettings {
     /// Knee and ankle damping as the engine's implicit joint dampers instead of explicit torques
     /// (`World::set_joint_damping`), at every step.
     pub implicit_damping: bool,
+    /// The engine's continuous collision detection (`EngineSettings::ccd`).
+    pub ccd: bool,
 }
 
 impl StepSettings {
@@ -80,10 +82,12 @@ impl StepSettings {
             relax_iterations: 4,
         }),
         implicit_damping: false,
+        ccd: true,
     };
     /// `--fast`: as the default at strikes, 1 ms steps of 2 substeps of 1 sweep away from them,
     /// with the knee and swing-ankle damping as the engine's implicit dampers there (explicit,
-    /// they need 3–4 substeps).
+    /// they need 3–4 substeps), and the engine's continuous collision detection off (no bit of
+    /// the walks changes; 2–3 % of the time).
     pub const FAST: StepSettings = StepSettings {
         dt_s: 5e-4,
         substeps: 4,
@@ -94,6 +98,7 @@ impl StepSettings {
             relax_iterations: 1,
         }),
         implicit_damping: true,
+        ccd: false,
     };
     /// Every step 0.5 ms of 4 substeps of 8 relax sweeps (the cross-check's settings).
     pub const UNIFORM: StepSettings = StepSettings {
@@ -102,6 +107,7 @@ impl StepSettings {
         relax_iterations: 8,
         coarse: None,
         implicit_damping: false,
+        ccd: true,
     };
 }
 
@@ -202,6 +208,7 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         // striking at +11°) touched 2.7 mm from the model heel and its strike impulse was 10–13 %
         // off the closed form; 0.5 mm spheres leave 0.3 mm.
         contact_radius_m: 0.0005,
+        ccd: a.step.ccd,
         ..EngineSettings::default()
     };
     Ok(WalkOptions {

@@ -185,6 +185,9 @@ pub struct RunSettings {
     pub relax_iterations: usize,
     pub coarse: Option<Coarse>,
     pub implicit_damping: bool,
+    /// The engine's continuous collision detection; written only when off.
+    #[serde(skip_serializing_if = "is_true")]
+    pub ccd: bool,
     /// Share of the simulated time stepped at the engine's own settings (1 without `coarse`).
     pub fine_time_fraction: f64,
     pub window_steps: usize,
@@ -195,6 +198,10 @@ pub struct RunSettings {
 pub struct WalkOutcome {
     pub summary: RunSummary,
     pub strikes: Vec<StrikeRecord>,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// The surface's velocity for a walk at `speed`: the belt runs backwards.
@@ -685,6 +692,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             relax_iterations: o.engine.relax_iterations,
             coarse: o.coarse,
             implicit_damping: o.implicit_damping,
+            ccd: o.engine.ccd,
             fine_time_fraction: if simulated_s > 0.0 {
                 fine_ticks as f64 * dt / simulated_s
             } else {
