@@ -71,7 +71,8 @@ enum Command {
         #[arg(long)]
         relax: Option<usize>,
         /// Steps away from heel strikes: `M,S,R` = M × dt with S substeps of R relax sweeps, or
-        /// `none` [default: 2,4,4; --fast: 2,2,1].
+        /// `none` [default: 2,4,4; --fast: 3,2,1, and 2,2,1 over the first second unless
+        /// --coarse is given].
         #[arg(long)]
         coarse: Option<String>,
         /// The fast step preset (fewer steps and sweeps, larger cross-check error;
@@ -553,6 +554,12 @@ fn step_settings(
     } else {
         StepSettings::DEFAULT
     };
+    // The preset's start steps belong to its coarse steps.
+    let warm_up = if coarse.is_none() {
+        preset.warm_up
+    } else {
+        None
+    };
     let coarse = match coarse {
         None => preset.coarse,
         Some("none") => None,
@@ -581,6 +588,7 @@ fn step_settings(
         substeps: substeps.unwrap_or(preset.substeps),
         relax_iterations: relax.unwrap_or(preset.relax_iterations),
         coarse,
+        warm_up,
         implicit_damping: match damping {
             None => preset.implicit_damping,
             Some(d) => matches!(d, Damping::Implicit),

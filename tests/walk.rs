@@ -202,8 +202,9 @@ fn within_torque_limits(gait: &heelstrike::gait::params::Gait, peak: &PeakTorque
     }
 }
 
-/// `--fast` (1 ms steps of 2 substeps away from strikes, the knee and swing-ankle damping as the
-/// engine's implicit dampers there; explicit, these steps need 3 substeps): 10 s on the ground
+/// `--fast` (1.5 ms steps of 2 substeps away from strikes, 1 ms over the first second, the knee
+/// and swing-ankle damping as the engine's implicit dampers there; explicit, 1 ms steps need 3
+/// substeps): 10 s on the ground
 /// without a fall, every strike's heel impulse within 2 % of the `engine` law (the impact steps
 /// are the default's), the speed held, and the reported joint torques within the limits.
 #[test]

@@ -1,6 +1,6 @@
 //! Building a walk's options from files and command-line values, with the argument checks.
 
-use super::walk::{Coarse, WalkOptions};
+use super::walk::{Coarse, WalkOptions, WarmUp};
 use crate::engine::EngineSettings;
 use crate::error::{Error, Result};
 use crate::gait::Gait;
@@ -62,6 +62,8 @@ pub struct StepSettings {
     pub relax_iterations: usize,
     /// Longer, cheaper steps away from heel strikes (the values above hold at every strike).
     pub coarse: Option<Coarse>,
+    /// Other coarse steps over the walk's start (used with `coarse` only).
+    pub warm_up: Option<WarmUp>,
     /// Knee and ankle damping as the engine's implicit joint dampers instead of explicit torques
     /// (`World::set_joint_damping`), at every step.
     pub implicit_damping: bool,
@@ -81,31 +83,43 @@ impl StepSettings {
             substeps: 4,
             relax_iterations: 4,
         }),
+        warm_up: None,
         implicit_damping: false,
         ccd: true,
     };
-    /// `--fast`: as the default at strikes, 1 ms steps of 2 substeps of 1 sweep away from them,
-    /// with the knee and swing-ankle damping as the engine's implicit dampers there (explicit,
-    /// they need 3–4 substeps), and the engine's continuous collision detection off (no bit of
-    /// the walks changes; 2–3 % of the time).
+    /// `--fast`: as the default at strikes; away from them 1.5 ms steps of 2 substeps of 1 sweep
+    /// (1 ms steps over the first second, the start from rest: 1.5 ms steps fell there at
+    /// 1.6 m/s), with the knee and swing-ankle damping as the engine's implicit dampers in those
+    /// steps (explicit, they need 3–4 substeps at 1 ms), and the engine's continuous collision
+    /// detection off (no bit of the walks changes). docs/benchmarks.md: speed and cross-check.
     pub const FAST: StepSettings = StepSettings {
         dt_s: 5e-4,
         substeps: 4,
         relax_iterations: 8,
         coarse: Some(Coarse {
-            multiple: 2,
+            multiple: 3,
             substeps: 2,
             relax_iterations: 1,
+        }),
+        warm_up: Some(WarmUp {
+            duration_s: 1.0,
+            coarse: Coarse {
+                multiple: 2,
+                substeps: 2,
+                relax_iterations: 1,
+            },
         }),
         implicit_damping: true,
         ccd: false,
     };
+
     /// Every step 0.5 ms of 4 substeps of 8 relax sweeps (the cross-check's settings).
     pub const UNIFORM: StepSettings = StepSettings {
         dt_s: 5e-4,
         substeps: 4,
         relax_iterations: 8,
         coarse: None,
+        warm_up: None,
         implicit_damping: false,
         ccd: true,
     };
@@ -226,6 +240,7 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         trace: a.trace,
         mcap: a.mcap,
         coarse: a.step.coarse,
+        warm_up: a.step.warm_up,
         implicit_damping: a.step.implicit_damping,
         align_impacts: true,
     })

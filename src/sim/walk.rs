@@ -50,6 +50,8 @@ pub struct WalkOptions {
     pub align_impacts: bool,
     /// Longer, cheaper steps away from heel strikes; `None`: every step at `engine`.
     pub coarse: Option<Coarse>,
+    /// Other coarse steps over the walk's first moments (with `coarse` only).
+    pub warm_up: Option<WarmUp>,
     /// Knee and ankle damping as the engine's implicit joint dampers (see
     /// `Controller::set_implicit_damping`); the logged torques include the dampers'.
     pub implicit_damping: bool,
@@ -64,6 +66,14 @@ pub struct Coarse {
     pub multiple: u32,
     pub substeps: usize,
     pub relax_iterations: usize,
+}
+
+/// The start of a walk (from rest into the gait) with its own coarse steps, in place of
+/// `WalkOptions::coarse` until `duration_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WarmUp {
+    pub duration_s: f64,
+    pub coarse: Coarse,
 }
 
 /// Height of an unloaded foot point above the surface below which steps are fine when it moves
@@ -184,6 +194,9 @@ pub struct RunSettings {
     pub substeps: usize,
     pub relax_iterations: usize,
     pub coarse: Option<Coarse>,
+    /// Written only when there is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub warm_up: Option<WarmUp>,
     pub implicit_damping: bool,
     /// The engine's continuous collision detection; written only when off.
     #[serde(skip_serializing_if = "is_true")]
@@ -507,10 +520,45 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                     .iter()
                     .any(|&p| world.contact_sphere_lowest_point(side, p).y < NEAR_SURFACE_M)
         });
-        // Implicit knee and ankle dampers only in steps that cannot hold an impact (nor lie in an
-        // impact window): in an impact step they would act on the impact, as a joint-space
-        // inertia of dt·kd, which the closed form does not have.
-        controller.set_implicit_damping(o.implicit_damping && !near && pending.is_none());
+        // The next step: coarse (`Some`) or at the strike settings. A step is at the strike
+        // settings while a foot the controller would take as striking after it is about to touch
+        // down (`touchdown_near`), through an impact window, off the coarse grid and at the end.
+        let coarse_step = o.coarse.and_then(|c| {
+            let c = match o.warm_up {
+                Some(w) if world.time_s() < w.duration_s => w.coarse,
+                _ => c,
+            };
+            let m = u64::from(c.multiple);
+            // The feet whose touchdown after this coarse step the controller would take as a strike.
+            let feet: Vec<Side> = match &o.gait.states {
+                Some(st) => {
+                    let last = strike_times
+                        .iter()
+                        .flatten()
+                        .fold(0.0_f64, |a, &b| a.max(b));
+                    let soon = world.time_s() + 2.0 * m as f64 * dt >= last + st.min_swing_s;
+                    (0..2)
+                        .filter(|&l| soon && controller.mode(l) == LegMode::Swing)
+                        .map(|l| SIDES[l])
+                        .collect()
+                }
+                None => SIDES.to_vec(),
+            };
+            let fine = pending.is_some()
+                || !ticks.is_multiple_of(m)
+                || world.time_s() + (m as f64 + 0.5) * dt > o.duration_s
+                || touchdown_near(&world, &feet, NEAR_SURFACE_M);
+            (!fine).then_some(c)
+        });
+        // Implicit knee and ankle dampers only in steps that cannot hold a strike's impact (nor
+        // lie in an impact window): in an impact step they would act on the impact, as a
+        // joint-space inertia of dt·kd, which the closed form does not have. Strikes are struck
+        // in steps at the strike settings, so a coarse step keeps its dampers even with a foot
+        // near the surface (a lifting trailing foot: with its dampers explicit there, 1.5 ms
+        // steps fell within 1 s, docs/benchmarks.md).
+        controller.set_implicit_damping(
+            o.implicit_damping && pending.is_none() && !(near && coarse_step.is_none()),
+        );
         let torques = controller.torques(&state);
         if o.trace && trace_due {
             let (com, comv) = centre_of_mass(&world);
@@ -544,31 +592,10 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             world.set_joint_damping(SegmentId::Shank(side), torques.damping[leg][1]);
             world.set_joint_damping(SegmentId::Foot(side), torques.damping[leg][2]);
         }
-        if let Some(c) = o.coarse {
-            let m = u64::from(c.multiple);
-            // The feet whose touchdown after this coarse step the controller would take as a strike.
-            let feet: Vec<Side> = match &o.gait.states {
-                Some(st) => {
-                    let last = strike_times
-                        .iter()
-                        .flatten()
-                        .fold(0.0_f64, |a, &b| a.max(b));
-                    let soon = world.time_s() + 2.0 * m as f64 * dt >= last + st.min_swing_s;
-                    (0..2)
-                        .filter(|&l| soon && controller.mode(l) == LegMode::Swing)
-                        .map(|l| SIDES[l])
-                        .collect()
-                }
-                None => SIDES.to_vec(),
-            };
-            let fine = pending.is_some()
-                || !ticks.is_multiple_of(m)
-                || world.time_s() + (m as f64 + 0.5) * dt > o.duration_s
-                || touchdown_near(&world, &feet, NEAR_SURFACE_M);
-            if fine {
-                world.set_stepping(1, o.engine.substeps, o.engine.relax_iterations);
-            } else {
-                world.set_stepping(c.multiple, c.substeps, c.relax_iterations);
+        if o.coarse.is_some() {
+            match coarse_step {
+                Some(c) => world.set_stepping(c.multiple, c.substeps, c.relax_iterations),
+                None => world.set_stepping(1, o.engine.substeps, o.engine.relax_iterations),
             }
         }
         let mut impact_step = false;
@@ -691,6 +718,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             substeps: o.engine.substeps,
             relax_iterations: o.engine.relax_iterations,
             coarse: o.coarse,
+            warm_up: o.warm_up,
             implicit_damping: o.implicit_damping,
             ccd: o.engine.ccd,
             fine_time_fraction: if simulated_s > 0.0 {

@@ -123,6 +123,14 @@ impl Runner for WalkRunner {
         let coarse = self.step.coarse.map_or("none".to_string(), |c| {
             format!("{},{},{}", c.multiple, c.substeps, c.relax_iterations)
         });
+        // Written only when there is one, so the default's description is as before.
+        let warm_up = self.step.warm_up.map_or(String::new(), |w| {
+            let c = w.coarse;
+            format!(
+                " warm_up={},{},{},{}",
+                w.duration_s, c.multiple, c.substeps, c.relax_iterations
+            )
+        });
         let damping = if self.step.implicit_damping {
             "implicit"
         } else {
@@ -130,7 +138,7 @@ impl Runner for WalkRunner {
         };
         format!(
             "walking gait={} model={} friction={} dt={} substeps={} relax={} coarse={coarse} \
-             damping={damping} version={CODE_VERSION}",
+             damping={damping}{warm_up} version={CODE_VERSION}",
             describe_input(&self.gait),
             describe_input(&self.model),
             self.friction,
