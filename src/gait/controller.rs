@@ -309,7 +309,7 @@ impl Controller {
         // support alike.
         let sl = &s.legs[stance];
         (out.legs[stance][1], out.damping[stance][1]) = self.joint_pd(
-            g.gains.knee,
+            g.gains.stance_knee.unwrap_or(g.gains.knee),
             [-stance_knee_deg.to_radians(), 0.0],
             sl.knee,
             sl.knee_rate,
@@ -317,7 +317,7 @@ impl Controller {
             true,
         );
         (out.legs[stance][2], out.damping[stance][2]) = self.joint_pd(
-            g.gains.ankle,
+            g.gains.stance_ankle.unwrap_or(g.gains.ankle),
             [stance_ankle_deg.to_radians(), 0.0],
             sl.ankle,
             sl.ankle_rate,
@@ -376,7 +376,7 @@ impl Controller {
         );
         out.legs[swing][0] = swing_hip;
         (out.legs[swing][1], out.damping[swing][1]) = self.joint_pd(
-            g.gains.knee,
+            g.gains.swing_knee.unwrap_or(g.gains.knee),
             [-swing_knee_deg.to_radians(), 0.0],
             sw.knee,
             sw.knee_rate,
@@ -384,7 +384,7 @@ impl Controller {
             true,
         );
         (out.legs[swing][2], out.damping[swing][2]) = self.joint_pd(
-            g.gains.ankle,
+            g.gains.swing_ankle.unwrap_or(g.gains.ankle),
             [swing_ankle_deg.to_radians(), 0.0],
             sw.ankle,
             sw.ankle_rate,

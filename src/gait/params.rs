@@ -184,6 +184,18 @@ pub struct Gains {
     pub swing_hip: Pd,
     pub knee: Pd,
     pub ankle: Pd,
+    /// Swing knee's own gains in the state machine (without them, `knee`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swing_knee: Option<Pd>,
+    /// Swing ankle's own gains in the state machine (without them, `ankle`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swing_ankle: Option<Pd>,
+    /// Stance (front) knee's own gains in the state machine (without them, `knee`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stance_knee: Option<Pd>,
+    /// Stance (front) ankle's own gains in the state machine (without them, `ankle`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stance_ankle: Option<Pd>,
 }
 
 /// Symmetric torque limits, N·m.
@@ -383,7 +395,18 @@ impl Gait {
             ("gains.swing_hip", g.swing_hip),
             ("gains.knee", g.knee),
             ("gains.ankle", g.ankle),
-        ] {
+        ]
+        .into_iter()
+        .chain(
+            [
+                ("gains.swing_knee", g.swing_knee),
+                ("gains.swing_ankle", g.swing_ankle),
+                ("gains.stance_knee", g.stance_knee),
+                ("gains.stance_ankle", g.stance_ankle),
+            ]
+            .into_iter()
+            .filter_map(|(name, pd)| pd.map(|pd| (name, pd))),
+        ) {
             non_negative(&format!("{name}.kp"), pd.kp)?;
             non_negative(&format!("{name}.kd"), pd.kd)?;
         }
@@ -517,6 +540,31 @@ mod tests {
             err.contains("states.push_off_s") && err.contains("[states.push_off]"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn per_role_gains_are_optional_and_checked_by_name() {
+        assert_eq!(default_gait().gains.swing_knee, None);
+        let text = std::fs::read_to_string("gaits/walk.toml").unwrap();
+        let text = text.replace(
+            "ankle = { kp = 300.0, kd = 30.0 }",
+            "ankle = { kp = 300.0, kd = 30.0 }\nswing_knee = { kp = 80.0, kd = 4.0 }\n\
+             swing_ankle = { kp = 30.0, kd = -1.0 }",
+        );
+        let gait: Gait = toml::from_str(&text).unwrap();
+        assert_eq!(gait.gains.swing_knee, Some(Pd { kp: 80.0, kd: 4.0 }));
+        let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
+        assert!(
+            err.contains("gains.swing_ankle.kd") && err.contains("-1"),
+            "{err}"
+        );
+        let mut gait = default_gait();
+        gait.gains.stance_knee = Some(Pd {
+            kp: f64::NAN,
+            kd: 1.0,
+        });
+        let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
+        assert!(err.contains("gains.stance_knee.kp"), "{err}");
     }
 
     #[test]
