@@ -153,6 +153,37 @@ impl Controller {
         }
     }
 
+    /// A leg's knee and ankle PDs into `out`: `gains` and `targets` (each [angle rad, rate
+    /// rad/s], joint signs) for [knee, ankle]. The knee's damping may go to the engine; the
+    /// ankle's only when `ankle_damper` (its foot is up).
+    fn knee_and_ankle(
+        &self,
+        out: &mut JointTorques,
+        leg: usize,
+        l: &LegState,
+        gains: [Pd; 2],
+        targets: [[f64; 2]; 2],
+        ankle_damper: bool,
+    ) {
+        let lim = &self.gait.torque_limits;
+        (out.legs[leg][1], out.damping[leg][1]) = self.joint_pd(
+            gains[0],
+            targets[0],
+            l.knee,
+            l.knee_rate,
+            lim.knee_n_m,
+            true,
+        );
+        (out.legs[leg][2], out.damping[leg][2]) = self.joint_pd(
+            gains[1],
+            targets[1],
+            l.ankle,
+            l.ankle_rate,
+            lim.ankle_n_m,
+            ankle_damper,
+        );
+    }
+
     /// Gait-cycle period, s.
     pub fn period(&self) -> f64 {
         self.period
@@ -283,7 +314,7 @@ impl Controller {
         let stance = 1 - swing;
         let v_d = self.desired_speed(s);
         let d = s.com_x - s.legs[stance].ankle_x;
-        let pd = |gains: super::params::Pd, target: f64, angle: f64, rate: f64, max: f64| {
+        let pd = |gains: Pd, target: f64, angle: f64, rate: f64, max: f64| {
             (gains.kp * (target - angle) - gains.kd * rate).clamp(-max, max)
         };
         // The stance curves run on the clock of the last strike (the stance leg's heel strike),
@@ -307,28 +338,22 @@ impl Controller {
         let mut out = JointTorques::default();
         // The stance (front) leg's knee and ankle follow the stance curves, in single and double
         // support alike.
-        let sl = &s.legs[stance];
-        (out.legs[stance][1], out.damping[stance][1]) = self.joint_pd(
-            g.gains.stance_knee.unwrap_or(g.gains.knee),
-            [-stance_knee_deg.to_radians(), 0.0],
-            sl.knee,
-            sl.knee_rate,
-            lim.knee_n_m,
-            true,
-        );
-        (out.legs[stance][2], out.damping[stance][2]) = self.joint_pd(
-            g.gains.stance_ankle.unwrap_or(g.gains.ankle),
-            [stance_ankle_deg.to_radians(), 0.0],
-            sl.ankle,
-            sl.ankle_rate,
-            lim.ankle_n_m,
+        self.knee_and_ankle(
+            &mut out,
+            stance,
+            &s.legs[stance],
+            g.gains.stance_knee_ankle(),
+            [
+                [-stance_knee_deg.to_radians(), 0.0],
+                [stance_ankle_deg.to_radians(), 0.0],
+            ],
             false,
         );
         if let (Some(trail), Some(po)) = (self.push_off_leg, st.push_off.as_ref()) {
             // Double support: the trailing leg pushes off; the front (stance) leg follows the
             // stance curves and its hip holds the torso, less the trailing hip's share.
             let tl = &s.legs[trail];
-            let hip_gains = super::params::Pd {
+            let hip_gains = Pd {
                 kp: po.hip_gain_scale * g.gains.swing_hip.kp,
                 kd: po.hip_gain_scale * g.gains.swing_hip.kd,
             };
@@ -343,20 +368,15 @@ impl Controller {
             out.legs[trail][0] = trail_hip;
             // The trailing foot is down: its ankle damping stays in the torque, as the stance
             // ankle's does.
-            (out.legs[trail][1], out.damping[trail][1]) = self.joint_pd(
-                g.gains.knee,
-                [-po.knee_deg.to_radians(), 0.0],
-                tl.knee,
-                tl.knee_rate,
-                lim.knee_n_m,
-                true,
-            );
-            (out.legs[trail][2], out.damping[trail][2]) = self.joint_pd(
-                g.gains.ankle,
-                [po.ankle_deg.to_radians(), 0.0],
-                tl.ankle,
-                tl.ankle_rate,
-                lim.ankle_n_m,
+            self.knee_and_ankle(
+                &mut out,
+                trail,
+                tl,
+                [g.gains.knee, g.gains.ankle],
+                [
+                    [-po.knee_deg.to_radians(), 0.0],
+                    [po.ankle_deg.to_radians(), 0.0],
+                ],
                 false,
             );
             out.legs[stance][0] = (-torso - trail_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
@@ -375,20 +395,15 @@ impl Controller {
             lim.hip_n_m,
         );
         out.legs[swing][0] = swing_hip;
-        (out.legs[swing][1], out.damping[swing][1]) = self.joint_pd(
-            g.gains.swing_knee.unwrap_or(g.gains.knee),
-            [-swing_knee_deg.to_radians(), 0.0],
-            sw.knee,
-            sw.knee_rate,
-            lim.knee_n_m,
-            true,
-        );
-        (out.legs[swing][2], out.damping[swing][2]) = self.joint_pd(
-            g.gains.swing_ankle.unwrap_or(g.gains.ankle),
-            [swing_ankle_deg.to_radians(), 0.0],
-            sw.ankle,
-            sw.ankle_rate,
-            lim.ankle_n_m,
+        self.knee_and_ankle(
+            &mut out,
+            swing,
+            sw,
+            g.gains.swing_knee_ankle(),
+            [
+                [-swing_knee_deg.to_radians(), 0.0],
+                [swing_ankle_deg.to_radians(), 0.0],
+            ],
             true,
         );
         out.legs[stance][0] = (-torso - swing_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
@@ -461,20 +476,12 @@ impl Controller {
             let knee_rate_t = -slope(&g.knee_deg, pct).to_radians() * rate_scale;
             let ankle_t = sample(&g.ankle_deg, pct).to_radians();
             let ankle_rate_t = slope(&g.ankle_deg, pct).to_radians() * rate_scale;
-            (out.legs[leg][1], out.damping[leg][1]) = self.joint_pd(
-                g.gains.knee,
-                [knee_t, knee_rate_t],
-                l.knee,
-                l.knee_rate,
-                lim.knee_n_m,
-                true,
-            );
-            (out.legs[leg][2], out.damping[leg][2]) = self.joint_pd(
-                g.gains.ankle,
-                [ankle_t, ankle_rate_t],
-                l.ankle,
-                l.ankle_rate,
-                lim.ankle_n_m,
+            self.knee_and_ankle(
+                &mut out,
+                leg,
+                l,
+                [g.gains.knee, g.gains.ankle],
+                [[knee_t, knee_rate_t], [ankle_t, ankle_rate_t]],
                 self.mode[leg] == LegMode::Swing,
             );
             if self.mode[leg] == LegMode::Swing {
@@ -747,12 +754,6 @@ mod tests {
         assert_eq!(strike.map(|s| s.leg), Some(0));
         assert_eq!(c.push_off_leg(), Some(1));
     }
-}
-
-#[cfg(test)]
-mod swing_knee_curve_tests {
-    use super::*;
-    use std::path::Path;
 
     /// With `[states.curves] swing_knee_deg`, the swing knee tracks the curve in every state
     /// instead of the states' own targets.

@@ -198,6 +198,25 @@ pub struct Gains {
     pub stance_ankle: Option<Pd>,
 }
 
+impl Gains {
+    /// The stance (front) leg's [knee, ankle] gains in the state machine: its own, else the
+    /// shared ones.
+    pub fn stance_knee_ankle(&self) -> [Pd; 2] {
+        [
+            self.stance_knee.unwrap_or(self.knee),
+            self.stance_ankle.unwrap_or(self.ankle),
+        ]
+    }
+
+    /// The swing leg's [knee, ankle] gains in the state machine: its own, else the shared ones.
+    pub fn swing_knee_ankle(&self) -> [Pd; 2] {
+        [
+            self.swing_knee.unwrap_or(self.knee),
+            self.swing_ankle.unwrap_or(self.ankle),
+        ]
+    }
+}
+
 /// Symmetric torque limits, N·m.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
