@@ -1,8 +1,56 @@
-//! The gait files' stance/swing curves are validated, and the vertical-GRF summary follows a
-//! stance to its lift-off through brief losses of contact.
+//! The gait files' stance/swing curves are validated, the vertical-GRF summary follows a stance
+//! to its lift-off through brief losses of contact, and the realism gait walks like Winter's
+//! subjects.
 
 use heelstrike::gait::Gait;
 use heelstrike::realism::grf_shape;
+use heelstrike::scenario::Surface;
+use heelstrike::sim::setup::{WalkArgs, walk_options};
+use heelstrike::sim::{Status, walk};
+use std::path::Path;
+
+/// The realism targets on the ground at 1.2 and 1.4 m/s for `gaits/walk_realism.toml`:
+/// over a 10 s walk from rest (9 right-heel cycles, the start included) every joint's mean cycle
+/// is within 7° RMS of Winter's with a correlation of at least 0.85, and the first vertical-GRF
+/// peak of a stance lies at 1.0–1.3 body weights, with two humps in every stance.
+#[test]
+fn the_realism_gait_follows_winters_curves_at_1_2_and_1_4_m_per_s() {
+    for speed in [1.2, 1.4] {
+        let mut a = WalkArgs::new(
+            Path::new("gaits/walk_realism.toml"),
+            Path::new("models/so2008.toml"),
+            Surface::Ground,
+            10.0,
+        );
+        a.speed_m_per_s = Some(speed);
+        let outcome = walk(&walk_options(&a).expect("options"), None).expect("runs");
+        let s = &outcome.summary;
+        assert_eq!(s.status, Status::Completed, "{speed} m/s: {:?}", s.status);
+        assert!((s.mean_speed_m_per_s - speed).abs() <= 0.03 * speed);
+        let realism = s.realism.as_ref().expect("full cycles");
+        assert!(
+            realism.cycles >= 8,
+            "{speed} m/s: {} cycles",
+            realism.cycles
+        );
+        for joint in ["hip", "knee", "ankle"] {
+            let j = &realism.joints[joint];
+            assert!(
+                j.rms <= 7.0 && j.correlation >= 0.85,
+                "{speed} m/s, {joint}: RMS {:.2}°, r {:.3}",
+                j.rms,
+                j.correlation
+            );
+        }
+        let grf = s.vertical_grf.as_ref().expect("stances");
+        assert!(
+            (1.0..=1.3).contains(&grf.first_peak_bw),
+            "{speed} m/s: first peak {:.3} BW",
+            grf.first_peak_bw
+        );
+        assert_eq!(grf.two_humped, grf.stances, "{speed} m/s: {grf:?}");
+    }
+}
 
 #[test]
 fn every_shipped_gait_loads() {
