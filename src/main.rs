@@ -594,6 +594,7 @@ fn step_settings(
             Some(d) => matches!(d, Damping::Implicit),
         },
         ccd: preset.ccd,
+        limits_near_only: preset.limits_near_only,
     })
 }
 

@@ -27,7 +27,7 @@ pub use layout::Layout;
 pub use material::ContactMaterial;
 pub use placement::{Placement, SegmentPose};
 pub use segment::SegmentId;
-pub use settings::EngineSettings;
+pub use settings::{EngineSettings, LIMIT_SAFETY_RAD};
 pub use spec::SurfaceSpec;
 pub use support_hold::SupportHold;
 pub use world::World;

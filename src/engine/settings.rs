@@ -5,6 +5,11 @@ use super::drive::DriveSettings;
 use super::support_hold::SupportHold;
 use nalgebra::Vector2;
 
+/// Under [`EngineSettings::limits_near_only`], the angle beyond |q̇|·step from a joint limit
+/// within which the limit is enabled, rad (about 3°: a joint would need to gain 33 rad/s within a
+/// 1.5 ms step to cross it unseen).
+pub const LIMIT_SAFETY_RAD: f64 = 0.05;
+
 /// Engine parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EngineSettings {
@@ -38,6 +43,15 @@ pub struct EngineSettings {
     /// walk's feet move ≤ 3 mm a step against 20 mm of predictive contact distance, and turning
     /// it off changes no bit of the 14 `--fast` runs in docs/benchmarks.md.
     pub ccd: bool,
+    /// Each joint-limit constraint only while its joint is near the limit: before every step a
+    /// hip, knee or ankle limit is enabled while the joint is within
+    /// [`LIMIT_SAFETY_RAD`] + |q̇|·step of either end of its range, and
+    /// disabled otherwise (off: every limit in every substep, rapier's way). Rapier's multibody
+    /// limit row has zero impulse bounds while its joint is inside the range at the substep's
+    /// start, so a disabled limit changes nothing unless the joint would cross its limit within
+    /// the step from farther than the margin. The rows' build and sweeps are 11.6 % of a `--fast`
+    /// walk's instructions, and no bit of its 14 benchmark runs changes (docs/benchmarks.md).
+    pub limits_near_only: bool,
 }
 
 impl Default for EngineSettings {
@@ -65,6 +79,7 @@ impl Default for EngineSettings {
             drive: DriveSettings::default(),
             contact_recycling: false,
             ccd: true,
+            limits_near_only: false,
         }
     }
 }

@@ -12,7 +12,7 @@ use super::layout::Layout;
 use super::material::ContactMaterial;
 use super::placement::Placement;
 use super::segment::SegmentId;
-use super::settings::EngineSettings;
+use super::settings::{EngineSettings, LIMIT_SAFETY_RAD};
 use super::spec::SurfaceSpec;
 use super::support_hold::SupportHold;
 use super::surface::SurfaceBodies;
@@ -23,6 +23,9 @@ use crate::posture::{Posture, Side};
 use crate::scenario::{Scenario, Surface};
 use nalgebra::{DMatrix, DVector, Vector2};
 use rapier2d_f64::prelude::*;
+
+/// Index of a revolute joint's angle in rapier's joint coordinates and limits (2-D: x, y, angle).
+const ANGLE: usize = 2;
 
 /// A body on a surface in rapier.
 pub struct World {
@@ -305,6 +308,9 @@ impl World {
                 self.physics.bodies[self.body.bodies[parent.index()]].add_torque(-tau, true);
             }
         }
+        if self.settings.limits_near_only {
+            self.enable_limits_near(dt);
+        }
         let damped = self.joint_damping.iter().any(|&d| d != 0.0);
         let before = if damped {
             self.joint_coordinates()
@@ -323,6 +329,58 @@ impl World {
         } else {
             [0.0; 7]
         };
+    }
+
+    /// [`EngineSettings::limits_near_only`]: enables each joint's limit for a step of `dt` while
+    /// the joint is within [`LIMIT_SAFETY_RAD`] + |q̇|·dt of either end of its range (or past it),
+    /// and disables it otherwise. Only the limit bit changes: rapier rebuilds its joint rows every
+    /// step from these bits, and a disabled limit is simply not built.
+    fn enable_limits_near(&mut self, dt: f64) {
+        let links = self.body.links;
+        let joints = self.layout.joint;
+        let mb = self.body.multibody_mut(&mut self.physics);
+        for (link, dof) in links.into_iter().zip(joints) {
+            let Some(dof) = dof else { continue };
+            let qd = mb.generalized_velocity()[dof];
+            let joint = &mut mb.link_mut(link).expect("link exists").joint;
+            let q = joint.coords()[ANGLE];
+            let limits = joint.data.limits[ANGLE];
+            let margin = LIMIT_SAFETY_RAD + qd.abs() * dt;
+            let near = q - limits.min < margin || limits.max - q < margin;
+            joint.data.limit_axes.set(JointAxesMask::ANG_X, near);
+        }
+    }
+
+    /// How far each segment's proximal joint is past its limit now, rad (0 inside its range;
+    /// the trunk's entry 0), [`SegmentId::ALL`] order.
+    pub fn limit_excursions(&self) -> [f64; 7] {
+        let mb = self.body.multibody(&self.physics);
+        let mut out = [0.0; 7];
+        for (i, dof) in self.layout.joint.iter().enumerate() {
+            if dof.is_some() {
+                let joint = mb.link(self.body.links[i]).expect("link exists").joint();
+                let q = joint.coords()[ANGLE];
+                let limits = joint.data.limits[ANGLE];
+                out[i] = (limits.min - q).max(q - limits.max).max(0.0);
+            }
+        }
+        out
+    }
+
+    /// Whether each segment's proximal joint limit is enabled (the trunk's entry false),
+    /// [`SegmentId::ALL`] order.
+    pub fn limits_enabled(&self) -> [bool; 7] {
+        let mb = self.body.multibody(&self.physics);
+        std::array::from_fn(|i| {
+            self.layout.joint[i].is_some()
+                && mb
+                    .link(self.body.links[i])
+                    .expect("link exists")
+                    .joint()
+                    .data
+                    .limit_axes
+                    .contains(JointAxesMask::ANG_X)
+        })
     }
 
     /// From the next step on: steps of `multiple` × `dt_s` with `substeps` substeps of

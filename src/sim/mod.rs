@@ -8,4 +8,6 @@ pub mod strike;
 pub mod walk;
 
 pub use strike::StrikeRecord;
-pub use walk::{PeakTorque, RunSummary, Status, WalkOptions, WalkOutcome, walk, walk_report};
+pub use walk::{
+    LimitExcursion, PeakTorque, RunSummary, Status, WalkOptions, WalkOutcome, walk, walk_report,
+};

@@ -69,6 +69,9 @@ pub struct StepSettings {
     pub implicit_damping: bool,
     /// The engine's continuous collision detection (`EngineSettings::ccd`).
     pub ccd: bool,
+    /// Each joint-limit constraint only while its joint is near the limit
+    /// (`EngineSettings::limits_near_only`).
+    pub limits_near_only: bool,
 }
 
 impl StepSettings {
@@ -86,12 +89,14 @@ impl StepSettings {
         warm_up: None,
         implicit_damping: false,
         ccd: true,
+        limits_near_only: false,
     };
     /// `--fast`: as the default at strikes; away from them 1.5 ms steps of 2 substeps of 1 sweep
     /// (1 ms steps over the first second, the start from rest: 1.5 ms steps fell there at
     /// 1.6 m/s), with the knee and swing-ankle damping as the engine's implicit dampers in those
-    /// steps (explicit, they need 3–4 substeps at 1 ms), and the engine's continuous collision
-    /// detection off (no bit of the walks changes). docs/benchmarks.md: speed and cross-check.
+    /// steps (explicit, they need 3–4 substeps at 1 ms), the engine's continuous collision
+    /// detection off (no bit of the walks changes), and each joint limit enabled only near its
+    /// stop (no bit of the walks changes either). docs/benchmarks.md: speed and cross-check.
     pub const FAST: StepSettings = StepSettings {
         dt_s: 5e-4,
         substeps: 4,
@@ -111,6 +116,7 @@ impl StepSettings {
         }),
         implicit_damping: true,
         ccd: false,
+        limits_near_only: true,
     };
 
     /// Every step 0.5 ms of 4 substeps of 8 relax sweeps (the cross-check's settings).
@@ -122,6 +128,7 @@ impl StepSettings {
         warm_up: None,
         implicit_damping: false,
         ccd: true,
+        limits_near_only: false,
     };
 }
 
@@ -223,6 +230,7 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         // off the closed form; 0.5 mm spheres leave 0.3 mm.
         contact_radius_m: 0.0005,
         ccd: a.step.ccd,
+        limits_near_only: a.step.limits_near_only,
         ..EngineSettings::default()
     };
     Ok(WalkOptions {

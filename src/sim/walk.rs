@@ -116,18 +116,40 @@ impl PeakTorque {
     }
 }
 
-/// After every step: the right foot's vertical force sample, the torque peaks and the log.
+/// Largest excursion past a joint limit per joint kind over a run, at the ends of steps, rad
+/// (0: every hip, knee and ankle stayed within its range).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct LimitExcursion {
+    pub hip: f64,
+    pub knee: f64,
+    pub ankle: f64,
+}
+
+impl LimitExcursion {
+    fn add(&mut self, world: &World) {
+        let past = world.limit_excursions();
+        for side in SIDES {
+            self.hip = self.hip.max(past[SegmentId::Thigh(side).index()]);
+            self.knee = self.knee.max(past[SegmentId::Shank(side).index()]);
+            self.ankle = self.ankle.max(past[SegmentId::Foot(side).index()]);
+        }
+    }
+}
+
+/// After every step: the right foot's vertical force sample, the torque and limit-excursion
+/// peaks and the log.
 fn record_step(
     world: &World,
     right_grf: &mut Vec<(f64, f64)>,
-    peak_torque: &mut PeakTorque,
+    peaks: &mut (PeakTorque, LimitExcursion),
     log: &mut Option<WalkLog>,
 ) -> Result<()> {
     right_grf.push((
         world.time_s(),
         foot_normal_impulse(world, Side::Right) / world.last_step_s(),
     ));
-    peak_torque.add(world);
+    peaks.0.add(world);
+    peaks.1.add(world);
     if let Some(log) = log.as_mut() {
         log.after_step(world)?;
     }
@@ -201,6 +223,10 @@ pub struct RunSettings {
     /// The engine's continuous collision detection; written only when off.
     #[serde(skip_serializing_if = "is_true")]
     pub ccd: bool,
+    /// Each joint limit enabled only near its stop (`EngineSettings::limits_near_only`); written
+    /// only when on.
+    #[serde(skip_serializing_if = "is_false")]
+    pub limits_near_only: bool,
     /// Share of the simulated time stepped at the engine's own settings (1 without `coarse`).
     pub fine_time_fraction: f64,
     pub window_steps: usize,
@@ -211,10 +237,16 @@ pub struct RunSettings {
 pub struct WalkOutcome {
     pub summary: RunSummary,
     pub strikes: Vec<StrikeRecord>,
+    /// How far past its range any joint went (not in `run.json`).
+    pub limit_excursion_rad: LimitExcursion,
 }
 
 fn is_true(b: &bool) -> bool {
     *b
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 /// The surface's velocity for a walk at `speed`: the belt runs backwards.
@@ -413,7 +445,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     let mut strike_times: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let mut com_track: Vec<(f64, f64)> = Vec::new();
     let mut right_grf: Vec<(f64, f64)> = Vec::with_capacity(steps as usize);
-    let mut peak_torque = PeakTorque::default();
+    let mut peaks = (PeakTorque::default(), LimitExcursion::default());
     let mut log = match out {
         Some(dir) if o.mcap => {
             std::fs::create_dir_all(dir).map_err(|source| Error::Write {
@@ -615,7 +647,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
                 let lead = f * next - ALIGNED_FRACTION * IMPACT_STEP_FRACTION * dt;
                 if lead > 0.0 {
                     world.step_short(lead);
-                    record_step(&world, &mut right_grf, &mut peak_torque, &mut log)?;
+                    record_step(&world, &mut right_grf, &mut peaks, &mut log)?;
                 }
             }
         }
@@ -647,7 +679,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             world.step();
         }
         last_step_dt = world.last_step_s();
-        record_step(&world, &mut right_grf, &mut peak_torque, &mut log)?;
+        record_step(&world, &mut right_grf, &mut peaks, &mut log)?;
         if !world.generalized_velocity().iter().all(|v| v.is_finite()) {
             status = Status::Fell {
                 time_s: world.time_s(),
@@ -694,7 +726,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
         strikes_outside_2_percent: outside,
         internal_error_median: internal_error_median(&strikes),
         cadence_steps_per_min: cadence,
-        peak_joint_torque_n_m: peak_torque,
+        peak_joint_torque_n_m: peaks.0,
         realism,
         vertical_grf: {
             let mut all: Vec<f64> = strike_times.iter().flatten().copied().collect();
@@ -721,6 +753,7 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
             warm_up: o.warm_up,
             implicit_damping: o.implicit_damping,
             ccd: o.engine.ccd,
+            limits_near_only: o.engine.limits_near_only,
             fine_time_fraction: if simulated_s > 0.0 {
                 fine_ticks as f64 * dt / simulated_s
             } else {
@@ -735,7 +768,11 @@ pub fn walk(options: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     if let Some(log) = log {
         log.finish()?;
     }
-    Ok(WalkOutcome { summary, strikes })
+    Ok(WalkOutcome {
+        summary,
+        strikes,
+        limit_excursion_rad: peaks.1,
+    })
 }
 
 /// Median internal-impulse error per site over the strikes the heel began (toe strikes left out).
