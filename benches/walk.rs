@@ -1,5 +1,6 @@
-//! A 60 s walk on the ground at 1.2 m/s (default gait), on one thread: the default step settings
-//! without and with the MCAP log, and `--fast` (docs/benchmarks.md). Ten samples of one walk each.
+//! A 60 s walk on the ground at 1.2 m/s, on one thread: the default gait at the default step
+//! settings without and with the MCAP log and at `--fast`, and `gaits/walk_fastest.toml` at
+//! `--fastest` (docs/benchmarks.md). Ten samples of one walk each.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use heelstrike::scenario::Surface;
@@ -13,17 +14,33 @@ fn walk_60_s(c: &mut Criterion) {
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(40));
     let dir = std::env::temp_dir().join("heelstrike-bench-walk");
-    for (name, step, mcap) in [
-        ("default, no log", StepSettings::DEFAULT, false),
-        ("default, MCAP log", StepSettings::DEFAULT, true),
-        ("fast, no log", StepSettings::FAST, false),
+    for (name, gait, step, mcap) in [
+        (
+            "default, no log",
+            "gaits/walk.toml",
+            StepSettings::DEFAULT,
+            false,
+        ),
+        (
+            "default, MCAP log",
+            "gaits/walk.toml",
+            StepSettings::DEFAULT,
+            true,
+        ),
+        ("fast, no log", "gaits/walk.toml", StepSettings::FAST, false),
+        (
+            "fastest, walk_fastest, no log",
+            "gaits/walk_fastest.toml",
+            StepSettings::FASTEST,
+            false,
+        ),
     ] {
         let options = walk_options(&WalkArgs {
             speed_m_per_s: Some(1.2),
             step,
             mcap,
             ..WalkArgs::new(
-                Path::new("gaits/walk.toml"),
+                Path::new(gait),
                 Path::new("models/so2008.toml"),
                 Surface::Ground,
                 60.0,

@@ -79,6 +79,10 @@ enum Command {
         /// docs/benchmarks.md); --dt, --substeps, --relax, --coarse, --damping override it.
         #[arg(long)]
         fast: bool,
+        /// The fastest step preset: 4 ms steps away from strikes, for gaits tuned for them
+        /// (gaits/walk_fastest.toml; the default gait falls); overridden as --fast.
+        #[arg(long, conflicts_with = "fast")]
+        fastest: bool,
         /// Knee and ankle damping: in the PD torques, or the engine's implicit joint dampers
         /// (stable at long steps) [default: explicit; --fast: implicit].
         #[arg(long, value_enum)]
@@ -234,6 +238,9 @@ enum Command {
         /// `--runner walk` with `simulate --fast`'s step preset.
         #[arg(long)]
         fast: bool,
+        /// `--runner walk` with `simulate --fastest`'s step preset.
+        #[arg(long, conflicts_with = "fast")]
+        fastest: bool,
     },
     /// Joins the summaries of sweep folders (shards of one grid) into one.
     Merge {
@@ -295,6 +302,7 @@ fn run(cli: Cli) -> Result<()> {
             relax,
             coarse,
             fast,
+            fastest,
             damping,
             window_steps,
             out,
@@ -310,7 +318,14 @@ fn run(cli: Cli) -> Result<()> {
                 duration_s: duration,
                 restitution,
                 friction,
-                step: step_settings(fast, dt, substeps, relax, coarse.as_deref(), damping)?,
+                step: step_settings(
+                    step_preset(fast, fastest),
+                    dt,
+                    substeps,
+                    relax,
+                    coarse.as_deref(),
+                    damping,
+                )?,
                 window_steps,
                 trace,
                 mcap: !no_mcap,
@@ -451,6 +466,7 @@ fn run(cli: Cli) -> Result<()> {
             gait,
             model,
             fast,
+            fastest,
         } => {
             let surfaces = surfaces
                 .iter()
@@ -492,8 +508,14 @@ fn run(cli: Cli) -> Result<()> {
                     run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?
                 }
                 "walk" => {
-                    let runner = WalkRunner::new(&gait, &model)
-                        .with_step(step_settings(fast, None, None, None, None, None)?);
+                    let runner = WalkRunner::new(&gait, &model).with_step(step_settings(
+                        step_preset(fast, fastest),
+                        None,
+                        None,
+                        None,
+                        None,
+                        None,
+                    )?);
                     run_sweep(&grid, &runner, &out, jobs, shard, Progress::Auto)?
                 }
                 other => {
@@ -540,20 +562,26 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// The step preset (`--fast` or the default) with any of its values overridden.
+/// The step preset (`--fast`, `--fastest` or the default).
+fn step_preset(fast: bool, fastest: bool) -> StepSettings {
+    if fastest {
+        StepSettings::FASTEST
+    } else if fast {
+        StepSettings::FAST
+    } else {
+        StepSettings::DEFAULT
+    }
+}
+
+/// A step preset with any of its values overridden.
 fn step_settings(
-    fast: bool,
+    preset: StepSettings,
     dt: Option<f64>,
     substeps: Option<usize>,
     relax: Option<usize>,
     coarse: Option<&str>,
     damping: Option<Damping>,
 ) -> Result<StepSettings> {
-    let preset = if fast {
-        StepSettings::FAST
-    } else {
-        StepSettings::DEFAULT
-    };
     // The preset's start steps belong to its coarse steps.
     let warm_up = if coarse.is_none() {
         preset.warm_up

@@ -227,6 +227,40 @@ fn fast_preset_walks_with_implicit_dampers() {
     within_torque_limits(&options.gait, &s.peak_joint_torque_n_m, "fast");
 }
 
+/// `--fastest` (4 ms steps of 1 substep away from strikes) with the gait tuned for it,
+/// `gaits/walk_fastest.toml`: 10 s on the ground and the driven belt without a fall, every
+/// strike's heel impulse within 2 % of the `engine` law, the speed held, and the applied joint
+/// torques (implicit dampers included) within the gait's limits.
+#[test]
+fn fastest_preset_walks_its_gait_within_the_torque_limits() {
+    for surface in [Surface::Ground, Surface::BeltKinematic] {
+        let name = surface.name();
+        let mut a = WalkArgs::new(
+            Path::new("gaits/walk_fastest.toml"),
+            Path::new("models/so2008.toml"),
+            surface,
+            10.0,
+        );
+        a.step = StepSettings::FASTEST;
+        let options = walk_options(&a).expect("options");
+        let outcome = walk(&options, None).expect("runs");
+        let s = &outcome.summary;
+        assert_eq!(s.status, Status::Completed, "{name}: {:?}", s.status);
+        assert!(s.strikes >= 10, "{name}: {} strikes", s.strikes);
+        assert_eq!(
+            s.strikes_within_2_percent, s.strikes,
+            "{name}: {:?}",
+            s.strikes_outside_2_percent
+        );
+        let target = options.speed_m_per_s;
+        assert!(
+            (s.mean_speed_m_per_s - target).abs() <= 0.03 * target,
+            "{name}"
+        );
+        within_torque_limits(&options.gait, &s.peak_joint_torque_n_m, name);
+    }
+}
+
 /// Where in a step the engine's heel contact begins decides how well rapier resolves the impact:
 /// with 4 substeps, a heel that reaches the surface in the last substep (more than ~3/4 into the
 /// step) gets its friction impulse cut short, and the engine's heel impulse departs from the

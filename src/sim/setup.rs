@@ -119,6 +119,27 @@ impl StepSettings {
         limits_near_only: true,
     };
 
+    /// `--fastest`: 4 ms steps of 1 substep of 1 sweep away from strikes (from the start, no
+    /// warm-up), and at strikes 0.5 ms steps of 2 substeps of 4 sweeps (the impact step as the
+    /// default's); implicit knee and swing-ankle dampers, CCD off, joint limits near their stops
+    /// only, as `--fast`. For gaits tuned for it: the default gait falls at such steps (its
+    /// stance ankle's explicit damper, kd·H/I > 1 on an unloaded foot), and
+    /// `gaits/walk_fastest.toml` walks. docs/benchmarks.md: speed and cross-check.
+    pub const FASTEST: StepSettings = StepSettings {
+        dt_s: 5e-4,
+        substeps: 2,
+        relax_iterations: 4,
+        coarse: Some(Coarse {
+            multiple: 8,
+            substeps: 1,
+            relax_iterations: 1,
+        }),
+        warm_up: None,
+        implicit_damping: true,
+        ccd: false,
+        limits_near_only: true,
+    };
+
     /// Every step 0.5 ms of 4 substeps of 8 relax sweeps (the cross-check's settings).
     pub const UNIFORM: StepSettings = StepSettings {
         dt_s: 5e-4,
