@@ -64,15 +64,15 @@ enum Command {
         /// Time step around heel strikes, s [default: 5e-4].
         #[arg(long)]
         dt: Option<f64>,
-        /// Solver substeps per step around heel strikes [default: 4].
+        /// Solver substeps per step around heel strikes [default: 4; --fastest: 2].
         #[arg(long)]
         substeps: Option<usize>,
-        /// Relax (unbiased) sweeps per substep around heel strikes [default: 8].
+        /// Relax (unbiased) sweeps per substep around heel strikes [default: 8; --fastest: 4].
         #[arg(long)]
         relax: Option<usize>,
         /// Steps away from heel strikes: `M,S,R` = M × dt with S substeps of R relax sweeps, or
         /// `none` [default: 2,4,4; --fast: 3,2,1, and 2,2,1 over the first second unless
-        /// --coarse is given].
+        /// --coarse is given; --fastest: 8,1,1].
         #[arg(long)]
         coarse: Option<String>,
         /// The fast step preset (fewer steps and sweeps, larger cross-check error;
@@ -84,7 +84,7 @@ enum Command {
         #[arg(long, conflicts_with = "fast")]
         fastest: bool,
         /// Knee and ankle damping: in the PD torques, or the engine's implicit joint dampers
-        /// (stable at long steps) [default: explicit; --fast: implicit].
+        /// (stable at long steps) [default: explicit; --fast, --fastest: implicit].
         #[arg(long, value_enum)]
         damping: Option<Damping>,
         /// Steps over which the engine's heel impulse is integrated at a strike.

@@ -3,11 +3,9 @@
 //! state must agree: a step with the damper, and a step with the damper's reported torque applied
 //! as an explicit torque instead. A damper far beyond explicit stability stays stable.
 
-use heelstrike::engine::{EngineSettings, FootPoint, SegmentId, SupportHold, World};
+use heelstrike::engine::{EngineSettings, SegmentId, World};
 use heelstrike::posture::Side;
-use heelstrike::scenario::Scenario;
-use nalgebra::{DVector, Vector2};
-use std::path::Path;
+use nalgebra::DVector;
 
 const DAMPED: [SegmentId; 4] = [
     SegmentId::Shank(Side::Right),
@@ -16,22 +14,16 @@ const DAMPED: [SegmentId; 4] = [
     SegmentId::Foot(Side::Left),
 ];
 
-/// The default strike posture without gravity or contacts: only the joints act.
+mod floating_common;
+
+/// The default strike posture without gravity or contacts (only the joints act), every
+/// coordinate moving.
 fn floating_world(dt_s: f64, substeps: usize) -> World {
-    let sc = Scenario::load(Path::new("gaits/paper_ground.toml")).expect("scenario");
-    let settings = EngineSettings {
-        gravity_m_per_s2: Vector2::zeros(),
-        support: SupportHold::Surface,
+    let mut w = floating_common::floating_world(EngineSettings {
         dt_s,
         substeps,
         ..Default::default()
-    };
-    let mut w = World::from_scenario(&sc, &settings).expect("world");
-    for side in [Side::Right, Side::Left] {
-        for p in FootPoint::ALL {
-            w.set_contact_enabled(side, p, false);
-        }
-    }
+    });
     // Every coordinate moving: trunk drifting and turning, each joint at its own rate.
     let n = w.layout().dof();
     let qd = DVector::from_fn(n, |i, _| 0.7 * (1.3 * i as f64 + 0.4).sin());

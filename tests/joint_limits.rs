@@ -2,37 +2,29 @@
 //! preset): a joint driven into its stop, or thrown at it, is stopped as with every limit on,
 //! and a walk goes no farther past any joint range than with every limit on.
 
-use heelstrike::engine::{EngineSettings, FootPoint, SegmentId, SupportHold, World};
+use heelstrike::engine::{EngineSettings, SegmentId, World};
 use heelstrike::posture::Side;
-use heelstrike::scenario::{Scenario, Surface};
+use heelstrike::scenario::Surface;
 use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
 use heelstrike::sim::walk;
-use nalgebra::{DVector, Vector2};
+use nalgebra::DVector;
 use std::path::Path;
 
 const KNEE: SegmentId = SegmentId::Shank(Side::Right);
 const HIP: SegmentId = SegmentId::Thigh(Side::Right);
 
+mod floating_common;
+
 /// The default strike posture at rest without gravity or contacts, at `--fast`'s coarse steps
 /// (1.5 ms of 2 substeps of 1 relax sweep): only the joints act.
 fn floating_world(limits_near_only: bool) -> World {
-    let sc = Scenario::load(Path::new("gaits/paper_ground.toml")).expect("scenario");
-    let settings = EngineSettings {
-        gravity_m_per_s2: Vector2::zeros(),
-        support: SupportHold::Surface,
+    floating_common::floating_world(EngineSettings {
         dt_s: 1.5e-3,
         substeps: 2,
         relax_iterations: 1,
         limits_near_only,
         ..Default::default()
-    };
-    let mut w = World::from_scenario(&sc, &settings).expect("world");
-    for side in [Side::Right, Side::Left] {
-        for p in FootPoint::ALL {
-            w.set_contact_enabled(side, p, false);
-        }
-    }
-    w
+    })
 }
 
 /// Runs `steps` steps and returns the largest excursion of the right knee past its limit (rad)
@@ -117,10 +109,15 @@ fn ground_walk(duration_s: f64, step: StepSettings) -> WalkArgs<'static> {
     a
 }
 
-/// `--fast` enables limits near their stops only; the default keeps every limit on.
+/// `--fast` and `--fastest` reach the engine with limits near their stops only; the default
+/// keeps every limit on.
 #[test]
-fn only_the_fast_preset_enables_limits_near_their_stops_only() {
-    for (step, near) in [(StepSettings::FAST, true), (StepSettings::DEFAULT, false)] {
+fn the_fast_presets_reach_the_engine_with_limits_near_their_stops_only() {
+    for (step, near) in [
+        (StepSettings::FAST, true),
+        (StepSettings::FASTEST, true),
+        (StepSettings::DEFAULT, false),
+    ] {
         let options = walk_options(&ground_walk(1.0, step)).expect("options");
         assert_eq!(options.engine.limits_near_only, near);
     }

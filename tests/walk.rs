@@ -202,62 +202,56 @@ fn within_torque_limits(gait: &heelstrike::gait::params::Gait, peak: &PeakTorque
     }
 }
 
-/// `--fast` (1.5 ms steps of 2 substeps away from strikes, 1 ms over the first second, the knee
-/// and swing-ankle damping as the engine's implicit dampers there; explicit, 1 ms steps need 3
-/// substeps): 10 s on the ground
-/// without a fall, every strike's heel impulse within 2 % of the `engine` law (the impact steps
-/// are the default's), the speed held, and the reported joint torques within the limits.
-#[test]
-fn fast_preset_walks_with_implicit_dampers() {
-    let mut a = args(Surface::Ground, 10.0);
-    a.step = StepSettings::FAST;
-    assert!(a.step.implicit_damping);
+/// A 10 s walk of `gait` at the step preset `step` on `surface`: no fall, at least ten strikes,
+/// every strike's heel impulse within 2 % of the `engine` law, the speed within 3 % and the
+/// applied joint torques (implicit dampers included) within the gait's limits.
+fn walks_at_preset(gait: &str, step: StepSettings, surface: Surface) {
+    let name = surface.name();
+    let mut a = WalkArgs::new(
+        Path::new(gait),
+        Path::new("models/so2008.toml"),
+        surface,
+        10.0,
+    );
+    a.step = step;
     let options = walk_options(&a).expect("options");
     let outcome = walk(&options, None).expect("runs");
     let s = &outcome.summary;
-    assert_eq!(s.status, Status::Completed, "{:?}", s.status);
-    assert!(s.strikes >= 10);
+    assert_eq!(
+        s.status,
+        Status::Completed,
+        "{gait}, {name}: {:?}",
+        s.status
+    );
+    assert!(s.strikes >= 10, "{gait}, {name}: {} strikes", s.strikes);
     assert_eq!(
         s.strikes_within_2_percent, s.strikes,
-        "{:?}",
+        "{gait}, {name}: {:?}",
         s.strikes_outside_2_percent
     );
     let target = options.speed_m_per_s;
-    assert!((s.mean_speed_m_per_s - target).abs() <= 0.03 * target);
-    within_torque_limits(&options.gait, &s.peak_joint_torque_n_m, "fast");
+    assert!(
+        (s.mean_speed_m_per_s - target).abs() <= 0.03 * target,
+        "{gait}, {name}: {:.3} m/s",
+        s.mean_speed_m_per_s
+    );
+    within_torque_limits(&options.gait, &s.peak_joint_torque_n_m, name);
+}
+
+/// `--fast` (1.5 ms steps of 2 substeps away from strikes, 1 ms over the first second, the knee
+/// and swing-ankle damping as the engine's implicit dampers there; explicit, 1 ms steps need 3
+/// substeps) with the default gait, on the ground (the impact steps are the default's).
+#[test]
+fn fast_preset_walks_with_implicit_dampers() {
+    walks_at_preset("gaits/walk.toml", StepSettings::FAST, Surface::Ground);
 }
 
 /// `--fastest` (4 ms steps of 1 substep away from strikes) with the gait tuned for it,
-/// `gaits/walk_fastest.toml`: 10 s on the ground and the driven belt without a fall, every
-/// strike's heel impulse within 2 % of the `engine` law, the speed held, and the applied joint
-/// torques (implicit dampers included) within the gait's limits.
+/// `gaits/walk_fastest.toml`, on the ground and the driven belt.
 #[test]
 fn fastest_preset_walks_its_gait_within_the_torque_limits() {
     for surface in [Surface::Ground, Surface::BeltKinematic] {
-        let name = surface.name();
-        let mut a = WalkArgs::new(
-            Path::new("gaits/walk_fastest.toml"),
-            Path::new("models/so2008.toml"),
-            surface,
-            10.0,
-        );
-        a.step = StepSettings::FASTEST;
-        let options = walk_options(&a).expect("options");
-        let outcome = walk(&options, None).expect("runs");
-        let s = &outcome.summary;
-        assert_eq!(s.status, Status::Completed, "{name}: {:?}", s.status);
-        assert!(s.strikes >= 10, "{name}: {} strikes", s.strikes);
-        assert_eq!(
-            s.strikes_within_2_percent, s.strikes,
-            "{name}: {:?}",
-            s.strikes_outside_2_percent
-        );
-        let target = options.speed_m_per_s;
-        assert!(
-            (s.mean_speed_m_per_s - target).abs() <= 0.03 * target,
-            "{name}"
-        );
-        within_torque_limits(&options.gait, &s.peak_joint_torque_n_m, name);
+        walks_at_preset("gaits/walk_fastest.toml", StepSettings::FASTEST, surface);
     }
 }
 
