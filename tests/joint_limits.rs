@@ -119,7 +119,7 @@ fn the_fast_presets_reach_the_engine_with_limits_near_their_stops_only() {
         (StepSettings::DEFAULT, false),
     ] {
         let options = walk_options(&ground_walk(1.0, step)).expect("options");
-        assert_eq!(options.engine.limits_near_only, near);
+        assert_eq!(options.engine().limits_near_only, near);
     }
 }
 

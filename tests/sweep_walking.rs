@@ -76,7 +76,8 @@ fn walking_runs_land_in_the_summary_with_their_status() {
 }
 
 /// A sweep resumes only with the inputs it started with: the walking runner's description
-/// changes with the gait file's contents, the coarse steps and the damping.
+/// changes with the gait file's contents, the coarse steps, the damping, CCD, the limit mode and
+/// impact alignment.
 #[test]
 fn runner_description_follows_inputs_and_step_settings() {
     use heelstrike::sim::setup::StepSettings;
@@ -93,6 +94,26 @@ fn runner_description_follows_inputs_and_step_settings() {
         .with_step(StepSettings::FAST)
         .describe();
     assert_ne!(default, fast, "--fast is another sweep");
+    let other = |step: StepSettings| WalkRunner::new(&gait, model).with_step(step).describe();
+    let d = StepSettings::DEFAULT;
+    let f = StepSettings::FAST;
+    assert_ne!(default, other(StepSettings { ccd: false, ..d }), "CCD");
+    assert_ne!(fast, other(StepSettings { ccd: true, ..f }), "CCD");
+    let near = StepSettings {
+        limits_near_only: true,
+        ..d
+    };
+    assert_ne!(default, other(near), "limits near their stops");
+    let always = StepSettings {
+        limits_near_only: false,
+        ..f
+    };
+    assert_ne!(fast, other(always), "limits always on");
+    let grid = StepSettings {
+        align_impacts: false,
+        ..d
+    };
+    assert_ne!(default, other(grid), "impact alignment");
     let mut text = std::fs::read_to_string(&gait).unwrap();
     text.push_str("\n# edited\n");
     std::fs::write(&gait, text).unwrap();

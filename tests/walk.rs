@@ -6,7 +6,7 @@ use heelstrike::gait::params::Pd;
 use heelstrike::impulse::{JOINTS, Law, Regime};
 use heelstrike::scenario::Surface;
 use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
-use heelstrike::sim::{PeakTorque, Status, walk};
+use heelstrike::sim::{FirstContact, PeakTorque, Status, walk};
 use std::path::Path;
 
 fn args(surface: Surface, duration_s: f64) -> WalkArgs<'static> {
@@ -71,8 +71,8 @@ fn every_recorded_strike_is_complete() {
             }
             assert!(s.window_steps >= 1);
             assert!(s.impact_step_s > 0.0 && s.impact_step_s <= 5e-4);
-            assert!(["heel", "ball", "both"].contains(&s.first_contact.as_str()));
-            if s.first_contact != "ball" {
+            assert!(["heel", "ball", "both"].contains(&s.first_contact.name()));
+            if s.first_contact != FirstContact::Ball {
                 assert!(
                     s.heel_velocity_m_per_s[1] < 0.0,
                     "the heel approaches the surface"
@@ -165,7 +165,10 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
         let times: Vec<f64> = strikes.iter().map(|s| s.time_s).collect();
         let c = cadence(&times);
         assert!((80.0..=150.0).contains(&c), "{name}: cadence {c:.0}");
-        let heel_first = strikes.iter().filter(|s| s.first_contact != "ball").count();
+        let heel_first = strikes
+            .iter()
+            .filter(|s| s.first_contact != FirstContact::Ball)
+            .count();
         assert!(
             heel_first * 10 >= strikes.len() * 9,
             "{name}: {heel_first} of {} strikes heel first",
@@ -271,7 +274,7 @@ fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
     let heel_strikes: Vec<_> = aligned
         .strikes
         .iter()
-        .filter(|s| s.first_contact != "ball")
+        .filter(|s| s.first_contact != FirstContact::Ball)
         .collect();
     assert!(heel_strikes.len() >= 10);
     for s in &heel_strikes {
@@ -292,7 +295,7 @@ fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
         heel_strikes.len()
     );
 
-    options.align_impacts = false;
+    options.step.align_impacts = false;
     let grid = walk(&options, None).expect("runs");
     let outside = &grid.summary.strikes_outside_2_percent;
     assert_eq!(
@@ -306,7 +309,7 @@ fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
     for s in grid
         .strikes
         .iter()
-        .filter(|s| s.first_contact != "ball")
+        .filter(|s| s.first_contact != FirstContact::Ball)
         .filter(sticking)
     {
         if touch_fraction(s) < 0.7 {

@@ -28,7 +28,7 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
     let fine = outcome.summary.settings.fine_time_fraction;
     assert!(fine > 0.0 && fine < 0.2, "share of 0.5 ms steps {fine}");
     // The short lead and impact steps at strikes move the clock off the dt grid by < dt.
-    let dt = outcome.summary.settings.dt_s;
+    let dt = outcome.summary.settings.step.dt_s;
     assert!((outcome.summary.simulated_s - duration_s).abs() <= 0.5 * dt);
     let schema: serde_json::Value =
         serde_json::from_slice(heelstrike::log::Topic::Impacts.schema()).expect("schema");

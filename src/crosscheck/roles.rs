@@ -4,6 +4,7 @@
 
 use crate::engine::SegmentId;
 use crate::impulse::JOINTS;
+use crate::impulse::internal::{Accumulation, outboard_impulses};
 use crate::posture::Side;
 use nalgebra::Vector2;
 
@@ -33,19 +34,14 @@ pub fn outboard_segments(joint: &str, front: Side) -> Vec<SegmentId> {
 }
 
 /// Internal impulse at every site ([`JOINTS`] order) on the outer segment, N·s, by impulsive
-/// Newton–Euler: the momentum change of the segments outboard of the site (`change`,
-/// [`SegmentId::ALL`] order, less any smooth impulse such as weight) minus the external impulse on
-/// the striking foot, which is outboard of every site.
+/// Newton–Euler ([`outboard_impulses`]) on the segments' momentum changes (`change`,
+/// [`SegmentId::ALL`] order, less any smooth impulse such as weight) with the external impulse on
+/// the striking foot.
 pub fn internal_impulses(
     change: &[Vector2<f64>; 7],
     front: Side,
     front_foot_external: Vector2<f64>,
 ) -> [Vector2<f64>; 7] {
-    JOINTS.map(|joint| {
-        outboard_segments(joint, front)
-            .iter()
-            .map(|s| change[s.index()])
-            .sum::<Vector2<f64>>()
-            - front_foot_external
-    })
+    let in_chain = chain(front).map(|s| change[s.index()]);
+    outboard_impulses(&in_chain, front_foot_external, Accumulation::PerJoint)
 }

@@ -8,6 +8,44 @@ use super::system::ImpactSystem;
 use crate::tree::cross;
 use nalgebra::{DVector, Vector2};
 
+/// How [`outboard_impulses`] adds up a joint's outboard momentum changes. The sums are the same
+/// up to rounding; each route keeps the order it has always had, so its outputs keep their bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Accumulation {
+    /// From the front foot inwards: the front ankle's impulse is the foot's change less the
+    /// external impulse, each inner joint's is its segment's change plus the next joint's (the
+    /// closed form's Newton–Euler route).
+    Inwards,
+    /// Per joint: its outboard segments' changes summed from the joint out, then the external
+    /// impulse subtracted (the engine's: the cross-check and the walk).
+    PerJoint,
+}
+
+/// Impulse through every joint of the support-rooted chain ([`JOINTS`](super::JOINTS) order) on
+/// its outer segment, N·s, by impulsive Newton–Euler: the momentum change of the segments outboard
+/// of the joint (`change`, [`Role::ALL`] order, N·s, less any smooth impulse such as weight) minus
+/// the external impulse on the front foot, which is outboard of every joint. The chain is serial:
+/// joint `i` carries chain segments `i..`.
+pub fn outboard_impulses(
+    change: &[Vector2<f64>; 7],
+    front_foot_external: Vector2<f64>,
+    accumulation: Accumulation,
+) -> [Vector2<f64>; 7] {
+    match accumulation {
+        Accumulation::Inwards => {
+            let mut through = [Vector2::zeros(); 7];
+            through[6] = change[6] - front_foot_external;
+            for i in (0..6).rev() {
+                through[i] = change[i] + through[i + 1];
+            }
+            through
+        }
+        Accumulation::PerJoint => {
+            std::array::from_fn(|i| change[i..].iter().sum::<Vector2<f64>>() - front_foot_external)
+        }
+    }
+}
+
 /// Impulse at each joint (`JOINTS` order) on the outer segment, N·s, from the velocity jump `dqd`
 /// and the heel impulse, by accumulating segment momentum changes from the leaves inwards.
 pub fn newton_euler_internal(
@@ -20,22 +58,7 @@ pub fn newton_euler_internal(
         let dv = &system.com_jacobian[i] * dqd;
         tree.bodies[system.chain.body(Role::ALL[i])].mass * Vector2::new(dv[0], dv[1])
     });
-    let mut through = [Vector2::zeros(); 7];
-    // Chain order: every segment's children come after it.
-    for i in (0..7).rev() {
-        let body = system.chain.body(Role::ALL[i]);
-        let mut total = momentum[i];
-        if Role::ALL[i] == Role::FrontFoot {
-            total -= heel_impulse;
-        }
-        for (j, role) in Role::ALL.into_iter().enumerate().skip(i + 1) {
-            if tree.bodies[system.chain.body(role)].parent == Some(body) {
-                total += through[j];
-            }
-        }
-        through[i] = total;
-    }
-    through
+    outboard_impulses(&momentum, heel_impulse, Accumulation::Inwards)
 }
 
 /// Angular impulse–momentum residual of each segment about its COM, N·m·s:

@@ -97,14 +97,9 @@ impl ImpactSystem {
         let human: Vec<usize> = (0..n).filter(|&i| Some(i) != self.chain.belt).collect();
         let m_h = self.mass_matrix.select_rows(&human).select_columns(&human);
         let j_h = self.heel_jacobian.select_columns(&human);
-        let chol = m_h.cholesky().expect("positive definite");
-        let y = chol.solve(&j_h.transpose());
-        let k = &j_h * &y;
-        let lambda = k
-            .lu()
-            .solve(&DVector::from_column_slice(v_rel.as_slice()))
-            .expect("heel Jacobian has full rank");
-        let qd_h = y * lambda;
+        let b = DVector::from_column_slice(v_rel.as_slice());
+        let qd_h = min_energy_velocity(m_h, &j_h, &b)
+            .expect("a positive definite inertia matrix and a full-rank heel Jacobian");
         let mut qd = DVector::zeros(n);
         for (slot, &i) in human.iter().enumerate() {
             qd[i] = qd_h[slot];
@@ -116,6 +111,34 @@ impl ImpactSystem {
     pub fn kinetic_energy(&self, qd: &DVector<f64>) -> f64 {
         Tree::kinetic_energy(&self.mass_matrix, qd)
     }
+}
+
+/// Why [`min_energy_velocity`] has no answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MinEnergyFailure {
+    /// The inertia matrix is not positive definite.
+    NotPositiveDefinite,
+    /// The constraints are not independent (A M⁻¹ Aᵀ is singular).
+    Singular,
+}
+
+/// The minimum-kinetic-energy velocity meeting the constraints A q̇ = b:
+/// q̇ = M⁻¹Aᵀ(AM⁻¹Aᵀ)⁻¹b, with `mass` M (n × n) and `a` A (k × n). The closed form's pre-impact
+/// velocity and the engine's (`crosscheck::initial`) are this one.
+pub fn min_energy_velocity(
+    mass: DMatrix<f64>,
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+) -> Result<DVector<f64>, MinEnergyFailure> {
+    let minv_at = mass
+        .cholesky()
+        .ok_or(MinEnergyFailure::NotPositiveDefinite)?
+        .solve(&a.transpose());
+    let lambda = (a * &minv_at)
+        .lu()
+        .solve(b)
+        .ok_or(MinEnergyFailure::Singular)?;
+    Ok(minv_at * lambda)
 }
 
 /// The paper's route to the internal impulses, eqs (14)–(22) extended to a tree: the translational

@@ -1,6 +1,6 @@
 //! Building a walk's options from files and command-line values, with the argument checks.
 
-use super::walk::{Coarse, WalkOptions, WarmUp};
+use super::walk::WalkOptions;
 use crate::engine::EngineSettings;
 use crate::error::{Error, Result};
 use crate::gait::Gait;
@@ -8,7 +8,9 @@ use crate::impulse::Law;
 use crate::model::Model;
 use crate::posture::close_posture;
 use crate::scenario::{Scenario, Surface};
+use serde::Serialize;
 use std::path::Path;
+use std::str::FromStr;
 
 /// The starting posture of every walk: the default heel strike (double support, right heel down).
 pub const START_POSTURE: &str = "gaits/default_strike.toml";
@@ -51,8 +53,57 @@ fn positive(argument: &str, v: f64) -> Result<()> {
     Ok(())
 }
 
-/// Time step and solver sweeps of a walk.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+/// Steps away from heel strikes: `multiple` × the engine's dt with their own solver sweeps.
+/// A step is taken at the engine's own settings instead while a foot that carried no load in
+/// the last step has its heel or ball within [`NEAR_SURFACE_M`](super::walk::NEAR_SURFACE_M)
+/// of the surface, and through a strike's impact window, so every impact step is at the
+/// engine's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Coarse {
+    pub multiple: u32,
+    pub substeps: usize,
+    pub relax_iterations: usize,
+}
+
+impl FromStr for Coarse {
+    type Err = Error;
+
+    /// `M,S,R`: M × dt with S substeps of R relax sweeps, three integers ≥ 1 (`none`, no coarse
+    /// steps, is [`StepSettings`]'s business: see `StepArgs`).
+    fn from_str(text: &str) -> Result<Coarse> {
+        let bad = || Error::Argument {
+            argument: "coarse".into(),
+            value: text.into(),
+            reason: "must be none or M,S,R (three integers ≥ 1)".into(),
+        };
+        let v: Vec<usize> = text
+            .split(',')
+            .map(|x| x.trim().parse::<usize>().map_err(|_| bad()))
+            .collect::<Result<_>>()?;
+        match v[..] {
+            [m, s, r] if m >= 1 && s >= 1 && r >= 1 => Ok(Coarse {
+                multiple: u32::try_from(m).map_err(|_| bad())?,
+                substeps: s,
+                relax_iterations: r,
+            }),
+            _ => Err(bad()),
+        }
+    }
+}
+
+/// The start of a walk (from rest into the gait) with its own coarse steps, in place of
+/// `StepSettings::coarse` until `duration_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WarmUp {
+    /// s.
+    pub duration_s: f64,
+    pub coarse: Coarse,
+}
+
+/// Time step and solver sweeps of a walk. Serialised into `run.json`'s settings (field order
+/// as written there; `warm_up`, `ccd`, `limits_near_only` only when not the usual,
+/// `align_impacts` not at all).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StepSettings {
     /// Time step, s.
     pub dt_s: f64,
@@ -62,19 +113,64 @@ pub struct StepSettings {
     pub relax_iterations: usize,
     /// Longer, cheaper steps away from heel strikes (the values above hold at every strike).
     pub coarse: Option<Coarse>,
-    /// Other coarse steps over the walk's start (used with `coarse` only).
+    /// Other coarse steps over the walk's start (used with `coarse` only); written only when
+    /// there is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub warm_up: Option<WarmUp>,
     /// Knee and ankle damping as the engine's implicit joint dampers instead of explicit torques
-    /// (`World::set_joint_damping`), at every step.
+    /// (`World::set_joint_damping`), at every step; the logged torques include the dampers'.
     pub implicit_damping: bool,
-    /// The engine's continuous collision detection (`EngineSettings::ccd`).
+    /// The engine's continuous collision detection (`EngineSettings::ccd`); written only when
+    /// off.
+    #[serde(skip_serializing_if = "is_true")]
     pub ccd: bool,
     /// Each joint-limit constraint only while its joint is near the limit
-    /// (`EngineSettings::limits_near_only`).
+    /// (`EngineSettings::limits_near_only`); written only when on.
+    #[serde(skip_serializing_if = "is_false")]
     pub limits_near_only: bool,
+    /// Bring a falling heel to the surface with a short step before its impact step, so that the
+    /// engine's impact begins at the start of a step (see `docs/engine.md`). Not in `run.json`.
+    #[serde(skip)]
+    pub align_impacts: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl StepSettings {
+    /// The step preset of `--fastest`, `--fast` or neither.
+    pub fn preset(fast: bool, fastest: bool) -> StepSettings {
+        if fastest {
+            StepSettings::FASTEST
+        } else if fast {
+            StepSettings::FAST
+        } else {
+            StepSettings::DEFAULT
+        }
+    }
+
+    /// The engine's settings for the strike steps (the coarse steps are set step by step).
+    pub fn engine(&self) -> EngineSettings {
+        EngineSettings {
+            dt_s: self.dt_s,
+            substeps: self.substeps,
+            relax_iterations: self.relax_iterations,
+            // A contact sphere's lowest point rolls with the foot by r·Δθ from the model point
+            // it was centred on at the start posture: with 5 mm spheres the left heel (centred
+            // at −23°, striking at +11°) touched 2.7 mm from the model heel and its strike
+            // impulse was 10–13 % off the closed form; 0.5 mm spheres leave 0.3 mm.
+            contact_radius_m: 0.0005,
+            ccd: self.ccd,
+            limits_near_only: self.limits_near_only,
+            ..EngineSettings::default()
+        }
+    }
+
     /// The default: 0.5 ms steps of 4 substeps of 8 relax sweeps at strikes, 1 ms steps of 4
     /// substeps of 4 sweeps away from them (docs/benchmarks.md: speed and cross-check).
     pub const DEFAULT: StepSettings = StepSettings {
@@ -90,6 +186,7 @@ impl StepSettings {
         implicit_damping: false,
         ccd: true,
         limits_near_only: false,
+        align_impacts: true,
     };
     /// `--fast`: as the default at strikes; away from them 1.5 ms steps of 2 substeps of 1 sweep
     /// (1 ms steps over the first second, the start from rest: 1.5 ms steps fell there at
@@ -117,6 +214,7 @@ impl StepSettings {
         implicit_damping: true,
         ccd: false,
         limits_near_only: true,
+        align_impacts: true,
     };
 
     /// `--fastest`: 4 ms steps of 1 substep of 1 sweep away from strikes (from the start, no
@@ -138,6 +236,7 @@ impl StepSettings {
         implicit_damping: true,
         ccd: false,
         limits_near_only: true,
+        align_impacts: true,
     };
 
     /// Every step 0.5 ms of 4 substeps of 8 relax sweeps (the cross-check's settings).
@@ -150,6 +249,7 @@ impl StepSettings {
         implicit_damping: false,
         ccd: true,
         limits_near_only: false,
+        align_impacts: true,
     };
 }
 
@@ -241,19 +341,6 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
             file: START_POSTURE.into(),
             reason: format!("on {}: {p}", a.model.display()),
         })?;
-    let engine = EngineSettings {
-        dt_s: a.step.dt_s,
-        substeps: a.step.substeps,
-        relax_iterations: a.step.relax_iterations,
-        // A contact sphere's lowest point rolls with the foot by r·Δθ from the model point it was
-        // centred on at the start posture: with 5 mm spheres the left heel (centred at −23°,
-        // striking at +11°) touched 2.7 mm from the model heel and its strike impulse was 10–13 %
-        // off the closed form; 0.5 mm spheres leave 0.3 mm.
-        contact_radius_m: 0.0005,
-        ccd: a.step.ccd,
-        limits_near_only: a.step.limits_near_only,
-        ..EngineSettings::default()
-    };
     Ok(WalkOptions {
         model,
         gait,
@@ -262,15 +349,11 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         duration_s: a.duration_s,
         restitution,
         friction: a.friction,
-        engine,
+        step: a.step,
         start: start_posture,
         laws: Law::ALL.to_vec(),
         window_steps: a.window_steps,
         trace: a.trace,
         mcap: a.mcap,
-        coarse: a.step.coarse,
-        warm_up: a.step.warm_up,
-        implicit_damping: a.step.implicit_damping,
-        align_impacts: true,
     })
 }

@@ -51,6 +51,41 @@ pub struct LawRecord {
     pub internal: BTreeMap<String, f64>,
 }
 
+/// Which points of the striking foot carried load in the first step of a strike. The closed
+/// form models a heel impact; a `ball` first contact is a toe strike.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FirstContact {
+    Heel,
+    Ball,
+    Both,
+}
+
+impl FirstContact {
+    /// From whether the heel and the ball carried load (neither counts as `Ball`: no heel).
+    pub fn of(heel_loaded: bool, ball_loaded: bool) -> FirstContact {
+        match (heel_loaded, ball_loaded) {
+            (true, true) => FirstContact::Both,
+            (true, false) => FirstContact::Heel,
+            (false, _) => FirstContact::Ball,
+        }
+    }
+
+    /// The name written in `strikes.jsonl`: `heel`, `ball` or `both`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FirstContact::Heel => "heel",
+            FirstContact::Ball => "ball",
+            FirstContact::Both => "both",
+        }
+    }
+
+    /// Whether the heel landed (alone or with the ball): the impact the closed form models.
+    pub fn is_heel_strike(self) -> bool {
+        self != FirstContact::Ball
+    }
+}
+
 /// One line of `strikes.jsonl`.
 #[derive(Debug, Clone, Serialize)]
 pub struct StrikeRecord {
@@ -73,9 +108,8 @@ pub struct StrikeRecord {
     pub heel_gap_m: f64,
     /// Closed form, by law.
     pub laws: BTreeMap<String, LawRecord>,
-    /// Which points of the striking foot carried load in the first step: `heel`, `ball` or
-    /// `both`. The closed form models a heel impact; a `ball` first contact is a toe strike.
-    pub first_contact: String,
+    /// Which points of the striking foot carried load in the first step.
+    pub first_contact: FirstContact,
     /// Engine heel contact impulse over the impact window [x, y], N·s.
     pub engine_heel_impulse: [f64; 2],
     /// Engine contact impulse on the support foot (heel + ball) over the same window [x, y], N·s.
@@ -85,16 +119,14 @@ pub struct StrikeRecord {
     pub window_steps: usize,
     /// Length of the impact step (the first of the window), s.
     pub impact_step_s: f64,
-    /// |engine − `engine` law| / |`engine` law| of the heel impulse vector.
+    /// |engine − `engine` law| / |`engine` law| of the heel impulse vector (NaN without the
+    /// `engine` law in the run).
     pub engine_law_error: f64,
     /// The engine's internal impulse magnitude per site (`JOINTS` names), N·s: impulsive
     /// Newton–Euler on the segments' momentum changes over the window.
     pub engine_internal: BTreeMap<String, f64>,
     /// |engine − `engine` law| / |`engine` law| of the internal impulse vector per site.
     pub engine_internal_error: BTreeMap<String, f64>,
-    /// The `engine` law's internal impulse vectors, `JOINTS` order, N·s (for the errors).
-    #[serde(skip)]
-    engine_law_internal: [Vector2<f64>; 7],
     /// The engine's internal impulse vectors, `JOINTS` order, N·s (for the `/impacts` log).
     #[serde(skip)]
     pub engine_internal_vectors: [Vector2<f64>; 7],
@@ -105,72 +137,128 @@ pub struct StrikeRecord {
     pub impulse_measure: f64,
 }
 
-/// The closed-form side of a strike record (the engine impulse is filled in when the window ends).
-pub fn analyse_strike(
-    index: usize,
-    pre: &PreImpact,
-    model: &Model,
-    surface: Surface,
-    restitution: f64,
-    friction: f64,
-    laws: &[Law],
-) -> StrikeRecord {
-    let system = ImpactSystem::new(model, &pre.posture, surface);
-    // Every law once: the record keeps the requested ones, the `/impacts` log all of them.
-    let outcomes =
-        Law::ALL.map(|law| evaluate_law(&system, law, pre.heel_velocity, restitution, friction));
-    let outcome = |law: Law| {
-        let k = Law::ALL.iter().position(|&l| l == law).expect("a law");
-        outcomes[k].clone()
-    };
-    let closed_form = ImpactLaws::from_outcomes(outcome);
-    let engine_law_internal = outcome(Law::Engine).internal;
-    let mut records = BTreeMap::new();
-    for &law in laws {
-        let out = outcome(law);
-        let f = out.external.vector;
-        records.insert(
-            law.name().to_string(),
+/// The closed-form side of a strike: every law at the engine's pre-impact state.
+pub struct ClosedForm {
+    /// The requested laws, by name.
+    pub laws: BTreeMap<String, LawRecord>,
+    /// Every law's external and internal impulse vectors.
+    pub all: ImpactLaws,
+    /// The `engine` law's internal impulse vectors, `JOINTS` order, N·s.
+    pub engine_law_internal: [Vector2<f64>; 7],
+    /// Impulse measure of the whole stack (eq 25).
+    pub impulse_measure: f64,
+}
+
+impl ClosedForm {
+    /// Every law (the record keeps `laws`, the `/impacts` log all of them) at `pre`.
+    pub fn at(
+        pre: &PreImpact,
+        model: &Model,
+        surface: Surface,
+        restitution: f64,
+        friction: f64,
+        laws: &[Law],
+    ) -> ClosedForm {
+        let system = ImpactSystem::new(model, &pre.posture, surface);
+        let outcomes = Law::ALL
+            .map(|law| evaluate_law(&system, law, pre.heel_velocity, restitution, friction));
+        let outcome = |law: Law| {
+            let k = Law::ALL.iter().position(|&l| l == law).expect("a law");
+            outcomes[k].clone()
+        };
+        let record = |law: Law| {
+            let out = outcome(law);
+            let f = out.external.vector;
+            let internal = JOINTS.iter().zip(&out.internal);
             LawRecord {
                 external: [f.x, f.y],
                 magnitude: f.norm(),
                 regime: out.external.regime,
-                internal: JOINTS
-                    .iter()
-                    .zip(&out.internal)
-                    .map(|(j, v)| (j.to_string(), v.norm()))
-                    .collect(),
-            },
-        );
+                internal: internal.map(|(j, v)| (j.to_string(), v.norm())).collect(),
+            }
+        };
+        ClosedForm {
+            laws: laws
+                .iter()
+                .map(|&law| (law.name().to_string(), record(law)))
+                .collect(),
+            all: ImpactLaws::from_outcomes(outcome),
+            engine_law_internal: outcome(Law::Engine).internal,
+            impulse_measure: stack_measure(&system.internal_map),
+        }
     }
-    let mut posture = pre.posture;
-    let posture_deg = PostureAngle::ALL
-        .into_iter()
-        .map(|a| (a.field().to_string(), posture.angle_mut(a).to_degrees()))
-        .collect();
-    StrikeRecord {
-        index,
-        time_s: pre.time_s,
-        foot: pre.front,
-        surface,
-        heel_velocity_m_per_s: [pre.heel_velocity.x, pre.heel_velocity.y],
-        posture_deg,
-        support_heel_loaded: pre.support_heel_loaded,
-        support_ball_loaded: pre.support_ball_loaded,
-        heel_gap_m: pre.heel_gap_m,
-        laws: records,
-        first_contact: String::new(),
-        engine_heel_impulse: [0.0, 0.0],
-        engine_support_impulse: [0.0, 0.0],
-        window_steps: 0,
-        impact_step_s: f64::NAN,
-        engine_law_error: f64::NAN,
-        engine_internal: BTreeMap::new(),
-        engine_internal_error: BTreeMap::new(),
-        engine_law_internal,
-        engine_internal_vectors: [Vector2::zeros(); 7],
-        closed_form,
-        impulse_measure: stack_measure(&system.internal_map),
+}
+
+/// The engine's side of a strike, over its impact window.
+pub struct EngineImpact {
+    pub first_contact: FirstContact,
+    /// Heel contact impulse [x, y], N·s.
+    pub heel_impulse: Vector2<f64>,
+    /// Contact impulse on the support foot (heel + ball), N·s.
+    pub support_impulse: Vector2<f64>,
+    /// Internal impulse vectors, `JOINTS` order, N·s.
+    pub internal: [Vector2<f64>; 7],
+    /// Steps in the window.
+    pub window_steps: usize,
+    /// Length of the impact step (the first of the window), s.
+    pub impact_step_s: f64,
+}
+
+impl StrikeRecord {
+    /// Strike `index` of a run: its pre-impact state, both sides, and the engine's errors
+    /// against the `engine` law (when the run has it).
+    pub fn new(
+        index: usize,
+        pre: &PreImpact,
+        surface: Surface,
+        closed: ClosedForm,
+        engine: EngineImpact,
+    ) -> StrikeRecord {
+        let mut posture = pre.posture;
+        let posture_deg = PostureAngle::ALL
+            .into_iter()
+            .map(|a| (a.field().to_string(), posture.angle_mut(a).to_degrees()))
+            .collect();
+        let by_site = |f: &dyn Fn(usize) -> f64| -> BTreeMap<String, f64> {
+            (0..JOINTS.len())
+                .map(|k| (JOINTS[k].to_string(), f(k)))
+                .collect()
+        };
+        let heel = engine.heel_impulse;
+        let (law_error, internal_error) = match closed.laws.get(Law::Engine.name()) {
+            Some(law) => {
+                let c = Vector2::new(law.external[0], law.external[1]);
+                let site = |k: usize| {
+                    let c = closed.engine_law_internal[k];
+                    (engine.internal[k] - c).norm() / c.norm()
+                };
+                ((heel - c).norm() / c.norm(), by_site(&site))
+            }
+            None => (f64::NAN, BTreeMap::new()),
+        };
+        StrikeRecord {
+            index,
+            time_s: pre.time_s,
+            foot: pre.front,
+            surface,
+            heel_velocity_m_per_s: [pre.heel_velocity.x, pre.heel_velocity.y],
+            posture_deg,
+            support_heel_loaded: pre.support_heel_loaded,
+            support_ball_loaded: pre.support_ball_loaded,
+            heel_gap_m: pre.heel_gap_m,
+            laws: closed.laws,
+            first_contact: engine.first_contact,
+            engine_heel_impulse: [heel.x, heel.y],
+            engine_support_impulse: [engine.support_impulse.x, engine.support_impulse.y],
+            window_steps: engine.window_steps,
+            impact_step_s: engine.impact_step_s,
+            engine_law_error: law_error,
+            engine_internal: by_site(&|k| engine.internal[k].norm()),
+            engine_internal_error: internal_error,
+            engine_internal_vectors: engine.internal,
+            closed_form: closed.all,
+            impulse_measure: closed.impulse_measure,
+        }
     }
 }
 
@@ -198,7 +286,7 @@ impl StrikeRecord {
         let [support_t, support_n] = self.engine_support_impulse;
         let touch_fraction =
             self.heel_gap_m / (-self.heel_velocity_m_per_s[1] * self.impact_step_s);
-        let cause = if self.first_contact == "ball" {
+        let cause = if self.first_contact == FirstContact::Ball {
             "toe strike: the ball landed first and the heel carried no impulse in the impact step"
         } else if support_n <= 0.0 {
             "the support foot left the surface during the impact (the closed form pins it)"
@@ -218,32 +306,5 @@ impl StrikeRecord {
             error: self.engine_law_error,
             cause,
         })
-    }
-
-    /// Fills in the engine's heel impulse and internal impulses (`JOINTS` order) over the window
-    /// and their errors against the `engine` law.
-    pub fn finish(
-        &mut self,
-        engine_heel_impulse: Vector2<f64>,
-        window_steps: usize,
-        engine_internal: &[Vector2<f64>; 7],
-    ) {
-        self.engine_heel_impulse = [engine_heel_impulse.x, engine_heel_impulse.y];
-        self.window_steps = window_steps;
-        self.engine_internal_vectors = *engine_internal;
-        self.engine_internal = JOINTS
-            .iter()
-            .zip(engine_internal)
-            .map(|(j, v)| (j.to_string(), v.norm()))
-            .collect();
-        if let Some(law) = self.laws.get(Law::Engine.name()) {
-            let c = Vector2::new(law.external[0], law.external[1]);
-            self.engine_law_error = (engine_heel_impulse - c).norm() / c.norm();
-            self.engine_internal_error = JOINTS
-                .iter()
-                .zip(engine_internal.iter().zip(&self.engine_law_internal))
-                .map(|(j, (e, c))| (j.to_string(), (e - c).norm() / c.norm()))
-                .collect();
-        }
     }
 }

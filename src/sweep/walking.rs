@@ -8,7 +8,7 @@ use super::runner::{
 use crate::error::Result;
 use crate::impulse::{JOINTS, Law};
 use crate::sim::setup::{StepSettings, WalkArgs, walk_options};
-use crate::sim::{Status, StrikeRecord, walk};
+use crate::sim::{FirstContact, Status, StrikeRecord, walk};
 use std::path::{Path, PathBuf};
 
 /// Walks every run with one gait and body. Only heel strikes (first contact `heel` or `both`)
@@ -39,10 +39,10 @@ impl WalkRunner {
     }
 }
 
-/// Whether a strike record's first contact (`heel`, `ball` or `both`) makes it a heel strike, the
-/// impact the closed form models; a `ball` first contact is a toe strike.
+/// Whether a strike record's first contact, by its name in `strikes.jsonl` (`heel`, `ball` or
+/// `both`), makes it a heel strike ([`FirstContact::is_heel_strike`]).
 pub fn is_heel_strike(first_contact: &str) -> bool {
-    first_contact != "ball"
+    first_contact != FirstContact::Ball.name()
 }
 
 /// Name of the summary row of the engine's own impulses (its heel contact impulse and the
@@ -64,7 +64,7 @@ pub fn summarise(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
 fn summarise_engine(strikes: &[StrikeRecord]) -> Option<LawSummary> {
     let heel: Vec<&StrikeRecord> = strikes
         .iter()
-        .filter(|s| is_heel_strike(&s.first_contact) && !s.engine_internal.is_empty())
+        .filter(|s| s.first_contact.is_heel_strike() && !s.engine_internal.is_empty())
         .collect();
     let stat =
         |f: &dyn Fn(&StrikeRecord) -> f64| Stat::of(&heel.iter().map(|s| f(s)).collect::<Vec<_>>());
@@ -82,7 +82,7 @@ fn summarise_engine(strikes: &[StrikeRecord]) -> Option<LawSummary> {
 fn summarise_laws(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
     let heel: Vec<&StrikeRecord> = strikes
         .iter()
-        .filter(|s| is_heel_strike(&s.first_contact))
+        .filter(|s| s.first_contact.is_heel_strike())
         .collect();
     if heel.is_empty() {
         return Vec::new();
@@ -119,32 +119,53 @@ fn summarise_laws(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
 }
 
 impl Runner for WalkRunner {
+    /// Every input that changes a run: the files' contents, μ and the whole [`StepSettings`].
     fn describe(&self) -> String {
-        let coarse = self.step.coarse.map_or("none".to_string(), |c| {
+        let step = &self.step;
+        let coarse = step.coarse.map_or("none".to_string(), |c| {
             format!("{},{},{}", c.multiple, c.substeps, c.relax_iterations)
         });
         // Written only when there is one, so the default's description is as before.
-        let warm_up = self.step.warm_up.map_or(String::new(), |w| {
+        let warm_up = step.warm_up.map_or(String::new(), |w| {
             let c = w.coarse;
             format!(
                 " warm_up={},{},{},{}",
                 w.duration_s, c.multiple, c.substeps, c.relax_iterations
             )
         });
-        let damping = if self.step.implicit_damping {
+        let damping = if step.implicit_damping {
             "implicit"
         } else {
             "explicit"
         };
+        // Every preset pairs explicit damping with CCD on and every limit always enabled, and
+        // implicit damping with CCD off and limits near their stops only: the two are written
+        // only when they depart from that pairing (and alignment only when off), so that the
+        // presets' descriptions, and the sweeps they began, are as before.
+        let implicit = step.implicit_damping;
+        let on_off = |b: bool| if b { "on" } else { "off" };
+        let ccd = (step.ccd == implicit).then(|| format!(" ccd={}", on_off(step.ccd)));
+        let limits = (step.limits_near_only != implicit).then(|| {
+            let near = if step.limits_near_only {
+                "near"
+            } else {
+                "always"
+            };
+            format!(" limits={near}")
+        });
+        let align = (!step.align_impacts).then_some(" align_impacts=off");
         format!(
             "walking gait={} model={} friction={} dt={} substeps={} relax={} coarse={coarse} \
-             damping={damping}{warm_up} version={CODE_VERSION}",
+             damping={damping}{warm_up}{}{}{} version={CODE_VERSION}",
             describe_input(&self.gait),
             describe_input(&self.model),
             self.friction,
-            self.step.dt_s,
-            self.step.substeps,
-            self.step.relax_iterations
+            step.dt_s,
+            step.substeps,
+            step.relax_iterations,
+            ccd.unwrap_or_default(),
+            limits.unwrap_or_default(),
+            align.unwrap_or_default(),
         )
     }
 

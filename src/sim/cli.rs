@@ -1,0 +1,142 @@
+//! `heelstrike simulate`: its command-line arguments (the step options as one flattened
+//! [`StepArgs`]) and the command.
+
+use super::setup::{StepSettings, WalkArgs, surface_named, walk_options};
+use super::walk::{walk, walk_report};
+use crate::error::Result;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+
+/// Knee and ankle damping of a walk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Damping {
+    /// −kd·θ̇ in the joint torques, held over each step.
+    Explicit,
+    /// The engine's joint dampers, integrated implicitly.
+    Implicit,
+}
+
+/// The step options of a walk: a preset and its overrides.
+#[derive(Debug, Clone, Args)]
+pub struct StepArgs {
+    /// Time step around heel strikes, s [default: 5e-4].
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Solver substeps per step around heel strikes [default: 4; --fastest: 2].
+    #[arg(long)]
+    pub substeps: Option<usize>,
+    /// Relax (unbiased) sweeps per substep around heel strikes [default: 8; --fastest: 4].
+    #[arg(long)]
+    pub relax: Option<usize>,
+    /// Steps away from heel strikes: `M,S,R` = M × dt with S substeps of R relax sweeps, or
+    /// `none` [default: 2,4,4; --fast: 3,2,1, and 2,2,1 over the first second unless
+    /// --coarse is given; --fastest: 8,1,1].
+    #[arg(long)]
+    pub coarse: Option<String>,
+    /// The fast step preset (fewer steps and sweeps, larger cross-check error;
+    /// docs/benchmarks.md); --dt, --substeps, --relax, --coarse, --damping override it.
+    #[arg(long)]
+    pub fast: bool,
+    /// The fastest step preset: 4 ms steps away from strikes, for gaits tuned for them
+    /// (gaits/walk_fastest.toml; the default gait falls); overridden as --fast.
+    #[arg(long, conflicts_with = "fast")]
+    pub fastest: bool,
+    /// Knee and ankle damping: in the PD torques, or the engine's implicit joint dampers
+    /// (stable at long steps) [default: explicit; --fast, --fastest: implicit].
+    #[arg(long, value_enum)]
+    pub damping: Option<Damping>,
+    /// Step the engine on a fixed grid even when a heel lands late in a step (without the
+    /// short aligning step before each impact).
+    #[arg(long)]
+    pub no_impact_alignment: bool,
+}
+
+impl StepArgs {
+    /// The preset (`--fast`, `--fastest` or the default) with the values given overriding its
+    /// own; an error for a bad `--coarse`.
+    pub fn settings(&self) -> Result<StepSettings> {
+        let preset = StepSettings::preset(self.fast, self.fastest);
+        let (coarse, warm_up) = match self.coarse.as_deref() {
+            None => (preset.coarse, preset.warm_up),
+            // The preset's start steps belong to its coarse steps.
+            Some("none") => (None, None),
+            Some(text) => (Some(text.parse()?), None),
+        };
+        Ok(StepSettings {
+            dt_s: self.dt.unwrap_or(preset.dt_s),
+            substeps: self.substeps.unwrap_or(preset.substeps),
+            relax_iterations: self.relax.unwrap_or(preset.relax_iterations),
+            coarse,
+            warm_up,
+            implicit_damping: self
+                .damping
+                .map_or(preset.implicit_damping, |d| d == Damping::Implicit),
+            align_impacts: !self.no_impact_alignment,
+            ..preset
+        })
+    }
+}
+
+/// The arguments of `heelstrike simulate`.
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    /// Walking controller parameters.
+    #[arg(long, default_value = "gaits/walk.toml")]
+    pub gait: PathBuf,
+    /// Body model.
+    #[arg(long, default_value = "models/so2008.toml")]
+    pub model: PathBuf,
+    /// ground, belt_kinematic or belt_inertial.
+    #[arg(long, default_value = "ground")]
+    pub surface: String,
+    /// Walking speed relative to the surface (the belt runs at −speed), m/s [default: the gait's].
+    #[arg(long)]
+    pub speed: Option<f64>,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 10.0)]
+    pub duration: f64,
+    /// Belt mass for belt_inertial, kg.
+    #[arg(long, default_value_t = 20.0)]
+    pub belt_mass: f64,
+    /// Heel restitution [default: 0.8 ground, 0.68 treadmill].
+    #[arg(long)]
+    pub restitution: Option<f64>,
+    /// Coulomb friction of the foot contacts.
+    #[arg(long, default_value_t = 0.8)]
+    pub friction: f64,
+    #[command(flatten)]
+    pub step: StepArgs,
+    /// Steps over which the engine's heel impulse is integrated at a strike.
+    #[arg(long, default_value_t = 1)]
+    pub window_steps: usize,
+    /// Output folder (run.json, strikes.jsonl).
+    #[arg(long, default_value = "output/simulate")]
+    pub out: PathBuf,
+    /// Print the controller's state every 20 ms to stderr.
+    #[arg(long)]
+    pub trace: bool,
+    /// Do not write the MCAP log (`run.mcap`).
+    #[arg(long)]
+    pub no_mcap: bool,
+}
+
+/// `heelstrike simulate`: one walk into `out`, and its report on stdout.
+pub fn simulate(a: &SimulateArgs) -> Result<()> {
+    let options = walk_options(&WalkArgs {
+        gait: &a.gait,
+        model: &a.model,
+        surface: surface_named(&a.surface, a.belt_mass)?,
+        speed_m_per_s: a.speed,
+        duration_s: a.duration,
+        restitution: a.restitution,
+        friction: a.friction,
+        step: a.step.settings()?,
+        window_steps: a.window_steps,
+        trace: a.trace,
+        mcap: !a.no_mcap,
+    })?;
+    let outcome = walk(&options, Some(&a.out))?;
+    print!("{}", walk_report(&outcome));
+    eprintln!("wrote {}", a.out.display());
+    Ok(())
+}

@@ -1,0 +1,292 @@
+//! A walk's summary (`run.json`) from its finished [`WalkData`], and the terminal report.
+
+use super::setup::StepSettings;
+use super::state::SIDES;
+use super::strike::{AGREEMENT_TOLERANCE, Disagreement, StrikeRecord};
+use super::walk::{WalkData, WalkOptions};
+use crate::engine::{SegmentId, World};
+use crate::impulse::JOINTS;
+use crate::realism::{Agreement, GrfShape, Reference, agreement, grf_shape, normalise};
+use crate::scenario::Surface;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Largest |joint torque| per joint kind over a run, N·m.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct PeakTorque {
+    pub hip: f64,
+    pub knee: f64,
+    pub ankle: f64,
+}
+
+impl PeakTorque {
+    /// Takes in the torques of the step just taken.
+    pub(super) fn add(&mut self, world: &World) {
+        for side in SIDES {
+            self.hip = self
+                .hip
+                .max(world.joint_torque(SegmentId::Thigh(side)).abs());
+            self.knee = self
+                .knee
+                .max(world.joint_torque(SegmentId::Shank(side)).abs());
+            self.ankle = self
+                .ankle
+                .max(world.joint_torque(SegmentId::Foot(side)).abs());
+        }
+    }
+}
+
+/// Largest excursion past a joint limit per joint kind over a run, at the ends of steps, rad
+/// (0: every hip, knee and ankle stayed within its range).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct LimitExcursion {
+    pub hip: f64,
+    pub knee: f64,
+    pub ankle: f64,
+}
+
+impl LimitExcursion {
+    /// Takes in the excursions at the end of the step just taken.
+    pub(super) fn add(&mut self, world: &World) {
+        let past = world.limit_excursions();
+        for side in SIDES {
+            self.hip = self.hip.max(past[SegmentId::Thigh(side).index()]);
+            self.knee = self.knee.max(past[SegmentId::Shank(side).index()]);
+            self.ankle = self.ankle.max(past[SegmentId::Foot(side).index()]);
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "status")]
+pub enum Status {
+    Completed,
+    Fell { time_s: f64, cause: String },
+}
+
+/// Joint-angle agreement with Winter's normal gait over the run's cycles.
+#[derive(Debug, Clone, Serialize)]
+pub struct Realism {
+    pub cycles: usize,
+    /// Per joint (`hip`, `knee`, `ankle`), RMS difference in degrees and correlation.
+    pub joints: BTreeMap<String, Agreement>,
+    /// Per joint, the simulated mean curve at 0, 2, …, 100 % of the cycle, clinical degrees.
+    pub curves: BTreeMap<String, Vec<f64>>,
+}
+
+/// `run.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    #[serde(flatten)]
+    pub status: Status,
+    pub simulated_s: f64,
+    /// Mean COM speed relative to the surface over the second half of the run, m/s.
+    pub mean_speed_m_per_s: f64,
+    /// Mean COM x drift in the world over the run (treadmill deck position), m.
+    pub drift_m: f64,
+    pub strikes: usize,
+    /// Strikes whose heel impulse is within 2 % of the `engine` law.
+    pub strikes_within_2_percent: usize,
+    /// The other strikes, each with its cause.
+    pub strikes_outside_2_percent: Vec<Disagreement>,
+    /// Median over heel strikes of |engine − `engine` law| / |`engine` law| of the internal
+    /// impulse, per site.
+    pub internal_error_median: BTreeMap<String, f64>,
+    pub cadence_steps_per_min: f64,
+    /// Largest |torque| applied at any hip, knee and ankle over the run (explicit torque plus
+    /// any implicit damper's), N·m: within the gait's limits unless a damper added to them.
+    pub peak_joint_torque_n_m: PeakTorque,
+    pub realism: Option<Realism>,
+    /// Vertical ground reaction under the right foot over its stances, in body weights.
+    pub vertical_grf: Option<GrfShape>,
+    pub settings: RunSettings,
+}
+
+/// The settings echoed into `run.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSettings {
+    pub model: String,
+    pub gait: String,
+    pub surface: Surface,
+    pub speed_m_per_s: f64,
+    pub duration_s: f64,
+    pub restitution: f64,
+    pub friction: f64,
+    /// The walk's step settings, their fields inline (see [`StepSettings`]).
+    #[serde(flatten)]
+    pub step: StepSettings,
+    /// Share of the simulated time stepped at the engine's own settings (1 without `coarse`).
+    pub fine_time_fraction: f64,
+    pub window_steps: usize,
+}
+
+impl RunSummary {
+    /// The summary of a finished walk.
+    pub(super) fn of(d: &WalkData, o: &WalkOptions) -> RunSummary {
+        let simulated_s = d.world.time_s();
+        let half = simulated_s / 2.0;
+        let second_half: Vec<&(f64, f64)> =
+            d.com_track.iter().filter(|(t, _)| *t >= half).collect();
+        let mean_speed = match (second_half.first(), second_half.last()) {
+            (Some(a), Some(b)) if b.0 > a.0 => (b.1 - a.1) / (b.0 - a.0) - d.surface_speed,
+            _ => f64::NAN,
+        };
+        let drift = d.com_track.last().map(|(_, x)| x - d.com0_x).unwrap_or(0.0);
+        let all_strikes: usize = d.strike_times.iter().map(Vec::len).sum();
+        let cadence = if simulated_s > 0.0 {
+            60.0 * all_strikes as f64 / simulated_s
+        } else {
+            0.0
+        };
+        let strikes = &d.strikes;
+        let mut all: Vec<f64> = d.strike_times.iter().flatten().copied().collect();
+        all.sort_by(f64::total_cmp);
+        let weight = o.model.total_mass() * 9.81;
+        RunSummary {
+            status: d.status.clone(),
+            simulated_s,
+            mean_speed_m_per_s: mean_speed,
+            drift_m: drift,
+            strikes: strikes.len(),
+            strikes_within_2_percent: strikes
+                .iter()
+                .filter(|s| s.engine_law_error <= AGREEMENT_TOLERANCE)
+                .count(),
+            strikes_outside_2_percent: strikes
+                .iter()
+                .filter_map(|s| s.disagreement(o.friction))
+                .collect(),
+            internal_error_median: internal_error_median(strikes),
+            cadence_steps_per_min: cadence,
+            peak_joint_torque_n_m: d.peak_torque,
+            realism: realism(&d.samples, &d.strike_times[0]),
+            vertical_grf: grf_shape(&d.right_grf, &d.strike_times[0], &all, weight),
+            settings: RunSettings::of(d, o),
+        }
+    }
+}
+
+impl RunSettings {
+    fn of(d: &WalkData, o: &WalkOptions) -> RunSettings {
+        let simulated_s = d.world.time_s();
+        RunSettings {
+            model: o.model.name.clone(),
+            gait: o.gait.description.clone(),
+            surface: o.surface,
+            speed_m_per_s: o.speed_m_per_s,
+            duration_s: o.duration_s,
+            restitution: o.restitution,
+            friction: o.friction,
+            step: o.step,
+            fine_time_fraction: if simulated_s > 0.0 {
+                d.fine_ticks as f64 * d.dt / simulated_s
+            } else {
+                1.0
+            },
+            window_steps: o.window_steps,
+        }
+    }
+}
+
+/// Median internal-impulse error per site over the strikes the heel began (toe strikes left out).
+fn internal_error_median(strikes: &[StrikeRecord]) -> BTreeMap<String, f64> {
+    JOINTS
+        .iter()
+        .filter_map(|&j| {
+            let mut e: Vec<f64> = strikes
+                .iter()
+                .filter(|s| s.first_contact.is_heel_strike())
+                .filter_map(|s| s.engine_internal_error.get(j).copied())
+                .filter(|e| e.is_finite())
+                .collect();
+            e.sort_by(f64::total_cmp);
+            (!e.is_empty()).then(|| (j.to_string(), e[e.len() / 2]))
+        })
+        .collect()
+}
+
+/// Right-leg joint angles over the run's right-heel cycles against Winter's reference.
+fn realism(samples: &[(f64, [[f64; 3]; 2])], right_strikes: &[f64]) -> Option<Realism> {
+    let reference = Reference::load(Path::new("gaits/reference/winter_normal_gait.csv")).ok()?;
+    let times: Vec<f64> = samples.iter().map(|s| s.0).collect();
+    let cycles = right_strikes.windows(2).count();
+    let mut joints = BTreeMap::new();
+    let mut curves = BTreeMap::new();
+    for (k, (name, refc)) in [
+        ("hip", &reference.hip_deg),
+        ("knee", &reference.knee_deg),
+        ("ankle", &reference.ankle_deg),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let values: Vec<f64> = samples.iter().map(|s| s.1[0][k]).collect();
+        let curve = normalise(&times, &values, right_strikes)?;
+        joints.insert(name.to_string(), agreement(&curve, refc));
+        curves.insert(name.to_string(), curve);
+    }
+    Some(Realism {
+        cycles,
+        joints,
+        curves,
+    })
+}
+
+/// A few lines for the terminal about a finished walk.
+pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
+    let s = &o.summary;
+    let status = match &s.status {
+        Status::Completed => "completed".to_string(),
+        Status::Fell { time_s, cause } => format!("fell at {time_s:.3} s: {cause}"),
+    };
+    let mut out = format!(
+        "{} on {} at {:.2} m/s for {:.1} s: {status}\n\
+         mean speed {:.3} m/s (second half), drift {:.3} m, cadence {:.0} steps/min\n\
+         strikes {} ({} within 2 % of the engine law)\n",
+        s.settings.gait,
+        s.settings.surface.name(),
+        s.settings.speed_m_per_s,
+        s.simulated_s,
+        s.mean_speed_m_per_s,
+        s.drift_m,
+        s.cadence_steps_per_min,
+        s.strikes,
+        s.strikes_within_2_percent
+    );
+    if !s.internal_error_median.is_empty() {
+        let sites: Vec<String> = s
+            .internal_error_median
+            .iter()
+            .map(|(j, e)| format!("{j} {:.1} %", 100.0 * e))
+            .collect();
+        out += &format!(
+            "  internal impulses, engine vs law (median): {}\n",
+            sites.join(", ")
+        );
+    }
+    let mut causes: BTreeMap<&str, usize> = Default::default();
+    for d in &s.strikes_outside_2_percent {
+        *causes.entry(d.cause).or_default() += 1;
+    }
+    for (cause, n) in causes {
+        out += &format!("  {n} outside 2 %: {cause}\n");
+    }
+    if let Some(g) = &s.vertical_grf {
+        out += &format!(
+            "  vertical GRF (right stances, 10 ms means): first peak {:.2} BW, valley {:.2}, \
+             second peak {:.2}; {} of {} two-humped; stance {:.2} s\n",
+            g.first_peak_bw, g.valley_bw, g.second_peak_bw, g.two_humped, g.stances, g.stance_s
+        );
+    }
+    if let Some(r) = &s.realism {
+        for (joint, a) in &r.joints {
+            out += &format!(
+                "  {joint}: RMS {:.1}° r {:.2} vs Winter ({} cycles)\n",
+                a.rms, a.correlation, r.cycles
+            );
+        }
+    }
+    out
+}
