@@ -25,10 +25,97 @@ pub enum Surface {
 impl Surface {
     /// The file / command-line name of the surface kind.
     pub fn name(&self) -> &'static str {
+        self.kind().name()
+    }
+
+    /// The kind of surface, without the belt mass.
+    pub fn kind(&self) -> SurfaceKind {
         match self {
-            Surface::Ground => "ground",
-            Surface::BeltKinematic => "belt_kinematic",
-            Surface::BeltInertial { .. } => "belt_inertial",
+            Surface::Ground => SurfaceKind::Ground,
+            Surface::BeltKinematic => SurfaceKind::BeltKinematic,
+            Surface::BeltInertial { .. } => SurfaceKind::BeltInertial,
+        }
+    }
+
+    /// The belt mass, kg, of an inertial belt; `None` otherwise.
+    pub fn belt_mass_kg(&self) -> Option<f64> {
+        match *self {
+            Surface::BeltInertial { mass_kg } => Some(mass_kg),
+            _ => None,
+        }
+    }
+}
+
+/// The paper's coefficient of restitution on the ground (So, Yi & Han 2008, §5).
+pub const GROUND_RESTITUTION: f64 = 0.8;
+/// The paper's coefficient of restitution on the treadmill, used for every belt model.
+pub const TREADMILL_RESTITUTION: f64 = 0.68;
+
+/// The paper's restitution on `surface`: 0.8 on the ground, 0.68 on any belt.
+pub fn default_restitution(surface: Surface) -> f64 {
+    match surface {
+        Surface::Ground => GROUND_RESTITUTION,
+        Surface::BeltKinematic | Surface::BeltInertial { .. } => TREADMILL_RESTITUTION,
+    }
+}
+
+/// A [`Surface`]'s kind, as named in files and on the command line (`ground`, `belt_kinematic`,
+/// `belt_inertial`); an inertial belt's mass is given apart (a sweep's `belt_masses_kg`, a
+/// scenario's `belt_mass_kg`, `--belt-mass`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceKind {
+    /// Fixed ground.
+    Ground,
+    /// A belt driven at constant velocity (infinite inertia).
+    BeltKinematic,
+    /// A belt body of finite mass on a free prismatic DoF.
+    BeltInertial,
+}
+
+impl SurfaceKind {
+    /// Every kind, in the default order.
+    pub const ALL: [SurfaceKind; 3] = [
+        SurfaceKind::Ground,
+        SurfaceKind::BeltKinematic,
+        SurfaceKind::BeltInertial,
+    ];
+
+    /// What a name must be, for error messages.
+    pub const EXPECTED: &'static str = "must be ground, belt_kinematic or belt_inertial";
+
+    /// The file / command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            SurfaceKind::Ground => "ground",
+            SurfaceKind::BeltKinematic => "belt_kinematic",
+            SurfaceKind::BeltInertial => "belt_inertial",
+        }
+    }
+
+    /// Parses a name (the one surface-name parser).
+    pub fn from_name(name: &str) -> Option<SurfaceKind> {
+        SurfaceKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// Parses the value `name` of command-line argument `argument`; the error names both.
+    pub fn from_argument(argument: &str, name: &str) -> Result<SurfaceKind> {
+        SurfaceKind::from_name(name).ok_or_else(|| Error::Argument {
+            argument: argument.into(),
+            value: name.into(),
+            reason: SurfaceKind::EXPECTED.into(),
+        })
+    }
+
+    /// The surface of this kind; `belt_mass_kg` (kg) is used by `belt_inertial` only, which
+    /// needs one (`None` is returned without it).
+    pub fn surface(self, belt_mass_kg: Option<f64>) -> Option<Surface> {
+        match self {
+            SurfaceKind::Ground => Some(Surface::Ground),
+            SurfaceKind::BeltKinematic => Some(Surface::BeltKinematic),
+            SurfaceKind::BeltInertial => {
+                belt_mass_kg.map(|mass_kg| Surface::BeltInertial { mass_kg })
+            }
         }
     }
 }
@@ -193,29 +280,22 @@ impl Scenario {
         })?;
 
         let imp = &raw.impact;
-        let surface = match imp.surface.as_str() {
-            "ground" => Surface::Ground,
-            "belt_kinematic" => Surface::BeltKinematic,
-            "belt_inertial" => {
-                let mass = imp.belt_mass_kg.ok_or_else(|| {
-                    Error::invalid(
-                        file,
-                        "impact.belt_mass_kg",
-                        "(missing)",
-                        "required for surface = \"belt_inertial\"",
-                    )
-                })?;
-                Surface::BeltInertial { mass_kg: mass }
-            }
-            other => {
-                return Err(Error::invalid(
-                    file,
-                    "impact.surface",
-                    format!("\"{other}\""),
-                    "must be \"ground\", \"belt_kinematic\" or \"belt_inertial\"",
-                ));
-            }
-        };
+        let kind = SurfaceKind::from_name(&imp.surface).ok_or_else(|| {
+            Error::invalid(
+                file,
+                "impact.surface",
+                format!("\"{}\"", imp.surface),
+                "must be \"ground\", \"belt_kinematic\" or \"belt_inertial\"",
+            )
+        })?;
+        let surface = kind.surface(imp.belt_mass_kg).ok_or_else(|| {
+            Error::invalid(
+                file,
+                "impact.belt_mass_kg",
+                "(missing)",
+                "required for surface = \"belt_inertial\"",
+            )
+        })?;
         let laws = imp
             .laws
             .iter()

@@ -8,7 +8,8 @@
 
 mod sweep_common;
 
-use heelstrike::sweep::table::read_records;
+use heelstrike::sweep::SummaryRow;
+use heelstrike::sweep::table::read_rows;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -70,13 +71,13 @@ fn a_killed_sweep_leaves_finished_runs_intact_and_resumes() {
         for name in ["rows.csv", "timing.json", "closed_form.json"] {
             assert!(dir.join(name).exists(), "{} lacks {name}", dir.display());
         }
-        let rows = read_records(&dir.join("rows.csv")).unwrap();
+        let rows = read_rows(&dir.join("rows.csv")).unwrap();
         assert_eq!(rows.len(), 5);
-        assert!(rows.iter().all(|r| r[0] == id));
+        assert!(rows.iter().all(|r| r.id == id));
     }
     // Whatever a partial folder holds, it is not under a finished name and not in the summary.
-    let summary = read_records(&out.join("summary.csv")).unwrap();
-    let mut in_summary: Vec<String> = summary.iter().map(|r| r[0].clone()).collect();
+    let summary = read_rows(&out.join("summary.csv")).unwrap();
+    let mut in_summary: Vec<String> = summary.iter().map(|r| r.id.clone()).collect();
     in_summary.dedup();
     for id in &in_summary {
         let dir = out.join("runs").join(id);
@@ -84,8 +85,8 @@ fn a_killed_sweep_leaves_finished_runs_intact_and_resumes() {
             finished.contains(&dir),
             "{id} is in the summary but not finished"
         );
-        let rows = read_records(&dir.join("rows.csv")).unwrap();
-        let listed: Vec<&Vec<String>> = summary.iter().filter(|r| &r[0] == id).collect();
+        let rows = read_rows(&dir.join("rows.csv")).unwrap();
+        let listed: Vec<&SummaryRow> = summary.iter().filter(|r| &r.id == id).collect();
         assert_eq!(
             listed,
             rows.iter().collect::<Vec<_>>(),

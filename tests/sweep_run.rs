@@ -53,10 +53,18 @@ fn csv_rows(dir: &Path) -> Vec<csv::StringRecord> {
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(header, documented_columns());
     assert_eq!(heelstrike::sweep::row::header(), documented_columns());
-    assert_eq!(header[heelstrike::sweep::row::ID_COLUMN], "id");
-    assert_eq!(header[heelstrike::sweep::row::STATUS_COLUMN], "status");
-    assert_eq!(header[heelstrike::sweep::row::CAUSE_COLUMN], "cause");
-    reader.records().map(|r| r.expect("a CSV row")).collect()
+    let records: Vec<csv::StringRecord> = reader.records().map(|r| r.expect("a CSV row")).collect();
+    // The typed row's id, status and cause are the cells under those names.
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for record in &records {
+        let cells: Vec<String> = record.iter().map(String::from).collect();
+        let row = SummaryRow::from_record(Path::new("summary.csv"), &cells).unwrap();
+        assert_eq!(row.id, cells[at("id")]);
+        assert_eq!(row.status.name(), cells[at("status")]);
+        assert_eq!(row.cause, cells[at("cause")]);
+        assert_eq!(row.record(), cells);
+    }
+    records
 }
 
 fn run_dirs(dir: &Path) -> Vec<String> {

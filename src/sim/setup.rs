@@ -13,31 +13,18 @@ use std::path::Path;
 /// The starting posture of every walk: the default heel strike (double support, right heel down).
 pub const START_POSTURE: &str = "gaits/default_strike.toml";
 
-/// The paper's restitution: 0.8 on the ground, 0.68 on a treadmill.
-pub fn default_restitution(surface: Surface) -> f64 {
-    match surface {
-        Surface::Ground => 0.8,
-        Surface::BeltKinematic | Surface::BeltInertial { .. } => 0.68,
-    }
-}
+pub use crate::scenario::default_restitution;
 
-/// A surface from its command-line name.
+/// A surface from its command-line name (`--surface`), with `--belt-mass` for an inertial belt.
 pub fn surface_named(name: &str, belt_mass_kg: f64) -> Result<Surface> {
-    match name {
-        "ground" => Ok(Surface::Ground),
-        "belt_kinematic" => Ok(Surface::BeltKinematic),
-        "belt_inertial" => {
-            positive("belt-mass", belt_mass_kg)?;
-            Ok(Surface::BeltInertial {
-                mass_kg: belt_mass_kg,
-            })
-        }
-        other => Err(Error::Argument {
-            argument: "surface".into(),
-            value: other.into(),
-            reason: "must be ground, belt_kinematic or belt_inertial".into(),
-        }),
+    use crate::scenario::SurfaceKind;
+    let kind = SurfaceKind::from_argument("surface", name)?;
+    if kind == SurfaceKind::BeltInertial {
+        positive("belt-mass", belt_mass_kg)?;
     }
+    Ok(kind
+        .surface(Some(belt_mass_kg))
+        .expect("every kind is built with a mass"))
 }
 
 fn positive(argument: &str, v: f64) -> Result<()> {

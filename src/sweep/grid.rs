@@ -2,56 +2,9 @@
 //! ordered list of runs.
 
 use crate::error::{Error, Result};
-use crate::scenario::Surface;
+pub use crate::scenario::SurfaceKind;
+use crate::scenario::{Surface, default_restitution};
 use serde::{Deserialize, Serialize};
-
-/// The paper's coefficient of restitution on the ground (So, Yi & Han 2008, §5).
-pub const GROUND_RESTITUTION: f64 = 0.8;
-/// The paper's coefficient of restitution on the treadmill, used for every belt model.
-pub const TREADMILL_RESTITUTION: f64 = 0.68;
-
-/// A surface kind as named on the command line; an inertial belt gets its mass from the grid.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SurfaceKind {
-    /// Fixed ground.
-    Ground,
-    /// A belt driven at constant velocity (infinite inertia).
-    BeltKinematic,
-    /// A belt body of finite mass on a free prismatic DoF (masses from `belt_masses_kg`).
-    BeltInertial,
-}
-
-impl SurfaceKind {
-    /// Every kind, in the default order.
-    pub const ALL: [SurfaceKind; 3] = [
-        SurfaceKind::Ground,
-        SurfaceKind::BeltKinematic,
-        SurfaceKind::BeltInertial,
-    ];
-
-    /// The command-line name (the same as [`Surface::name`]).
-    pub fn name(self) -> &'static str {
-        match self {
-            SurfaceKind::Ground => "ground",
-            SurfaceKind::BeltKinematic => "belt_kinematic",
-            SurfaceKind::BeltInertial => "belt_inertial",
-        }
-    }
-
-    /// Parses a command-line name.
-    pub fn from_name(name: &str) -> Option<SurfaceKind> {
-        SurfaceKind::ALL.into_iter().find(|k| k.name() == name)
-    }
-
-    /// The paper's restitution on this surface: 0.8 on the ground, 0.68 on any belt.
-    pub fn default_restitution(self) -> f64 {
-        match self {
-            SurfaceKind::Ground => GROUND_RESTITUTION,
-            _ => TREADMILL_RESTITUTION,
-        }
-    }
-}
 
 /// What to sweep. [`SweepGrid::runs`] expands it into runs, in this order: surfaces as listed;
 /// within `belt_inertial`, belt masses as listed; then speeds as listed; then restitutions as
@@ -66,7 +19,7 @@ pub struct SweepGrid {
     /// `surfaces` holds `belt_inertial`.
     pub belt_masses_kg: Vec<f64>,
     /// Heel restitution coefficients, each in [0, 1]; `None` = the paper's per surface
-    /// ([`SurfaceKind::default_restitution`]).
+    /// ([`default_restitution`]).
     pub restitutions: Option<Vec<f64>>,
     /// Simulated time per run, s, finite and > 0.
     pub duration_s: f64,
@@ -93,19 +46,12 @@ pub struct RunSpec {
 impl RunSpec {
     /// The surface kind of this run.
     pub fn surface_kind(&self) -> SurfaceKind {
-        match self.surface {
-            Surface::Ground => SurfaceKind::Ground,
-            Surface::BeltKinematic => SurfaceKind::BeltKinematic,
-            Surface::BeltInertial { .. } => SurfaceKind::BeltInertial,
-        }
+        self.surface.kind()
     }
 
     /// The belt mass, kg, for an inertial belt; `None` otherwise.
     pub fn belt_mass_kg(&self) -> Option<f64> {
-        match self.surface {
-            Surface::BeltInertial { mass_kg } => Some(mass_kg),
-            _ => None,
-        }
+        self.surface.belt_mass_kg()
     }
 }
 
@@ -226,9 +172,9 @@ impl SweepGrid {
                     })
                     .collect(),
             };
-            let default_e = [kind.default_restitution()];
-            let es: &[f64] = self.restitutions.as_deref().unwrap_or(&default_e);
             for (surface, prefix) in surfaces {
+                let default_e = [default_restitution(surface)];
+                let es: &[f64] = self.restitutions.as_deref().unwrap_or(&default_e);
                 for &v in &self.speeds_m_per_s {
                     for &e in es {
                         runs.push(RunSpec {

@@ -3,8 +3,8 @@
 
 use super::grid::SweepGrid;
 use super::manifest::{MANIFEST, Manifest};
-use super::row::{ID_COLUMN, RowStatus, SummaryRow};
-use super::table::{Record, SUMMARY_CSV, read_records, write_atomic, write_summary};
+use super::row::{RowStatus, SummaryRow};
+use super::table::{SUMMARY_CSV, read_rows, write_atomic, write_summary};
 use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -26,6 +26,11 @@ pub struct MergeReport {
     pub missing: Vec<String>,
     /// Runs found in more than one folder with identical rows (kept once).
     pub identical_duplicates: usize,
+}
+
+/// Whether two runs' rows have the same cells (numbers compared as written, so `-0` ≠ `0`).
+fn same_cells(a: &[SummaryRow], b: &[SummaryRow]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.record() == y.record())
 }
 
 fn grid_text(grid: &SweepGrid) -> String {
@@ -63,7 +68,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
     let index: BTreeMap<&str, usize> = runs.iter().map(|s| (s.id.as_str(), s.index)).collect();
 
     // Rows per run, and the folder they came from.
-    let mut found: BTreeMap<usize, (Vec<Record>, &PathBuf)> = BTreeMap::new();
+    let mut found: BTreeMap<usize, (Vec<SummaryRow>, &PathBuf)> = BTreeMap::new();
     let mut conflicts: Vec<String> = Vec::new();
     let mut identical = 0;
     for dir in dirs {
@@ -94,9 +99,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
             ));
         }
         let summary = dir.join(SUMMARY_CSV);
-        let mut by_run: BTreeMap<usize, Vec<Record>> = BTreeMap::new();
-        for record in read_records(&summary)? {
-            let id = &record[ID_COLUMN];
+        let mut by_run: BTreeMap<usize, Vec<SummaryRow>> = BTreeMap::new();
+        for row in read_rows(&summary)? {
+            let id = &row.id;
             let Some(&i) = index.get(id.as_str()) else {
                 return Err(Error::invalid(
                     &summary,
@@ -105,14 +110,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
                     format!("not a run of the grid in {}", file.display()),
                 ));
             };
-            by_run.entry(i).or_default().push(record);
+            by_run.entry(i).or_default().push(row);
         }
         for (i, rows) in by_run {
             match found.get(&i) {
                 None => {
                     found.insert(i, (rows, dir));
                 }
-                Some((existing, _)) if *existing == rows => identical += 1,
+                Some((existing, _)) if same_cells(existing, &rows) => identical += 1,
                 Some((_, other)) => conflicts.push(format!(
                     "{} ({} vs {})",
                     runs[i].id,
@@ -138,7 +143,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
         });
     }
 
-    let mut records: Vec<Record> = Vec::new();
+    let mut records: Vec<SummaryRow> = Vec::new();
     let mut missing = Vec::new();
     let mut sources = Vec::new();
     for spec in &runs {
@@ -151,7 +156,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
                 }));
             }
             None => {
-                records.push(SummaryRow::bare(spec, RowStatus::Missing, MISSING_NOTE).record());
+                records.push(SummaryRow::bare(spec, RowStatus::Missing, MISSING_NOTE));
                 missing.push(spec.id.clone());
             }
         }

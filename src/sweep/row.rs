@@ -126,13 +126,6 @@ pub fn columns() -> Vec<(String, ColumnKind)> {
     cols
 }
 
-/// Position of the `id` column.
-pub const ID_COLUMN: usize = 0;
-/// Position of the `status` column.
-pub const STATUS_COLUMN: usize = 7;
-/// Position of the `cause` column.
-pub const CAUSE_COLUMN: usize = 8;
-
 /// The header line's cells.
 pub fn header() -> Vec<String> {
     columns().into_iter().map(|(n, _)| n).collect()

@@ -26,10 +26,10 @@
 use super::grid::{RunSpec, SweepGrid};
 use super::manifest::Manifest;
 use super::progress::{Progress, Reporter};
-use super::row::{CAUSE_COLUMN, RowStatus, STATUS_COLUMN, SummaryRow};
+use super::row::{RowStatus, SummaryRow};
 use super::runner::Runner;
 use super::shard::Shard;
-use super::table::{ROWS_CSV, Record, csv_text, read_records, write_atomic, write_summary};
+use super::table::{ROWS_CSV, csv_text, read_rows, write_atomic, write_summary};
 use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -74,14 +74,13 @@ pub fn partial_folder(out_dir: &Path, id: &str) -> PathBuf {
 
 /// The rows of run `id` if its folder is complete: `runs/<id>/rows.csv` reads back, every row
 /// is for `id`, and the run did not fail (failed runs are run again on resume). `None` otherwise.
-pub fn complete_rows(out_dir: &Path, id: &str) -> Option<Vec<Record>> {
-    let records = read_records(&run_folder(out_dir, id).join(ROWS_CSV)).ok()?;
-    let status = STATUS_COLUMN;
-    let ok = !records.is_empty()
-        && records
+pub fn complete_rows(out_dir: &Path, id: &str) -> Option<Vec<SummaryRow>> {
+    let rows = read_rows(&run_folder(out_dir, id).join(ROWS_CSV)).ok()?;
+    let ok = !rows.is_empty()
+        && rows
             .iter()
-            .all(|r| r[0] == id && r[status] != RowStatus::Failed.name());
-    ok.then_some(records)
+            .all(|r| r.id == id && r.status != RowStatus::Failed);
+    ok.then_some(rows)
 }
 
 fn io_error(file: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
@@ -136,7 +135,7 @@ fn run_one<R: Runner + ?Sized>(
     runner: &R,
     spec: &RunSpec,
     out_dir: &Path,
-) -> Result<(Vec<Record>, Duration)> {
+) -> Result<(Vec<SummaryRow>, Duration)> {
     let partial = partial_folder(out_dir, &spec.id);
     remove_dir_if_present(&partial)?;
     std::fs::create_dir_all(&partial).map_err(io_error(&partial))?;
@@ -151,14 +150,13 @@ fn run_one<R: Runner + ?Sized>(
             format!("panicked: {}", panic_message(&*payload)),
         )],
     };
-    let records: Vec<Record> = rows.iter().map(SummaryRow::record).collect();
     std::fs::create_dir_all(&partial).map_err(io_error(&partial))?;
-    write_atomic(&partial.join(ROWS_CSV), &csv_text(&records))?;
+    write_atomic(&partial.join(ROWS_CSV), &csv_text(&rows))?;
     write_atomic(&partial.join(TIMING_JSON), wall_json(wall).as_bytes())?;
     let done = run_folder(out_dir, &spec.id);
     remove_dir_if_present(&done)?;
     std::fs::rename(&partial, &done).map_err(io_error(&done))?;
-    Ok((records, wall))
+    Ok((rows, wall))
 }
 
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
@@ -172,7 +170,7 @@ pub const SUMMARY_ALWAYS_BYTES: usize = 1 << 20;
 pub const SUMMARY_PACING: u32 = 20;
 
 struct State {
-    records: BTreeMap<usize, Vec<Record>>,
+    records: BTreeMap<usize, Vec<SummaryRow>>,
     reporter: Reporter,
     error: Option<Error>,
     /// Size of the last summary written, bytes; its duration; when it ended; whether rows have
@@ -291,12 +289,12 @@ pub fn run_sweep<R: Runner + ?Sized>(
             let i = next.fetch_add(1, Ordering::SeqCst);
             let Some(spec) = todo.get(i) else { break };
             let outcome = run_one(runner, spec, out_dir).and_then(|(rows, wall)| {
-                let status = rows[0][STATUS_COLUMN].clone();
+                let status = rows[0].status.name();
                 lock(&new_walls).insert(spec.index, (wall.as_secs_f64(), false));
                 let mut s = lock(&state);
                 s.records.insert(spec.index, rows);
                 s.write_summary(out_dir, false)?;
-                s.reporter.finished(&spec.id, &status, wall);
+                s.reporter.finished(&spec.id, status, wall);
                 Ok(())
             });
             if let Err(e) = outcome {
@@ -319,15 +317,15 @@ pub fn run_sweep<R: Runner + ?Sized>(
         return Err(e);
     }
 
-    let (status, cause) = (STATUS_COLUMN, CAUSE_COLUMN);
     let mut failed = Vec::new();
     let mut fell = Vec::new();
     for rows in state.records.values() {
         let first = &rows[0];
-        if first[status] == RowStatus::Failed.name() {
-            failed.push((first[0].clone(), first[cause].clone()));
-        } else if first[status] == RowStatus::Fell.name() {
-            fell.push((first[0].clone(), first[cause].clone()));
+        let listed = (first.id.clone(), first.cause.clone());
+        match first.status {
+            RowStatus::Failed => failed.push(listed),
+            RowStatus::Fell => fell.push(listed),
+            _ => {}
         }
     }
     Ok(SweepReport {

@@ -1,12 +1,12 @@
-//! The summary files: `summary.csv` and `summary.json` from rows, written atomically, and CSV
-//! rows read back.
+//! The summary files: `summary.csv` and `summary.json` from [`SummaryRow`]s, written
+//! atomically, and CSV rows read back.
 //!
-//! The CSV record (a list of cells) is the one representation rows travel in: a run's
-//! `rows.csv`, the sweep's `summary.csv` and the merged one are concatenations of the same cells,
-//! and `summary.json` is rendered from those cells, so resumed, merged and fresh summaries are
-//! byte-for-byte the same.
+//! Rows travel typed; a run's `rows.csv`, the sweep's `summary.csv` and the merged one are
+//! written from the same [`SummaryRow::record`] cells (whose numbers read back to the same bits
+//! and so print the same), and `summary.json` is rendered from those cells, so resumed, merged
+//! and fresh summaries are byte-for-byte the same.
 
-use super::row::{ColumnKind, columns, header};
+use super::row::{ColumnKind, SummaryRow, columns, header};
 use crate::error::{Error, Result, read_text};
 use std::path::Path;
 
@@ -17,33 +17,31 @@ pub const SUMMARY_JSON: &str = "summary.json";
 /// Each run folder's own rows (same columns as the summary).
 pub const ROWS_CSV: &str = "rows.csv";
 
-/// One row as CSV cells, in [`columns`] order.
-pub type Record = Vec<String>;
-
-/// CSV text: the header line, then `records`; `\n` line ends, fields quoted only when needed.
-pub fn csv_text<'a>(records: impl IntoIterator<Item = &'a Record>) -> Vec<u8> {
+/// CSV text: the header line, then `rows`; `\n` line ends, fields quoted only when needed.
+pub fn csv_text<'a>(rows: impl IntoIterator<Item = &'a SummaryRow>) -> Vec<u8> {
     let mut w = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());
     w.write_record(header())
         .expect("writing CSV to memory cannot fail");
-    for r in records {
-        w.write_record(r)
+    for r in rows {
+        w.write_record(r.record())
             .expect("writing CSV to memory cannot fail");
     }
     w.into_inner().expect("writing CSV to memory cannot fail")
 }
 
-/// JSON text: an array with one object per record, keys in column order, text cells as strings,
+/// JSON text: an array with one object per row, keys in column order, text cells as strings,
 /// number cells as the CSV's digits, empty cells as `null`. One row per line.
-pub fn json_text<'a>(records: impl IntoIterator<Item = &'a Record>) -> Vec<u8> {
+pub fn json_text<'a>(rows: impl IntoIterator<Item = &'a SummaryRow>) -> Vec<u8> {
     let cols = columns();
     let mut out = String::from("[");
     let mut first = true;
-    for r in records {
+    for row in rows {
+        let r = row.record();
         out.push_str(if first { "\n  {" } else { ",\n  {" });
         first = false;
-        for (i, ((name, kind), value)) in cols.iter().zip(r).enumerate() {
+        for (i, ((name, kind), value)) in cols.iter().zip(&r).enumerate() {
             if i > 0 {
                 out.push_str(", ");
             }
@@ -77,26 +75,27 @@ pub fn write_atomic(file: &Path, bytes: &[u8]) -> Result<()> {
     std::fs::rename(&tmp, file).map_err(err)
 }
 
-/// Writes `summary.csv` and `summary.json` in `dir`, atomically, from `records` in order.
+/// Writes `summary.csv` and `summary.json` in `dir`, atomically, from `rows` in order.
 /// Returns the bytes written.
 pub fn write_summary<'a>(
     dir: &Path,
-    records: impl IntoIterator<Item = &'a Record> + Clone,
+    rows: impl IntoIterator<Item = &'a SummaryRow> + Clone,
 ) -> Result<usize> {
-    let csv = csv_text(records.clone());
-    let json = json_text(records);
+    let csv = csv_text(rows.clone());
+    let json = json_text(rows);
     write_atomic(&dir.join(SUMMARY_CSV), &csv)?;
     write_atomic(&dir.join(SUMMARY_JSON), &json)?;
     Ok(csv.len() + json.len())
 }
 
-/// Reads a summary-style CSV file: checks the header and the cell count of every row.
-pub fn read_records(file: &Path) -> Result<Vec<Record>> {
+/// Reads a summary-style CSV file: checks the header, and parses every row
+/// ([`SummaryRow::from_record`]).
+pub fn read_rows(file: &Path) -> Result<Vec<SummaryRow>> {
     let text = read_text(file)?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .from_reader(text.as_bytes());
-    let mut records = Vec::new();
+    let mut rows = Vec::new();
     let expected = header();
     let mut saw_header = false;
     for (i, r) in reader.records().enumerate() {
@@ -104,7 +103,7 @@ pub fn read_records(file: &Path) -> Result<Vec<Record>> {
             file: file.to_path_buf(),
             message: e.to_string(),
         })?;
-        let cells: Record = r.iter().map(str::to_string).collect();
+        let cells: Vec<String> = r.iter().map(str::to_string).collect();
         if i == 0 {
             if cells != expected {
                 return Err(Error::invalid(
@@ -125,10 +124,10 @@ pub fn read_records(file: &Path) -> Result<Vec<Record>> {
                 format!("has {} cells, expected {}", cells.len(), expected.len()),
             ));
         }
-        records.push(cells);
+        rows.push(SummaryRow::from_record(file, &cells)?);
     }
     if !saw_header {
         return Err(Error::invalid(file, "header", "(none)", "empty file"));
     }
-    Ok(records)
+    Ok(rows)
 }
