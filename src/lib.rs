@@ -1,7 +1,8 @@
 //! heelstrike: impulses at heel strike in human walking, on the ground and on a treadmill.
 //!
 //! The closed-form model of So, Yi & Han (2008) ([`impulse`]) on a planar 7-link body
-//! ([`model`], [`posture`]), for impact scenarios read from files ([`scenario`]).
+//! ([`model`], [`posture`]), for impact scenarios read from files ([`scenario`]). The command
+//! line's jobs, one function per subcommand, are in [`jobs`].
 
 pub mod crosscheck;
 pub mod engine;
@@ -9,6 +10,7 @@ pub mod error;
 pub mod figures;
 pub mod gait;
 pub mod impulse;
+pub mod jobs;
 pub mod log;
 pub mod model;
 pub mod posture;

@@ -5,10 +5,13 @@
 use super::grid::{SurfaceKind, SweepGrid};
 use super::manifest::{MANIFEST, Manifest};
 use super::progress::Progress;
-use super::run::run_sweep;
+use super::row::SummaryRow;
+use super::run::{SweepReport, run_sweep};
 use super::runner::Runner;
+use super::table::{SUMMARY_CSV, read_rows};
 use super::walking::{MEASURED, WalkRunner};
 use crate::error::{Error, Result};
+use crate::impulse::JOINTS;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::Path;
@@ -54,78 +57,81 @@ fn set_aside_other_sweep(out: &Path, runner: &str, grid: &SweepGrid) -> Result<(
     Ok(())
 }
 
-/// Runs the walks into `out` (a sweep folder; resumable) and returns the comparison table.
-pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) -> Result<String> {
-    let grid = SweepGrid {
+/// The main job's walking grid: [`PAPER_SPEEDS_M_PER_S`] on the ground, the driven belt and
+/// inertial belts of [`PAPER_BELT_MASSES_KG`], [`PAPER_WALK_S`] each.
+pub fn paper_grid() -> SweepGrid {
+    SweepGrid {
         speeds_m_per_s: PAPER_SPEEDS_M_PER_S.to_vec(),
-        surfaces: vec![
-            SurfaceKind::Ground,
-            SurfaceKind::BeltKinematic,
-            SurfaceKind::BeltInertial,
-        ],
+        surfaces: SurfaceKind::ALL.to_vec(),
         belt_masses_kg: PAPER_BELT_MASSES_KG.to_vec(),
         restitutions: None,
         duration_s: PAPER_WALK_S,
-    };
+    }
+}
+
+/// Runs the walks into `out` (a sweep folder; resumable) and returns the comparison table.
+pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) -> Result<String> {
+    let grid = paper_grid();
     let runner = WalkRunner::new(gait, model);
     set_aside_other_sweep(out, &runner.describe(), &grid)?;
     let report = run_sweep(&grid, &runner, out, jobs, None, Progress::Auto)?;
-    let summary = out.join("summary.csv");
-    let mut reader = csv::Reader::from_path(&summary).map_err(|e| Error::Parse {
-        file: summary.clone(),
-        message: e.to_string(),
-    })?;
-    let headers = reader
-        .headers()
-        .map_err(|e| Error::Parse {
-            file: summary.clone(),
-            message: e.to_string(),
-        })?
-        .clone();
-    let col = |name: &str| headers.iter().position(|h| h == name);
-    let need = [
-        "surface",
-        "speed_m_per_s",
-        "belt_mass_kg",
-        "law",
-        "status",
-        "strikes",
-        "external_mean_n_s",
-        "support_knee_mean_n_s",
-        "support_ankle_mean_n_s",
-        "cross_check_error",
-    ];
-    let idx: Vec<usize> = need
-        .iter()
-        .map(|n| {
-            col(n).ok_or_else(|| Error::Parse {
-                file: summary.clone(),
-                message: format!("no column `{n}`"),
-            })
-        })
-        .collect::<Result<_>>()?;
-    // (surface label, speed) → (status, strikes, ext, knee, ankle, error) for the `engine` law,
-    // and the same of the engine's own impulses (`measured`).
-    let mut rows: BTreeMap<(String, String), [String; 6]> = BTreeMap::new();
-    let mut measured: BTreeMap<(String, String), [String; 6]> = BTreeMap::new();
-    for record in reader.records() {
-        let r = record.map_err(|e| Error::Parse {
-            file: summary.clone(),
-            message: e.to_string(),
-        })?;
-        let get = |k: usize| r.get(idx[k]).unwrap_or("").to_string();
-        let table = match get(3).as_str() {
-            "engine" | "" => &mut rows,
+    let summary = out.join(SUMMARY_CSV);
+    let rows = read_rows(&summary)?;
+    Ok(comparison_table(&rows, &report, &summary))
+}
+
+/// One line of the comparison: a run's values under one law, N·s.
+struct Line {
+    status: &'static str,
+    strikes: String,
+    external: Option<f64>,
+    knee: Option<f64>,
+    ankle: Option<f64>,
+    error: Option<f64>,
+}
+
+/// (surface label, speed) → line, ordered as the labels' text.
+type Lines = BTreeMap<(String, String), Line>;
+
+impl Line {
+    fn of(row: &SummaryRow) -> Line {
+        let joint = |name: &str| {
+            let j = JOINTS.iter().position(|&n| n == name).expect("a site");
+            row.joints[j].map(|s| s.mean)
+        };
+        Line {
+            status: row.status.name(),
+            strikes: row.strikes.map(|n| n.to_string()).unwrap_or_default(),
+            external: row.external.map(|s| s.mean),
+            knee: joint("support_knee"),
+            ankle: joint("support_ankle"),
+            error: row.cross_check_error,
+        }
+    }
+}
+
+/// The `engine` law's lines (and those of runs without laws), and the engine's own
+/// ([`MEASURED`]).
+fn lines(rows: &[SummaryRow]) -> (Lines, Lines) {
+    let (mut law, mut measured) = (Lines::new(), Lines::new());
+    for row in rows {
+        let table = match row.law.as_str() {
+            "engine" | "" => &mut law,
             MEASURED => &mut measured,
             _ => continue,
         };
-        let surface = match get(2).as_str() {
-            "" => get(0),
-            mass => format!("{} {mass} kg", get(0)),
+        let surface = match row.belt_mass_kg {
+            None => row.surface.name().to_string(),
+            Some(mass) => format!("{} {mass} kg", row.surface.name()),
         };
-        table.insert((surface, get(1)), [4, 5, 6, 7, 8, 9].map(get));
+        table.insert((surface, row.speed_m_per_s.to_string()), Line::of(row));
     }
-    let number = |s: &str| s.parse::<f64>().ok();
+    (law, measured)
+}
+
+/// The comparison table of the walks' summary rows.
+fn comparison_table(rows: &[SummaryRow], report: &SweepReport, summary: &Path) -> String {
+    let (law, measured) = lines(rows);
     let mut t = String::new();
     let _ = writeln!(
         t,
@@ -147,42 +153,38 @@ pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) ->
         "ankle T/G",
         "max err"
     );
-    for ((surface, speed), v) in &rows {
-        let key = (surface.clone(), speed.clone());
-        let ground_key = ("ground".to_string(), speed.clone());
-        let own = measured.get(&key);
-        let value = |row: Option<&[String; 6]>, k: usize| row.and_then(|r| number(&r[k]));
-        let pair = |k: usize| {
+    for (key, line) in &law {
+        let ground = ("ground".to_string(), key.1.clone());
+        let pair = |f: fn(&Line) -> Option<f64>| {
             let show = |x: Option<f64>| x.map_or("–".into(), |x| format!("{x:.3}"));
-            format!("{}/{}", show(value(Some(v), k)), show(value(own, k)))
+            let own = measured.get(key).and_then(f);
+            format!("{}/{}", show(f(line)), show(own))
         };
-        let ratio = |k: usize| {
-            let of = |row: Option<&[String; 6]>, ground: Option<&[String; 6]>| match (
-                value(ground, k),
-                value(row, k),
-            ) {
+        let ratio = |f: fn(&Line) -> Option<f64>| {
+            let of = |x: Option<&Line>, g: Option<&Line>| match (g.and_then(f), x.and_then(f)) {
                 (Some(g), Some(x)) if g > 0.0 => format!("{:.2}", x / g),
                 _ => "–".into(),
             };
+            let law_ratio = of(Some(line), law.get(&ground));
             format!(
-                "{}/{}",
-                of(Some(v), rows.get(&ground_key)),
-                of(own, measured.get(&ground_key))
+                "{law_ratio}/{}",
+                of(measured.get(key), measured.get(&ground))
             )
         };
         let _ = writeln!(
             t,
             "{:<22}{:>6}{:>10}{:>8}{:>16}{:>16}{:>16}{:>14}{:>14}{:>9}",
-            surface,
-            speed,
-            v[0],
-            v[1],
-            pair(2),
-            pair(3),
-            pair(4),
-            ratio(3),
-            ratio(4),
-            number(&v[5]).map_or("–".into(), |x| format!("{:.1}%", 100.0 * x))
+            key.0,
+            key.1,
+            line.status,
+            line.strikes,
+            pair(|l| l.external),
+            pair(|l| l.knee),
+            pair(|l| l.ankle),
+            ratio(|l| l.knee),
+            ratio(|l| l.ankle),
+            line.error
+                .map_or("–".into(), |x| format!("{:.1}%", 100.0 * x))
         );
     }
     let _ = writeln!(
@@ -193,7 +195,7 @@ pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) ->
         report.failed.len(),
         summary.display()
     );
-    Ok(t)
+    t
 }
 
 #[cfg(test)]

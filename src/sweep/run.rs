@@ -234,31 +234,8 @@ pub fn run_sweep<R: Runner + ?Sized>(
         .into_iter()
         .filter(|s| shard.is_none_or(|sh| sh.contains(s.index)))
         .collect();
-    let runs_dir = out_dir.join(RUNS_DIR);
-    std::fs::create_dir_all(&runs_dir).map_err(io_error(&runs_dir))?;
-    remove_stale_temporaries(out_dir);
-    Manifest {
-        runner: runner.describe(),
-        grid: grid.clone(),
-        shard,
-        runs: mine.iter().map(|s| s.id.clone()).collect(),
-    }
-    .claim(out_dir)?;
-
-    let mut records = BTreeMap::new();
-    let mut walls: BTreeMap<usize, (f64, bool)> = BTreeMap::new();
-    let mut todo = Vec::new();
-    for spec in &mine {
-        match complete_rows(out_dir, &spec.id) {
-            Some(r) => {
-                records.insert(spec.index, r);
-                if let Some(w) = read_wall(&run_folder(out_dir, &spec.id)) {
-                    walls.insert(spec.index, (w, true));
-                }
-            }
-            None => todo.push(spec),
-        }
-    }
+    claim_folder(grid, runner, out_dir, shard, &mine)?;
+    let (records, mut walls, todo) = resume(out_dir, &mine);
     let resumed = mine.len() - todo.len();
     let mut state = State {
         records,
@@ -270,8 +247,85 @@ pub fn run_sweep<R: Runner + ?Sized>(
         dirty: false,
     };
     state.write_summary(out_dir, true)?;
+    let (mut state, new_walls) = run_pool(runner, &todo, out_dir, jobs, state)?;
+    state.reporter.close();
+    if state.dirty {
+        state.write_summary(out_dir, true)?;
+    }
+    let ran = new_walls.len();
+    walls.extend(new_walls);
+    let wall_s = start.elapsed().as_secs_f64();
+    write_timing(out_dir, &mine, &walls, jobs, wall_s)?;
+    if let Some(e) = state.error {
+        return Err(e);
+    }
+    let (failed, fell) = failed_and_fell(&state.records);
+    Ok(SweepReport {
+        runs: mine.len(),
+        resumed,
+        ran,
+        failed,
+        fell,
+        wall_s,
+    })
+}
+
+/// Makes the folder and claims it for this sweep (see [`Manifest::claim`]).
+fn claim_folder<R: Runner + ?Sized>(
+    grid: &SweepGrid,
+    runner: &R,
+    out_dir: &Path,
+    shard: Option<Shard>,
+    mine: &[RunSpec],
+) -> Result<()> {
+    let runs_dir = out_dir.join(RUNS_DIR);
+    std::fs::create_dir_all(&runs_dir).map_err(io_error(&runs_dir))?;
+    remove_stale_temporaries(out_dir);
+    Manifest {
+        runner: runner.describe(),
+        grid: grid.clone(),
+        shard,
+        runs: mine.iter().map(|s| s.id.clone()).collect(),
+    }
+    .claim(out_dir)
+}
+
+/// Wall time of a run, s, and whether it was resumed; by run index.
+type Walls = BTreeMap<usize, (f64, bool)>;
+
+/// The rows and wall times of the runs already complete in the folder, and the runs to do.
+fn resume<'a>(
+    out_dir: &Path,
+    mine: &'a [RunSpec],
+) -> (BTreeMap<usize, Vec<SummaryRow>>, Walls, Vec<&'a RunSpec>) {
+    let mut records = BTreeMap::new();
+    let mut walls = Walls::new();
+    let mut todo = Vec::new();
+    for spec in mine {
+        match complete_rows(out_dir, &spec.id) {
+            Some(r) => {
+                records.insert(spec.index, r);
+                if let Some(w) = read_wall(&run_folder(out_dir, &spec.id)) {
+                    walls.insert(spec.index, (w, true));
+                }
+            }
+            None => todo.push(spec),
+        }
+    }
+    (records, walls, todo)
+}
+
+/// Runs `todo` on `jobs` threads, each taking the next run in grid order until none are left
+/// (or an error stops them); returns the state and the new runs' wall times.
+fn run_pool<R: Runner + ?Sized>(
+    runner: &R,
+    todo: &[&RunSpec],
+    out_dir: &Path,
+    jobs: usize,
+    state: State,
+) -> Result<(State, Walls)> {
     let state = Mutex::new(state);
-    let new_walls = Mutex::new(BTreeMap::new());
+    let new_walls = Mutex::new(Walls::new());
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -283,7 +337,6 @@ pub fn run_sweep<R: Runner + ?Sized>(
             value: jobs.to_string(),
             reason: format!("cannot start that many threads: {e}"),
         })?;
-    // Each pool thread takes the next run in grid order until none are left.
     pool.broadcast(|_| {
         while !stop.load(Ordering::SeqCst) {
             let i = next.fetch_add(1, Ordering::SeqCst);
@@ -303,23 +356,18 @@ pub fn run_sweep<R: Runner + ?Sized>(
             }
         }
     });
-    let mut state = state.into_inner().unwrap_or_else(|p| p.into_inner());
-    state.reporter.close();
-    if state.dirty {
-        state.write_summary(out_dir, true)?;
-    }
+    let state = state.into_inner().unwrap_or_else(|p| p.into_inner());
     let new_walls = new_walls.into_inner().unwrap_or_else(|p| p.into_inner());
-    let ran = new_walls.len();
-    walls.extend(new_walls);
-    let wall_s = start.elapsed().as_secs_f64();
-    write_timing(out_dir, &mine, &walls, jobs, wall_s)?;
-    if let Some(e) = state.error {
-        return Err(e);
-    }
+    Ok((state, new_walls))
+}
 
+/// The failed and the fallen runs, (id, cause), grid order.
+type Listed = Vec<(String, String)>;
+
+fn failed_and_fell(records: &BTreeMap<usize, Vec<SummaryRow>>) -> (Listed, Listed) {
     let mut failed = Vec::new();
     let mut fell = Vec::new();
-    for rows in state.records.values() {
+    for rows in records.values() {
         let first = &rows[0];
         let listed = (first.id.clone(), first.cause.clone());
         match first.status {
@@ -328,21 +376,14 @@ pub fn run_sweep<R: Runner + ?Sized>(
             _ => {}
         }
     }
-    Ok(SweepReport {
-        runs: mine.len(),
-        resumed,
-        ran,
-        failed,
-        fell,
-        wall_s,
-    })
+    (failed, fell)
 }
 
 /// `timing.json`: this invocation's wall time, the threads, and each run's wall time (s).
 fn write_timing(
     out_dir: &Path,
     mine: &[RunSpec],
-    walls: &BTreeMap<usize, (f64, bool)>,
+    walls: &Walls,
     jobs: usize,
     wall_s: f64,
 ) -> Result<()> {

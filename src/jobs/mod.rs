@@ -1,0 +1,228 @@
+//! The command-line jobs: one function per `heelstrike` subcommand, each taking one options
+//! struct (a `clap::Args`, so its defaults are written once, in its field attributes, and
+//! [`Default`] parses an empty command line).
+//!
+//! - [`paper`]: the main job, `heelstrike paper` (and `heelstrike` alone);
+//! - [`sweep`]: `heelstrike sweep`;
+//! - [`merge`], [`impulse`], [`crosscheck`], [`figures`], [`winter_model`]: the others.
+//!
+//! `heelstrike simulate` calls [`crate::sim::walk`] directly.
+
+pub mod paper;
+pub mod sweep;
+
+use crate::crosscheck::{CrossCheckOptions, crosscheck_table};
+use crate::engine::SupportHold;
+use crate::error::{Error, Result};
+use crate::impulse::analyse;
+use crate::model::Model;
+use crate::report::analysis_table;
+use crate::scenario::Scenario;
+use crate::sweep::manifest::MANIFEST;
+use std::path::{Path, PathBuf};
+
+/// The options of a `clap::Args` struct given no arguments: its defaults.
+pub(crate) fn defaults<T: clap::Args + clap::FromArgMatches>(name: &'static str) -> T {
+    let command = T::augment_args(clap::Command::new(name).no_binary_name(true));
+    let matches = command.get_matches_from(std::iter::empty::<String>());
+    T::from_arg_matches(&matches).expect("the defaults parse")
+}
+
+/// Writes `text` to `file`.
+pub fn write_text(file: &Path, text: &str) -> Result<()> {
+    std::fs::write(file, text).map_err(|source| Error::Write {
+        file: file.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes `value` to `file` as pretty JSON (no final newline).
+pub fn write_json(file: &Path, value: &impl serde::Serialize) -> Result<()> {
+    let text = serde_json::to_string_pretty(value).expect("analysis serialises");
+    write_text(file, &text)
+}
+
+/// `heelstrike impulse`: closed-form impulse analysis of one heel-strike scenario.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ImpulseOptions {
+    /// Scenario file (gaits/*.toml).
+    pub scenario: PathBuf,
+    /// Also write the full analysis as JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+/// Prints the analysis table of the scenario (and writes its JSON if asked).
+pub fn impulse(o: &ImpulseOptions) -> Result<()> {
+    let analysis = analyse(&Scenario::load(&o.scenario)?);
+    print!("{}", analysis_table(&analysis));
+    match &o.json {
+        Some(file) => write_json(file, &analysis),
+        None => Ok(()),
+    }
+}
+
+/// Support hold of the cross-check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Support {
+    /// A revolute joint at the ball (bilateral, as the closed form).
+    Pin,
+    /// A unilateral contact with the surface's friction.
+    Contact,
+}
+
+/// `heelstrike crosscheck`: one heel strike in the physics engine against the closed form.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CrosscheckOptions {
+    /// Scenario file (gaits/*.toml).
+    pub scenario: PathBuf,
+    /// Time steps, s (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = [1e-3, 5e-4, 2.5e-4, 1e-4])]
+    pub dt: Vec<f64>,
+    /// How the support ball is held.
+    #[arg(long, value_enum, default_value_t = Support::Pin)]
+    pub support: Support,
+    /// Impact window, steps from the impact step on.
+    #[arg(long, default_value_t = 2)]
+    pub window_steps: usize,
+    /// Solver substeps per step.
+    #[arg(long)]
+    pub substeps: Option<usize>,
+    /// Relax (unbiased) sweeps per substep.
+    #[arg(long)]
+    pub relax: Option<usize>,
+    /// Also write the cross-check as JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+/// Prints the cross-check table (and writes its JSON if asked).
+pub fn crosscheck(o: &CrosscheckOptions) -> Result<()> {
+    let scenario = Scenario::load(&o.scenario)?;
+    let mut options = CrossCheckOptions {
+        dts_s: o.dt.clone(),
+        window_steps: o.window_steps,
+        ..Default::default()
+    };
+    let settings = &mut options.settings;
+    settings.substeps = o.substeps.unwrap_or(settings.substeps);
+    settings.relax_iterations = o.relax.unwrap_or(settings.relax_iterations);
+    settings.support = match o.support {
+        Support::Pin => SupportHold::Pin,
+        Support::Contact => SupportHold::Surface,
+    };
+    let check = crate::crosscheck::crosscheck(&scenario, &options)?;
+    print!("{}", crosscheck_table(&check));
+    match &o.json {
+        Some(file) => write_json(file, &check),
+        None => Ok(()),
+    }
+}
+
+/// `heelstrike winter-model`: a body model from Winter's anthropometric table.
+#[derive(Debug, Clone, clap::Args)]
+pub struct WinterModelOptions {
+    /// Standing height, m.
+    #[arg(long)]
+    pub height: f64,
+    /// Body mass, kg.
+    #[arg(long)]
+    pub mass: f64,
+    /// Output file (default: stdout).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Writes the model as TOML, with a header line saying how it was made.
+pub fn winter_model(o: &WinterModelOptions) -> Result<()> {
+    let (height, mass) = (o.height, o.mass);
+    let model = crate::model::winter_model(height, mass)?;
+    let text = toml::to_string_pretty(&model).expect("a model serialises");
+    let text = format!(
+        "# Generated by `heelstrike winter-model --height {height} --mass {mass}`.\n{text}"
+    );
+    match &o.out {
+        Some(file) => write_text(file, &text),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+/// `heelstrike figures`: the closed-form figures, and the walk figures if there are walks.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FiguresOptions {
+    /// Ground scenario.
+    #[arg(long, default_value = "gaits/paper_ground.toml")]
+    pub ground: PathBuf,
+    /// Treadmill scenario.
+    #[arg(long, default_value = "gaits/paper_treadmill.toml")]
+    pub treadmill: PathBuf,
+    /// A walking sweep folder (`heelstrike paper` writes output/paper/walking).
+    #[arg(long, default_value = "output/paper/walking")]
+    pub walks: PathBuf,
+    /// Body model of the walks (for body weights).
+    #[arg(long, default_value = "models/so2008.toml")]
+    pub model: PathBuf,
+    /// Output folder.
+    #[arg(long, default_value = crate::figures::DEFAULT_OUT)]
+    pub out: PathBuf,
+}
+
+/// Draws the figures and lists the files on stderr.
+pub fn figures(o: &FiguresOptions) -> Result<()> {
+    let ground = Scenario::load(&o.ground)?;
+    let treadmill = Scenario::load(&o.treadmill)?;
+    let mut files = crate::figures::closed_form_figures(&ground, &treadmill, &o.out)?;
+    if o.walks.join(MANIFEST).is_file() {
+        let weight = crate::figures::walks::body_weight_n(&Model::load(&o.model)?);
+        files.extend(crate::figures::walk_figures(&o.walks, weight, &o.out)?);
+    } else {
+        eprintln!(
+            "no walks in {} (no {MANIFEST}): the walk figures (Fig 8 from walks, Fig 10) \
+             are drawn by `heelstrike paper`, or from a folder given with --walks",
+            o.walks.display()
+        );
+    }
+    for file in files {
+        eprintln!("wrote {}", file.display());
+    }
+    Ok(())
+}
+
+/// `heelstrike merge`: joins the summaries of sweep folders (shards of one grid) into one.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MergeOptions {
+    /// Sweep folders, e.g. sweep/shard-*.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Merges ([`crate::sweep::merge()`]) and reports on stderr.
+pub fn merge(o: &MergeOptions) -> Result<()> {
+    let report = crate::sweep::merge(&o.dirs, &o.out)?;
+    eprintln!(
+        "merge: {} of {} runs from {} folders into {}",
+        report.present,
+        report.runs,
+        o.dirs.len(),
+        o.out.join(crate::sweep::table::SUMMARY_CSV).display()
+    );
+    if !report.missing.is_empty() {
+        eprintln!(
+            "merge: {} missing (status `missing` in the summary): {}",
+            report.missing.len(),
+            report.missing.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// Threads to use when not told: the machine's.
+pub fn available_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+}

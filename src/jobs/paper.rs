@@ -1,0 +1,82 @@
+//! The main job (`heelstrike paper`, and `heelstrike` with no command): the paper's
+//! ground-versus-treadmill comparison, closed form then walks, with its figures.
+//!
+//! Writes into `out`: `closed_form_comparison.txt`, `closed_form_ground.json`,
+//! `closed_form_treadmill.json`, `walking_comparison.txt`, `walking/` (a sweep folder,
+//! [`crate::sweep::paper`]) and `figures/`.
+
+use super::{available_jobs, write_json, write_text};
+use crate::error::{Error, Result};
+use crate::figures;
+use crate::impulse::analyse;
+use crate::model::Model;
+use crate::report::paper_comparison;
+use crate::scenario::Scenario;
+use crate::sweep::paper::walking_comparison;
+use std::path::PathBuf;
+
+/// Options of the main job.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct PaperOptions {
+    /// Ground scenario.
+    #[arg(long, default_value = "gaits/paper_ground.toml")]
+    pub ground: PathBuf,
+    /// Treadmill scenario (driven belt; inertial belts are derived from it).
+    #[arg(long, default_value = "gaits/paper_treadmill.toml")]
+    pub treadmill: PathBuf,
+    /// Walking controller of the walks.
+    #[arg(long, default_value = "gaits/walk.toml")]
+    pub gait: PathBuf,
+    /// Body model of the walks.
+    #[arg(long, default_value = "models/so2008.toml")]
+    pub model: PathBuf,
+    /// Output folder.
+    #[arg(long, default_value = "output/paper")]
+    pub out: PathBuf,
+}
+
+impl Default for PaperOptions {
+    /// The defaults of `heelstrike paper`.
+    fn default() -> Self {
+        super::defaults("paper")
+    }
+}
+
+/// Runs the main job: prints both comparison tables and writes the files listed above.
+pub fn run(o: &PaperOptions) -> Result<()> {
+    let ground = Scenario::load(&o.ground)?;
+    let treadmill = Scenario::load(&o.treadmill)?;
+    closed_form(o, &ground, &treadmill)?;
+    walks(o)?;
+    eprintln!("wrote {}", o.out.display());
+    Ok(())
+}
+
+/// The closed-form comparison: its table, both analyses and the closed-form figures.
+fn closed_form(o: &PaperOptions, ground: &Scenario, treadmill: &Scenario) -> Result<()> {
+    let table = paper_comparison(ground, treadmill);
+    print!("{table}");
+    std::fs::create_dir_all(&o.out).map_err(|source| Error::Write {
+        file: o.out.clone(),
+        source,
+    })?;
+    write_text(&o.out.join("closed_form_comparison.txt"), &table)?;
+    write_json(&o.out.join("closed_form_ground.json"), &analyse(ground))?;
+    write_json(
+        &o.out.join("closed_form_treadmill.json"),
+        &analyse(treadmill),
+    )?;
+    figures::closed_form_figures(ground, treadmill, &o.out.join("figures"))?;
+    Ok(())
+}
+
+/// The walks: the sweep, its comparison table and the walk figures.
+fn walks(o: &PaperOptions) -> Result<()> {
+    let walking_dir = o.out.join("walking");
+    let table = walking_comparison(&o.gait, &o.model, &walking_dir, available_jobs())?;
+    print!("\n{table}");
+    write_text(&o.out.join("walking_comparison.txt"), &table)?;
+    let weight = figures::walks::body_weight_n(&Model::load(&o.model)?);
+    figures::walk_figures(&walking_dir, weight, &o.out.join("figures"))?;
+    Ok(())
+}

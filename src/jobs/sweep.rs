@@ -1,0 +1,156 @@
+//! `heelstrike sweep`: a batch sweep over speeds, surfaces, belt masses and restitutions, from
+//! command-line values ([`SweepOptions`]) to a [`crate::sweep::run_sweep`] and its report.
+
+use super::available_jobs;
+use crate::error::Result;
+use crate::scenario::SurfaceKind;
+use crate::sim::setup::StepSettings;
+use crate::sweep::walking::WalkRunner;
+use crate::sweep::{ClosedFormRunner, Progress, Shard, SweepGrid, SweepReport, run_sweep};
+use std::path::{Path, PathBuf};
+
+/// Belt masses swept when `belt_inertial` is and none are given, kg.
+pub const DEFAULT_BELT_MASSES_KG: [f64; 4] = [5.0, 20.0, 50.0, 200.0];
+
+/// What each run of a sweep is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RunnerKind {
+    /// A walking simulation (`simulate`'s defaults).
+    Walk,
+    /// The closed-form analysis of one heel strike.
+    ClosedForm,
+}
+
+/// Options of `heelstrike sweep` (the step preset comes apart, as a [`StepSettings`]).
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct SweepOptions {
+    /// Speeds, m/s (walking speed on the ground, belt speed on a treadmill).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        default_values_t = [0.8, 1.0, 1.2, 1.4, 1.6]
+    )]
+    pub speeds: Vec<f64>,
+    /// Surfaces: ground, belt_kinematic, belt_inertial.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "ground,belt_kinematic,belt_inertial"
+    )]
+    pub surfaces: Vec<String>,
+    /// Belt masses for belt_inertial, kg [default: 5,20,50,200 when belt_inertial is swept].
+    #[arg(
+        long = "belt-mass",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub belt_mass: Option<Vec<f64>>,
+    /// Heel restitution coefficients [default: the paper's, 0.8 ground, 0.68 treadmill].
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub restitution: Option<Vec<f64>>,
+    /// Simulated time per run, s.
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+    pub duration: f64,
+    /// Runs at a time [default: the number of cores].
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Run only shard K of N of the grid (runs with index % N = K − 1), e.g. 3/8.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Output folder (a restart with the same arguments resumes it).
+    #[arg(long, default_value = "output/sweep")]
+    pub out: PathBuf,
+    /// Heel-strike posture for the closed-form runs.
+    #[arg(long, default_value = "gaits/default_strike.toml")]
+    pub scenario: PathBuf,
+    /// Testing only: sleep this long in each run, ms.
+    #[arg(long, hide = true, default_value_t = 0)]
+    pub delay_ms: u64,
+    /// What each run is: `walk` (a walking simulation, `simulate`'s defaults) or
+    /// `closed-form` (the closed-form analysis of one heel strike).
+    #[arg(long, value_enum, default_value = "closed-form")]
+    pub runner: RunnerKind,
+    /// Walking controller for `--runner walk`.
+    #[arg(long, default_value = "gaits/walk.toml")]
+    pub gait: PathBuf,
+    /// Body model for `--runner walk`.
+    #[arg(long, default_value = "models/so2008.toml")]
+    pub model: PathBuf,
+}
+
+impl Default for SweepOptions {
+    /// The defaults of `heelstrike sweep`.
+    fn default() -> Self {
+        super::defaults("sweep")
+    }
+}
+
+impl SweepOptions {
+    /// The grid of these options (not yet validated: [`SweepGrid::validate`]); a bad surface
+    /// name is an error naming the argument and the value.
+    pub fn grid(&self) -> Result<SweepGrid> {
+        let surfaces = self
+            .surfaces
+            .iter()
+            .map(|name| SurfaceKind::from_argument("surfaces", name))
+            .collect::<Result<Vec<_>>>()?;
+        let belt_masses_kg = match &self.belt_mass {
+            Some(m) => m.clone(),
+            None if surfaces.contains(&SurfaceKind::BeltInertial) => {
+                DEFAULT_BELT_MASSES_KG.to_vec()
+            }
+            None => Vec::new(),
+        };
+        let grid = SweepGrid {
+            speeds_m_per_s: self.speeds.clone(),
+            surfaces,
+            belt_masses_kg,
+            restitutions: self.restitution.clone(),
+            duration_s: self.duration,
+        };
+        Ok(grid)
+    }
+}
+
+/// Runs the sweep (walks with `step` for `--runner walk`) and reports on stderr.
+pub fn run(o: &SweepOptions, step: StepSettings) -> Result<()> {
+    let grid = o.grid()?;
+    let shard = o.shard.as_deref().map(Shard::parse).transpose()?;
+    let jobs = o.jobs.unwrap_or_else(available_jobs);
+    grid.validate()?;
+    let report = match o.runner {
+        RunnerKind::ClosedForm => {
+            let runner = ClosedFormRunner::load(&o.scenario)?
+                .with_delay(std::time::Duration::from_millis(o.delay_ms));
+            eprintln!(
+                "sweep: closed-form analysis of one heel strike per run (status \
+                 closed_form_only); `--runner walk` simulates walking"
+            );
+            run_sweep(&grid, &runner, &o.out, jobs, shard, Progress::Auto)?
+        }
+        RunnerKind::Walk => {
+            let runner = WalkRunner::new(&o.gait, &o.model).with_step(step);
+            run_sweep(&grid, &runner, &o.out, jobs, shard, Progress::Auto)?
+        }
+    };
+    print_report(&report, &o.out);
+    Ok(())
+}
+
+/// The sweep's closing lines on stderr: counts, the summary's path, each failure.
+fn print_report(report: &SweepReport, out: &Path) {
+    eprintln!(
+        "sweep: {} runs ({} resumed, {} run now) in {:.2} s, {} failed, {} fell; {}",
+        report.runs,
+        report.resumed,
+        report.ran,
+        report.wall_s,
+        report.failed.len(),
+        report.fell.len(),
+        out.join(crate::sweep::table::SUMMARY_CSV).display()
+    );
+    for (id, message) in &report.failed {
+        eprintln!("  failed {id}: {message}");
+    }
+}
