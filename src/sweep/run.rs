@@ -26,10 +26,10 @@
 use super::grid::{RunSpec, SweepGrid};
 use super::manifest::Manifest;
 use super::progress::{Progress, Reporter};
-use super::row::{CAUSE_COLUMN, RowStatus, STATUS_COLUMN, SummaryRow};
+use super::row::{RowStatus, SummaryRow};
 use super::runner::Runner;
 use super::shard::Shard;
-use super::table::{ROWS_CSV, Record, csv_text, read_records, write_atomic, write_summary};
+use super::table::{ROWS_CSV, csv_text, read_rows, write_atomic, write_summary};
 use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -74,14 +74,13 @@ pub fn partial_folder(out_dir: &Path, id: &str) -> PathBuf {
 
 /// The rows of run `id` if its folder is complete: `runs/<id>/rows.csv` reads back, every row
 /// is for `id`, and the run did not fail (failed runs are run again on resume). `None` otherwise.
-pub fn complete_rows(out_dir: &Path, id: &str) -> Option<Vec<Record>> {
-    let records = read_records(&run_folder(out_dir, id).join(ROWS_CSV)).ok()?;
-    let status = STATUS_COLUMN;
-    let ok = !records.is_empty()
-        && records
+pub fn complete_rows(out_dir: &Path, id: &str) -> Option<Vec<SummaryRow>> {
+    let rows = read_rows(&run_folder(out_dir, id).join(ROWS_CSV)).ok()?;
+    let ok = !rows.is_empty()
+        && rows
             .iter()
-            .all(|r| r[0] == id && r[status] != RowStatus::Failed.name());
-    ok.then_some(records)
+            .all(|r| r.id == id && r.status != RowStatus::Failed);
+    ok.then_some(rows)
 }
 
 fn io_error(file: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
@@ -136,7 +135,7 @@ fn run_one<R: Runner + ?Sized>(
     runner: &R,
     spec: &RunSpec,
     out_dir: &Path,
-) -> Result<(Vec<Record>, Duration)> {
+) -> Result<(Vec<SummaryRow>, Duration)> {
     let partial = partial_folder(out_dir, &spec.id);
     remove_dir_if_present(&partial)?;
     std::fs::create_dir_all(&partial).map_err(io_error(&partial))?;
@@ -151,14 +150,13 @@ fn run_one<R: Runner + ?Sized>(
             format!("panicked: {}", panic_message(&*payload)),
         )],
     };
-    let records: Vec<Record> = rows.iter().map(SummaryRow::record).collect();
     std::fs::create_dir_all(&partial).map_err(io_error(&partial))?;
-    write_atomic(&partial.join(ROWS_CSV), &csv_text(&records))?;
+    write_atomic(&partial.join(ROWS_CSV), &csv_text(&rows))?;
     write_atomic(&partial.join(TIMING_JSON), wall_json(wall).as_bytes())?;
     let done = run_folder(out_dir, &spec.id);
     remove_dir_if_present(&done)?;
     std::fs::rename(&partial, &done).map_err(io_error(&done))?;
-    Ok((records, wall))
+    Ok((rows, wall))
 }
 
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
@@ -172,7 +170,7 @@ pub const SUMMARY_ALWAYS_BYTES: usize = 1 << 20;
 pub const SUMMARY_PACING: u32 = 20;
 
 struct State {
-    records: BTreeMap<usize, Vec<Record>>,
+    records: BTreeMap<usize, Vec<SummaryRow>>,
     reporter: Reporter,
     error: Option<Error>,
     /// Size of the last summary written, bytes; its duration; when it ended; whether rows have
@@ -236,31 +234,8 @@ pub fn run_sweep<R: Runner + ?Sized>(
         .into_iter()
         .filter(|s| shard.is_none_or(|sh| sh.contains(s.index)))
         .collect();
-    let runs_dir = out_dir.join(RUNS_DIR);
-    std::fs::create_dir_all(&runs_dir).map_err(io_error(&runs_dir))?;
-    remove_stale_temporaries(out_dir);
-    Manifest {
-        runner: runner.describe(),
-        grid: grid.clone(),
-        shard,
-        runs: mine.iter().map(|s| s.id.clone()).collect(),
-    }
-    .claim(out_dir)?;
-
-    let mut records = BTreeMap::new();
-    let mut walls: BTreeMap<usize, (f64, bool)> = BTreeMap::new();
-    let mut todo = Vec::new();
-    for spec in &mine {
-        match complete_rows(out_dir, &spec.id) {
-            Some(r) => {
-                records.insert(spec.index, r);
-                if let Some(w) = read_wall(&run_folder(out_dir, &spec.id)) {
-                    walls.insert(spec.index, (w, true));
-                }
-            }
-            None => todo.push(spec),
-        }
-    }
+    claim_folder(grid, runner, out_dir, shard, &mine)?;
+    let (records, mut walls, todo) = resume(out_dir, &mine);
     let resumed = mine.len() - todo.len();
     let mut state = State {
         records,
@@ -272,8 +247,85 @@ pub fn run_sweep<R: Runner + ?Sized>(
         dirty: false,
     };
     state.write_summary(out_dir, true)?;
+    let (mut state, new_walls) = run_pool(runner, &todo, out_dir, jobs, state)?;
+    state.reporter.close();
+    if state.dirty {
+        state.write_summary(out_dir, true)?;
+    }
+    let ran = new_walls.len();
+    walls.extend(new_walls);
+    let wall_s = start.elapsed().as_secs_f64();
+    write_timing(out_dir, &mine, &walls, jobs, wall_s)?;
+    if let Some(e) = state.error {
+        return Err(e);
+    }
+    let (failed, fell) = failed_and_fell(&state.records);
+    Ok(SweepReport {
+        runs: mine.len(),
+        resumed,
+        ran,
+        failed,
+        fell,
+        wall_s,
+    })
+}
+
+/// Makes the folder and claims it for this sweep (see [`Manifest::claim`]).
+fn claim_folder<R: Runner + ?Sized>(
+    grid: &SweepGrid,
+    runner: &R,
+    out_dir: &Path,
+    shard: Option<Shard>,
+    mine: &[RunSpec],
+) -> Result<()> {
+    let runs_dir = out_dir.join(RUNS_DIR);
+    std::fs::create_dir_all(&runs_dir).map_err(io_error(&runs_dir))?;
+    remove_stale_temporaries(out_dir);
+    Manifest {
+        runner: runner.describe(),
+        grid: grid.clone(),
+        shard,
+        runs: mine.iter().map(|s| s.id.clone()).collect(),
+    }
+    .claim(out_dir)
+}
+
+/// Wall time of a run, s, and whether it was resumed; by run index.
+type Walls = BTreeMap<usize, (f64, bool)>;
+
+/// The rows and wall times of the runs already complete in the folder, and the runs to do.
+fn resume<'a>(
+    out_dir: &Path,
+    mine: &'a [RunSpec],
+) -> (BTreeMap<usize, Vec<SummaryRow>>, Walls, Vec<&'a RunSpec>) {
+    let mut records = BTreeMap::new();
+    let mut walls = Walls::new();
+    let mut todo = Vec::new();
+    for spec in mine {
+        match complete_rows(out_dir, &spec.id) {
+            Some(r) => {
+                records.insert(spec.index, r);
+                if let Some(w) = read_wall(&run_folder(out_dir, &spec.id)) {
+                    walls.insert(spec.index, (w, true));
+                }
+            }
+            None => todo.push(spec),
+        }
+    }
+    (records, walls, todo)
+}
+
+/// Runs `todo` on `jobs` threads, each taking the next run in grid order until none are left
+/// (or an error stops them); returns the state and the new runs' wall times.
+fn run_pool<R: Runner + ?Sized>(
+    runner: &R,
+    todo: &[&RunSpec],
+    out_dir: &Path,
+    jobs: usize,
+    state: State,
+) -> Result<(State, Walls)> {
     let state = Mutex::new(state);
-    let new_walls = Mutex::new(BTreeMap::new());
+    let new_walls = Mutex::new(Walls::new());
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -285,18 +337,17 @@ pub fn run_sweep<R: Runner + ?Sized>(
             value: jobs.to_string(),
             reason: format!("cannot start that many threads: {e}"),
         })?;
-    // Each pool thread takes the next run in grid order until none are left.
     pool.broadcast(|_| {
         while !stop.load(Ordering::SeqCst) {
             let i = next.fetch_add(1, Ordering::SeqCst);
             let Some(spec) = todo.get(i) else { break };
             let outcome = run_one(runner, spec, out_dir).and_then(|(rows, wall)| {
-                let status = rows[0][STATUS_COLUMN].clone();
+                let status = rows[0].status.name();
                 lock(&new_walls).insert(spec.index, (wall.as_secs_f64(), false));
                 let mut s = lock(&state);
                 s.records.insert(spec.index, rows);
                 s.write_summary(out_dir, false)?;
-                s.reporter.finished(&spec.id, &status, wall);
+                s.reporter.finished(&spec.id, status, wall);
                 Ok(())
             });
             if let Err(e) = outcome {
@@ -305,46 +356,34 @@ pub fn run_sweep<R: Runner + ?Sized>(
             }
         }
     });
-    let mut state = state.into_inner().unwrap_or_else(|p| p.into_inner());
-    state.reporter.close();
-    if state.dirty {
-        state.write_summary(out_dir, true)?;
-    }
+    let state = state.into_inner().unwrap_or_else(|p| p.into_inner());
     let new_walls = new_walls.into_inner().unwrap_or_else(|p| p.into_inner());
-    let ran = new_walls.len();
-    walls.extend(new_walls);
-    let wall_s = start.elapsed().as_secs_f64();
-    write_timing(out_dir, &mine, &walls, jobs, wall_s)?;
-    if let Some(e) = state.error {
-        return Err(e);
-    }
+    Ok((state, new_walls))
+}
 
-    let (status, cause) = (STATUS_COLUMN, CAUSE_COLUMN);
+/// The failed and the fallen runs, (id, cause), grid order.
+type Listed = Vec<(String, String)>;
+
+fn failed_and_fell(records: &BTreeMap<usize, Vec<SummaryRow>>) -> (Listed, Listed) {
     let mut failed = Vec::new();
     let mut fell = Vec::new();
-    for rows in state.records.values() {
+    for rows in records.values() {
         let first = &rows[0];
-        if first[status] == RowStatus::Failed.name() {
-            failed.push((first[0].clone(), first[cause].clone()));
-        } else if first[status] == RowStatus::Fell.name() {
-            fell.push((first[0].clone(), first[cause].clone()));
+        let listed = (first.id.clone(), first.cause.clone());
+        match first.status {
+            RowStatus::Failed => failed.push(listed),
+            RowStatus::Fell => fell.push(listed),
+            _ => {}
         }
     }
-    Ok(SweepReport {
-        runs: mine.len(),
-        resumed,
-        ran,
-        failed,
-        fell,
-        wall_s,
-    })
+    (failed, fell)
 }
 
 /// `timing.json`: this invocation's wall time, the threads, and each run's wall time (s).
 fn write_timing(
     out_dir: &Path,
     mine: &[RunSpec],
-    walls: &BTreeMap<usize, (f64, bool)>,
+    walls: &Walls,
     jobs: usize,
     wall_s: f64,
 ) -> Result<()> {
