@@ -57,27 +57,31 @@ fn impossible_settings_and_surfaces_are_errors() {
         dt_s: 0.0,
         ..Default::default()
     };
-    engine_message(World::from_scenario(&sc, &zero_dt));
+    let message = engine_message(World::from_scenario(&sc, &zero_dt));
+    assert!(message.contains("time step 0 s"), "{message}");
     let no_sweeps = EngineSettings {
         substeps: 0,
         ..Default::default()
     };
-    engine_message(World::from_scenario(&sc, &no_sweeps));
+    let message = engine_message(World::from_scenario(&sc, &no_sweeps));
+    assert!(message.contains("solver substep"), "{message}");
     let mut massless_belt = sc.clone();
     massless_belt.surface = Surface::BeltInertial { mass_kg: 0.0 };
-    engine_message(World::from_scenario(
+    let message = engine_message(World::from_scenario(
         &massless_belt,
         &EngineSettings::default(),
     ));
+    assert!(message.contains("belt mass 0 kg"), "{message}");
     let mut moving_ground = SurfaceSpec::of(&sc);
     moving_ground.belt_speed_m_per_s = 1.0;
-    engine_message(World::new(
+    let message = engine_message(World::new(
         &sc.model,
         &sc.posture,
         sc.front,
         &moving_ground,
         &EngineSettings::default(),
     ));
+    assert!(message.contains("the ground cannot move"), "{message}");
 }
 
 #[test]

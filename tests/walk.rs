@@ -255,6 +255,19 @@ fn fastest_preset_walks_its_gait_within_the_torque_limits() {
     }
 }
 
+/// `gaits/walk_double_support.toml` (the README's gait with a push-off phase) at the default
+/// steps, on the ground and the driven belt.
+#[test]
+fn double_support_gait_walks_at_the_default_steps() {
+    for surface in [Surface::Ground, Surface::BeltKinematic] {
+        walks_at_preset(
+            "gaits/walk_double_support.toml",
+            StepSettings::DEFAULT,
+            surface,
+        );
+    }
+}
+
 /// Where in a step the engine's heel contact begins decides how well rapier resolves the impact:
 /// with 4 substeps, a heel that reaches the surface in the last substep (more than ~3/4 into the
 /// step) gets its friction impulse cut short, and the engine's heel impulse departs from the

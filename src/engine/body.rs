@@ -46,6 +46,124 @@ fn point_index(point: FootPoint) -> usize {
     }
 }
 
+/// Inserts one dynamic rigid body per segment at its placement pose ([`SegmentId::ALL`] order);
+/// returns the handles and each segment's frame offset (minus the trunk COM for the trunk), m.
+fn insert_segments(
+    physics: &mut PhysicsWorld,
+    model: &Model,
+    placement: &Placement,
+) -> ([RigidBodyHandle; 7], [Vector2<f64>; 7]) {
+    let mut bodies = Vec::with_capacity(7);
+    let mut frame_offset = [Vector2::zeros(); 7];
+    for segment in SegmentId::ALL {
+        let inertial = model.inertial(segment.kind());
+        let pose = placement.pose(segment);
+        let (offset, local_com) = match segment {
+            SegmentId::Trunk => (-inertial.com, Vector2::zeros()),
+            _ => (Vector2::zeros(), inertial.com),
+        };
+        frame_offset[segment.index()] = offset;
+        let body_origin = pose.origin - rotation(pose.angle) * offset;
+        let rb = RigidBodyBuilder::dynamic()
+            .pose(Pose::new(to_glam(body_origin), pose.angle))
+            .additional_mass_properties(MassProperties::new(
+                to_glam(local_com),
+                inertial.mass,
+                inertial.inertia,
+            ))
+            .can_sleep(false)
+            .build();
+        bodies.push(physics.bodies.insert(rb));
+    }
+    (bodies.try_into().expect("seven segments"), frame_offset)
+}
+
+/// Inserts the massless contact sphere (radius m) of each foot's heel and ball, centred `radius`
+/// above its model point along this placement's world vertical; `[side][point]` handles.
+fn insert_contacts(
+    physics: &mut PhysicsWorld,
+    model: &Model,
+    placement: &Placement,
+    bodies: &[RigidBodyHandle; 7],
+    radius: f64,
+    material: impl Fn(Side, FootPoint) -> ContactMaterial,
+) -> [[ColliderHandle; 2]; 2] {
+    let mut contacts = [[ColliderHandle::invalid(); 2]; 2];
+    for side in [Side::Right, Side::Left] {
+        let foot = SegmentId::Foot(side);
+        let angle = placement.pose(foot).angle;
+        for point in FootPoint::ALL {
+            let local = match point {
+                FootPoint::Heel => model.heel_local(),
+                FootPoint::Ball => model.ball_local(),
+            };
+            // World up, expressed in the foot frame at this placement.
+            let up_local = rotation(-angle) * Vector2::y();
+            let centre = local + up_local * radius;
+            let m = material(side, point);
+            let collider = ColliderBuilder::ball(radius)
+                .translation(to_glam(centre))
+                .density(0.0)
+                .friction(m.friction)
+                .friction_combine_rule(CoefficientCombineRule::Max)
+                .restitution(m.restitution)
+                .restitution_combine_rule(CoefficientCombineRule::Max)
+                .build();
+            contacts[side_index(side)][point_index(point)] = physics.colliders.insert_with_parent(
+                collider,
+                bodies[foot.index()],
+                &mut physics.bodies,
+            );
+        }
+    }
+    contacts
+}
+
+/// Joins each segment to its parent with a revolute multibody joint at the model's anatomical
+/// limits (joint coordinate = child angle − parent angle, rad).
+fn insert_joints(
+    physics: &mut PhysicsWorld,
+    model: &Model,
+    bodies: &[RigidBodyHandle; 7],
+    frame_offset: &[Vector2<f64>; 7],
+) -> Result<()> {
+    let limits = model.joint_limits;
+    for segment in SegmentId::ALL {
+        let Some(parent) = segment.parent() else {
+            continue;
+        };
+        // Anchor of the proximal joint in the parent's rigid-body frame.
+        let anchor = match parent.kind() {
+            SegmentKind::Trunk => frame_offset[parent.index()],
+            kind => model.distal_local(kind),
+        };
+        // Hip flexion +, knee flexion −, ankle dorsiflexion +.
+        let [lo, hi] = match segment.kind() {
+            SegmentKind::Thigh => limits.hip_deg,
+            SegmentKind::Shank => [-limits.knee_deg[1], -limits.knee_deg[0]],
+            SegmentKind::Foot => limits.ankle_deg,
+            SegmentKind::Trunk => unreachable!("the trunk has no proximal joint"),
+        };
+        let joint = RevoluteJointBuilder::new()
+            .local_anchor1(to_glam(anchor))
+            .local_anchor2(Vector::ZERO)
+            .limits([lo.to_radians(), hi.to_radians()])
+            .contacts_enabled(false)
+            .build();
+        physics
+            .multibody_joints
+            .insert(bodies[parent.index()], bodies[segment.index()], joint, true)
+            .ok_or_else(|| {
+                Error::Engine(format!(
+                    "cannot attach {} to {} in the multibody",
+                    segment.name(),
+                    parent.name()
+                ))
+            })?;
+    }
+    Ok(())
+}
+
 impl HumanBody {
     /// Builds the multibody in `physics` at `placement`, at rest. `radius` is the contact sphere
     /// radius (m); each sphere is centred `radius` above its model point along the world vertical
@@ -57,93 +175,9 @@ impl HumanBody {
         radius: f64,
         material: impl Fn(Side, FootPoint) -> ContactMaterial,
     ) -> Result<HumanBody> {
-        let mut bodies = Vec::with_capacity(7);
-        let mut frame_offset = [Vector2::zeros(); 7];
-        for segment in SegmentId::ALL {
-            let inertial = model.inertial(segment.kind());
-            let pose = placement.pose(segment);
-            let (offset, local_com) = match segment {
-                SegmentId::Trunk => (-inertial.com, Vector2::zeros()),
-                _ => (Vector2::zeros(), inertial.com),
-            };
-            frame_offset[segment.index()] = offset;
-            let body_origin = pose.origin - rotation(pose.angle) * offset;
-            let rb = RigidBodyBuilder::dynamic()
-                .pose(Pose::new(to_glam(body_origin), pose.angle))
-                .additional_mass_properties(MassProperties::new(
-                    to_glam(local_com),
-                    inertial.mass,
-                    inertial.inertia,
-                ))
-                .can_sleep(false)
-                .build();
-            bodies.push(physics.bodies.insert(rb));
-        }
-        let bodies: [RigidBodyHandle; 7] = bodies.try_into().expect("seven segments");
-
-        let mut contacts = [[ColliderHandle::invalid(); 2]; 2];
-        for side in [Side::Right, Side::Left] {
-            let foot = SegmentId::Foot(side);
-            let angle = placement.pose(foot).angle;
-            for point in FootPoint::ALL {
-                let local = match point {
-                    FootPoint::Heel => model.heel_local(),
-                    FootPoint::Ball => model.ball_local(),
-                };
-                // World up, expressed in the foot frame at this placement.
-                let up_local = rotation(-angle) * Vector2::y();
-                let centre = local + up_local * radius;
-                let m = material(side, point);
-                let collider = ColliderBuilder::ball(radius)
-                    .translation(to_glam(centre))
-                    .density(0.0)
-                    .friction(m.friction)
-                    .friction_combine_rule(CoefficientCombineRule::Max)
-                    .restitution(m.restitution)
-                    .restitution_combine_rule(CoefficientCombineRule::Max)
-                    .build();
-                contacts[side_index(side)][point_index(point)] = physics
-                    .colliders
-                    .insert_with_parent(collider, bodies[foot.index()], &mut physics.bodies);
-            }
-        }
-
-        let limits = model.joint_limits;
-        for segment in SegmentId::ALL {
-            let Some(parent) = segment.parent() else {
-                continue;
-            };
-            // Anchor of the proximal joint in the parent's rigid-body frame.
-            let anchor = match parent.kind() {
-                SegmentKind::Trunk => frame_offset[parent.index()],
-                kind => model.distal_local(kind),
-            };
-            // Joint coordinate = child angle − parent angle: hip flexion +, knee flexion −,
-            // ankle dorsiflexion +.
-            let [lo, hi] = match segment.kind() {
-                SegmentKind::Thigh => limits.hip_deg,
-                SegmentKind::Shank => [-limits.knee_deg[1], -limits.knee_deg[0]],
-                SegmentKind::Foot => limits.ankle_deg,
-                SegmentKind::Trunk => unreachable!("the trunk has no proximal joint"),
-            };
-            let joint = RevoluteJointBuilder::new()
-                .local_anchor1(to_glam(anchor))
-                .local_anchor2(Vector::ZERO)
-                .limits([lo.to_radians(), hi.to_radians()])
-                .contacts_enabled(false)
-                .build();
-            physics
-                .multibody_joints
-                .insert(bodies[parent.index()], bodies[segment.index()], joint, true)
-                .ok_or_else(|| {
-                    Error::Engine(format!(
-                        "cannot attach {} to {} in the multibody",
-                        segment.name(),
-                        parent.name()
-                    ))
-                })?;
-        }
-
+        let (bodies, frame_offset) = insert_segments(physics, model, placement);
+        let contacts = insert_contacts(physics, model, placement, &bodies, radius, material);
+        insert_joints(physics, model, &bodies, &frame_offset)?;
         let links = bodies.map(|h| {
             physics
                 .multibody_joints
@@ -157,21 +191,27 @@ impl HumanBody {
             contacts,
             frame_offset,
         };
+        body.configure(physics, placement);
+        body.check_placement(physics, placement)?;
+        Ok(body)
+    }
 
-        // Configuration: root pose from the trunk rigid body, joint angles from the placement.
-        let mut displacement = vec![0.0; body.multibody(physics).ndofs()];
+    /// Sets the multibody's coordinates to `placement`: the root pose from the trunk's rigid
+    /// body, the joint angles from the placement; no self-contacts, no DOF damping.
+    fn configure(&self, physics: &mut PhysicsWorld, placement: &Placement) {
+        let mut displacement = vec![0.0; self.multibody(physics).ndofs()];
         for segment in SegmentId::ALL {
             if let Some(q) = placement.joint_angle(segment) {
-                let link = body
+                let link = self
                     .multibody(physics)
-                    .link(body.links[segment.index()])
+                    .link(self.links[segment.index()])
                     .expect("link exists");
                 displacement[link.assembly_id()] = q;
             }
         }
         // Rapier computes mass properties lazily (at the next step); the multibody's Jacobians
         // need them now.
-        for h in body.bodies {
+        for h in self.bodies {
             let PhysicsWorld {
                 bodies: rb_set,
                 colliders,
@@ -179,7 +219,7 @@ impl HumanBody {
             } = &mut *physics;
             rb_set[h].recompute_mass_properties_from_colliders(colliders);
         }
-        let mb = body.multibody_mut(physics);
+        let mb = self.multibody_mut(physics);
         mb.set_self_contacts_enabled(false);
         mb.damping_mut().fill(0.0);
         mb.apply_displacements(&displacement);
@@ -189,7 +229,7 @@ impl HumanBody {
             ..
         } = physics;
         let index = multibody_joints
-            .rigid_body_link(body.bodies[0])
+            .rigid_body_link(self.bodies[0])
             .expect("root link")
             .multibody;
         let mb = multibody_joints
@@ -205,12 +245,14 @@ impl HumanBody {
         mb.apply_displacements(&root_angle);
         mb.forward_kinematics(rb_set, false);
         mb.update_rigid_bodies(rb_set, true);
+    }
 
-        // The multibody must reproduce the placement.
+    /// The multibody must reproduce the placement: every segment frame within 1e-9 m and 1e-9 rad.
+    fn check_placement(&self, physics: &PhysicsWorld, placement: &Placement) -> Result<()> {
         for segment in SegmentId::ALL {
             let want = placement.pose(segment);
-            let got = body.segment_origin(physics, segment);
-            let got_angle = physics.bodies[body.bodies[segment.index()]]
+            let got = self.segment_origin(physics, segment);
+            let got_angle = physics.bodies[self.bodies[segment.index()]]
                 .rotation()
                 .angle();
             let angle_error = (got_angle - want.angle + std::f64::consts::PI)
@@ -225,7 +267,7 @@ impl HumanBody {
                 )));
             }
         }
-        Ok(body)
+        Ok(())
     }
 
     /// The multibody.
@@ -286,19 +328,6 @@ impl HumanBody {
             .unwrap_or(Vector::ZERO);
         let body = &physics.bodies[self.bodies[SegmentId::Foot(side).index()]];
         to_na(body.position().transform_point(local)) - Vector2::new(0.0, radius)
-    }
-
-    /// Sets the material of one contact sphere.
-    pub fn set_material(
-        &self,
-        physics: &mut PhysicsWorld,
-        side: Side,
-        point: FootPoint,
-        material: ContactMaterial,
-    ) {
-        let collider = &mut physics.colliders[self.contact(side, point)];
-        collider.set_friction(material.friction);
-        collider.set_restitution(material.restitution);
     }
 
     /// Whether a contact sphere takes part in contacts.

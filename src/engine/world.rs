@@ -34,7 +34,6 @@ pub struct World {
     body: HumanBody,
     surface: SurfaceBodies,
     drive: Option<BeltDrive>,
-    pin: Option<ImpulseJointHandle>,
     layout: Layout,
     model: Model,
     front: Side,
@@ -56,6 +55,151 @@ pub struct World {
     joint_damping: [f64; 7],
     /// The damping torque each joint applied over the last step (mean), N·m.
     damping_torques: [f64; 7],
+}
+
+/// The surface's contact material must be usable: 0 ≤ e ≤ 1, finite μ ≥ 0.
+fn check_material(surface: &SurfaceSpec) -> Result<()> {
+    if !(0.0..=1.0).contains(&surface.restitution) || !surface.friction.is_finite() {
+        return Err(Error::Engine(format!(
+            "contact material e = {}, μ = {}: need 0 ≤ e ≤ 1 and a finite μ ≥ 0",
+            surface.restitution, surface.friction
+        )));
+    }
+    if surface.friction < 0.0 {
+        return Err(Error::Engine(format!(
+            "friction μ = {} must be ≥ 0",
+            surface.friction
+        )));
+    }
+    Ok(())
+}
+
+/// An empty rapier world with the gravity, time step and solver sweeps of `settings`.
+fn physics_with(settings: &EngineSettings) -> PhysicsWorld {
+    let mut physics = PhysicsWorld::new();
+    physics.gravity = to_glam(settings.gravity_m_per_s2);
+    let params = &mut physics.integration_parameters;
+    params.dt = settings.dt_s;
+    params.num_solver_iterations = settings.substeps;
+    params.num_internal_pgs_iterations = settings.pgs_iterations;
+    params.num_internal_stabilization_iterations = settings.relax_iterations;
+    params.friction_in_bias_pass = settings.friction_in_bias_pass;
+    params.contact_recycling = settings.contact_recycling;
+    if !settings.ccd {
+        params.max_ccd_substeps = 0;
+    }
+    physics
+}
+
+/// The material of each foot's contact spheres: the surface's, except the support ball's
+/// friction under [`SupportHold::Friction`].
+fn foot_materials(
+    surface: &SurfaceSpec,
+    hold: SupportHold,
+    support: Side,
+) -> impl Fn(Side, FootPoint) -> ContactMaterial {
+    let surface_material = ContactMaterial {
+        friction: surface.friction,
+        restitution: surface.restitution,
+    };
+    move |side: Side, point: FootPoint| match (hold, side, point) {
+        (SupportHold::Friction(mu), s, FootPoint::Ball) if s == support => ContactMaterial {
+            friction: mu,
+            restitution: surface_material.restitution,
+        },
+        _ => surface_material,
+    }
+}
+
+/// The driven belt's contact hooks (the conveyor velocity); none on other surfaces.
+fn conveyor_hooks(surface: &SurfaceSpec, bodies: &SurfaceBodies) -> ConveyorHooks {
+    match surface.kind {
+        Surface::BeltKinematic => ConveyorHooks {
+            belt: Some(bodies.collider),
+            velocity: Vector::new(surface.belt_speed_m_per_s, 0.0),
+        },
+        _ => ConveyorHooks::none(),
+    }
+}
+
+/// The inertial belt's speed drive; none on other surfaces.
+fn belt_drive(surface: &SurfaceSpec, settings: &EngineSettings) -> Option<BeltDrive> {
+    match surface.kind {
+        Surface::BeltInertial { mass_kg } => Some(BeltDrive::new(
+            settings.drive,
+            mass_kg,
+            surface.belt_speed_m_per_s,
+        )),
+        _ => None,
+    }
+}
+
+/// Pins the support ball to the surface with a revolute joint (on the driven belt, to a
+/// kinematic carrier moving with it) and takes the ball's contact sphere out of contacts.
+fn pin_support_ball(
+    physics: &mut PhysicsWorld,
+    body: &HumanBody,
+    model: &Model,
+    support: Side,
+    surface: &SurfaceSpec,
+    bodies: &SurfaceBodies,
+) {
+    let ball_world = body.point_world(physics, SegmentId::Foot(support), model.ball_local());
+    let (anchor_body, anchor_local) = match surface.kind {
+        Surface::Ground => (bodies.fixed, ball_world),
+        Surface::BeltKinematic => {
+            let carrier = physics.bodies.insert(
+                RigidBodyBuilder::kinematic_velocity_based()
+                    .translation(to_glam(ball_world))
+                    .linvel(Vector::new(surface.belt_speed_m_per_s, 0.0))
+                    .build(),
+            );
+            (carrier, Vector2::zeros())
+        }
+        Surface::BeltInertial { .. } => (
+            bodies.belt.expect("an inertial belt has a body"),
+            ball_world,
+        ),
+    };
+    let joint = RevoluteJointBuilder::new()
+        .local_anchor1(to_glam(anchor_local))
+        .local_anchor2(to_glam(model.ball_local()))
+        .contacts_enabled(false)
+        .build();
+    body.set_contact_enabled(physics, support, FootPoint::Ball, false);
+    physics.impulse_joints.insert(
+        anchor_body,
+        body.bodies[SegmentId::Foot(support).index()],
+        joint,
+        true,
+    );
+}
+
+/// The generalized coordinates: the trunk's three, each joint's angle at its multibody index,
+/// then the belt's position when `with_belt`.
+fn coordinate_layout(body: &HumanBody, physics: &PhysicsWorld, with_belt: bool) -> Layout {
+    let mb = body.multibody(physics);
+    let mut names = vec!["trunk_vx".to_string(), "trunk_vy".into(), "trunk_w".into()];
+    names.resize(mb.ndofs(), String::new());
+    let mut joint = [None; 7];
+    for segment in SegmentId::ALL {
+        if let Some(name) = segment.joint_name() {
+            let link = mb.link(body.links[segment.index()]).expect("link exists");
+            names[link.assembly_id()] = name;
+            joint[segment.index()] = Some(link.assembly_id());
+        }
+    }
+    let human_dof = names.len();
+    let belt = with_belt.then(|| {
+        names.push("belt_x".into());
+        human_dof
+    });
+    Layout {
+        names,
+        joint,
+        belt,
+        human_dof,
+    }
 }
 
 impl World {
@@ -85,134 +229,29 @@ impl World {
     ) -> Result<World> {
         check_settings(settings)?;
         check_posture(model, posture)?;
-        if !(0.0..=1.0).contains(&surface.restitution) || !surface.friction.is_finite() {
-            return Err(Error::Engine(format!(
-                "contact material e = {}, μ = {}: need 0 ≤ e ≤ 1 and a finite μ ≥ 0",
-                surface.restitution, surface.friction
-            )));
-        }
-        if surface.friction < 0.0 {
-            return Err(Error::Engine(format!(
-                "friction μ = {} must be ≥ 0",
-                surface.friction
-            )));
-        }
+        check_material(surface)?;
         let support = front.other();
-        let mut physics = PhysicsWorld::new();
-        physics.gravity = to_glam(settings.gravity_m_per_s2);
-        let params = &mut physics.integration_parameters;
-        params.dt = settings.dt_s;
-        params.num_solver_iterations = settings.substeps;
-        params.num_internal_pgs_iterations = settings.pgs_iterations;
-        params.num_internal_stabilization_iterations = settings.relax_iterations;
-        params.friction_in_bias_pass = settings.friction_in_bias_pass;
-        params.contact_recycling = settings.contact_recycling;
-        if !settings.ccd {
-            params.max_ccd_substeps = 0;
-        }
-
+        let mut physics = physics_with(settings);
         let placement = Placement::new(model, posture, front);
-        let surface_material = ContactMaterial {
-            friction: surface.friction,
-            restitution: surface.restitution,
-        };
-        let material = |side: Side, point: FootPoint| match (settings.support, side, point) {
-            (SupportHold::Friction(mu), s, FootPoint::Ball) if s == support => ContactMaterial {
-                friction: mu,
-                restitution: surface.restitution,
-            },
-            _ => surface_material,
-        };
         let body = HumanBody::build(
             &mut physics,
             model,
             &placement,
             settings.contact_radius_m,
-            material,
+            foot_materials(surface, settings.support, support),
         )?;
         let surface_bodies =
             SurfaceBodies::build(&mut physics, surface.kind, surface.belt_speed_m_per_s)?;
-        let hooks = match surface.kind {
-            Surface::BeltKinematic => ConveyorHooks {
-                belt: Some(surface_bodies.collider),
-                velocity: Vector::new(surface.belt_speed_m_per_s, 0.0),
-            },
-            _ => ConveyorHooks::none(),
-        };
-        let drive = match surface.kind {
-            Surface::BeltInertial { mass_kg } => Some(BeltDrive::new(
-                settings.drive,
-                mass_kg,
-                surface.belt_speed_m_per_s,
-            )),
-            _ => None,
-        };
-
-        let pin = match settings.support {
-            SupportHold::Pin => {
-                let ball_world =
-                    body.point_world(&physics, SegmentId::Foot(support), model.ball_local());
-                let (anchor_body, anchor_local) = match surface.kind {
-                    Surface::Ground => (surface_bodies.fixed, ball_world),
-                    Surface::BeltKinematic => {
-                        let carrier = physics.bodies.insert(
-                            RigidBodyBuilder::kinematic_velocity_based()
-                                .translation(to_glam(ball_world))
-                                .linvel(Vector::new(surface.belt_speed_m_per_s, 0.0))
-                                .build(),
-                        );
-                        (carrier, Vector2::zeros())
-                    }
-                    Surface::BeltInertial { .. } => (
-                        surface_bodies.belt.expect("an inertial belt has a body"),
-                        ball_world,
-                    ),
-                };
-                let joint = RevoluteJointBuilder::new()
-                    .local_anchor1(to_glam(anchor_local))
-                    .local_anchor2(to_glam(model.ball_local()))
-                    .contacts_enabled(false)
-                    .build();
-                body.set_contact_enabled(&mut physics, support, FootPoint::Ball, false);
-                Some(physics.impulse_joints.insert(
-                    anchor_body,
-                    body.bodies[SegmentId::Foot(support).index()],
-                    joint,
-                    true,
-                ))
-            }
-            SupportHold::Surface | SupportHold::Friction(_) => None,
-        };
-
-        let mb = body.multibody(&physics);
-        let mut names = vec!["trunk_vx".to_string(), "trunk_vy".into(), "trunk_w".into()];
-        names.resize(mb.ndofs(), String::new());
-        let mut joint = [None; 7];
-        for segment in SegmentId::ALL {
-            if let Some(name) = segment.joint_name() {
-                let link = mb.link(body.links[segment.index()]).expect("link exists");
-                names[link.assembly_id()] = name;
-                joint[segment.index()] = Some(link.assembly_id());
-            }
+        if settings.support == SupportHold::Pin {
+            pin_support_ball(&mut physics, &body, model, support, surface, &surface_bodies);
         }
-        let human_dof = names.len();
-        let belt = surface_bodies.belt.map(|_| {
-            names.push("belt_x".into());
-            human_dof
-        });
-        let layout = Layout {
-            names,
-            joint,
-            belt,
-            human_dof,
-        };
+        let layout = coordinate_layout(&body, &physics, surface_bodies.belt.is_some());
         let mut world = World {
+            hooks: conveyor_hooks(surface, &surface_bodies),
+            drive: belt_drive(surface, settings),
             physics,
-            hooks,
             body,
             surface: surface_bodies,
-            drive,
-            pin,
             layout,
             model: model.clone(),
             front,
@@ -493,11 +532,6 @@ impl World {
     /// The generalized coordinate layout.
     pub fn layout(&self) -> &Layout {
         &self.layout
-    }
-
-    /// Whether the support ball is pinned.
-    pub fn support_pinned(&self) -> bool {
-        self.pin.is_some()
     }
 
     /// Generalized velocity (see [`Layout`]).
