@@ -125,22 +125,7 @@ pub fn friction_sweep_ratio(k: &[[f64; 2]; 2], mu: f64) -> f64 {
 
 /// Runs the cross-check of `scenario` for every time step of `options`.
 pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<CrossCheck> {
-    if options.dts_s.is_empty() {
-        return Err(Error::Argument {
-            argument: "dt".into(),
-            value: "[]".into(),
-            reason: "give at least one time step".into(),
-        });
-    }
-    for &dt in &options.dts_s {
-        if !dt.is_finite() || dt <= 0.0 || dt > 0.01 {
-            return Err(Error::Argument {
-                argument: "dt".into(),
-                value: dt.to_string(),
-                reason: "a time step in (0, 0.01] s".into(),
-            });
-        }
-    }
+    check_time_steps(&options.dts_s)?;
     let mut closed_scenario = scenario.clone();
     closed_scenario.laws = Law::ALL.to_vec();
     let analysis = analyse(&closed_scenario);
@@ -151,28 +136,16 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         Error::Engine(message)
             if sliding && sweep_ratio >= 1.0 && message.starts_with("no impact") =>
         {
-            Error::Engine(format!(
-                "no impact: the heel touches the surface but carried no impulse in the first \
-                 step. The engine law slides here and μ·|K_nt|/K_nn = {sweep_ratio:.3} ≥ 1: \
-                 rapier's normal-then-friction sweep diverges on this contact (each friction \
-                 solve undoes more normal impulse than the normal solve put in), so no sweep \
-                 count resolves the impact, and an even count ends it with no heel impulse at \
-                 all. Lower μ below K_nn/|K_nt| = {:.3}, or give the heel a velocity at which it \
-                 sticks",
-                analysis.delassus[1][1] / analysis.delassus[1][0].abs()
-            ))
+            divergent_sweep(sweep_ratio, &analysis.delassus)
         }
         other => other,
     };
     let v_rel = scenario.relative_heel_velocity();
-    let frictionless = scenario.friction == 0.0;
     let support_cf = laws["engine"].internal["support_contact"].vector;
-    let pulls = support_cf[1] < 0.0;
     let settings = EngineSettings {
         gravity_m_per_s2: Vector2::zeros(),
         ..options.settings
     };
-
     let mut entries = Vec::new();
     for &dt in &options.dts_s {
         let run_settings = EngineSettings {
@@ -180,35 +153,121 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
             ..settings
         };
         let engine = measure(scenario, &run_settings, options.window_steps).map_err(diagnose)?;
-        let unilateral = match settings.support {
+        let unilateral_support = match settings.support {
             SupportHold::Pin => {
-                let side = EngineSettings {
-                    support: SupportHold::Surface,
-                    ..run_settings
-                };
-                let m = measure(scenario, &side, options.window_steps).map_err(diagnose)?;
-                Some(Unilateral {
-                    support_friction: scenario.friction,
-                    heel_impulse: m.heel_impulse,
-                    support_impulse: m.support_impulse,
-                    support_ball_velocity_after_relative: m.support_ball_velocity_after_relative,
-                    lifts: lifts(&m, v_rel),
-                    slides: slides(&m, v_rel),
-                    sinks: sinks(&m, v_rel),
-                })
+                Some(unilateral(scenario, &run_settings, options.window_steps).map_err(diagnose)?)
             }
             SupportHold::Surface | SupportHold::Friction(_) => None,
         };
+        let frictionless = scenario.friction == 0.0;
         let comparison = rows(&laws, &engine, v_rel.y, scenario.restitution, frictionless);
         entries.push(Entry {
             dt_s: dt,
             closed_form: laws.clone(),
             engine,
-            unilateral_support: unilateral,
+            unilateral_support,
             comparison,
         });
     }
+    let mut notes = law_notes(
+        scenario,
+        &laws,
+        sliding,
+        sweep_ratio,
+        settings.relax_iterations,
+    );
+    notes.push(support_note(settings.support, support_cf, &entries, v_rel));
+    notes.push(
+        "rapier's end-of-step restitution pass drives only the bouncing contacts: the support is \
+         not re-solved in it, so the restitution impulse uses the heel's normal mobility with the \
+         support free, and the support hold takes up the ball's resulting velocity in the next \
+         step (hence the two-step window)"
+            .into(),
+    );
+    Ok(CrossCheck {
+        scenario: scenario.file.display().to_string(),
+        surface: scenario.surface,
+        restitution: scenario.restitution,
+        friction: scenario.friction,
+        heel_velocity_relative_m_per_s: [v_rel.x, v_rel.y],
+        method: Method::of(scenario, &settings, options.window_steps),
+        closed_form_support_impulse: support_cf,
+        closed_form_support_pulls: support_cf[1] < 0.0,
+        friction_sweep_ratio: sweep_ratio,
+        notes,
+        entries,
+    })
+}
 
+/// Every time step must be finite and in (0, 0.01] s, and at least one given.
+fn check_time_steps(dts_s: &[f64]) -> Result<()> {
+    if dts_s.is_empty() {
+        return Err(Error::Argument {
+            argument: "dt".into(),
+            value: "[]".into(),
+            reason: "give at least one time step".into(),
+        });
+    }
+    for &dt in dts_s {
+        if !dt.is_finite() || dt <= 0.0 || dt > 0.01 {
+            return Err(Error::Argument {
+                argument: "dt".into(),
+                value: dt.to_string(),
+                reason: "a time step in (0, 0.01] s".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The error for an impact lost to a diverging normal-then-friction sweep
+/// (μ·|K_nt|/K_nn = `sweep_ratio` ≥ 1 on the heel's Delassus matrix `k`).
+fn divergent_sweep(sweep_ratio: f64, k: &[[f64; 2]; 2]) -> Error {
+    Error::Engine(format!(
+        "no impact: the heel touches the surface but carried no impulse in the first \
+         step. The engine law slides here and μ·|K_nt|/K_nn = {sweep_ratio:.3} ≥ 1: \
+         rapier's normal-then-friction sweep diverges on this contact (each friction \
+         solve undoes more normal impulse than the normal solve put in), so no sweep \
+         count resolves the impact, and an even count ends it with no heel impulse at \
+         all. Lower μ below K_nn/|K_nt| = {:.3}, or give the heel a velocity at which it \
+         sticks",
+        k[1][1] / k[1][0].abs()
+    ))
+}
+
+/// The same impact with the support ball on a unilateral contact (the surface's friction)
+/// instead of the pin.
+fn unilateral(
+    scenario: &Scenario,
+    pinned: &EngineSettings,
+    window_steps: usize,
+) -> Result<Unilateral> {
+    let side = EngineSettings {
+        support: SupportHold::Surface,
+        ..*pinned
+    };
+    let m = measure(scenario, &side, window_steps)?;
+    let v_rel = scenario.relative_heel_velocity();
+    Ok(Unilateral {
+        support_friction: scenario.friction,
+        heel_impulse: m.heel_impulse,
+        support_impulse: m.support_impulse,
+        support_ball_velocity_after_relative: m.support_ball_velocity_after_relative,
+        lifts: lifts(&m, v_rel),
+        slides: slides(&m, v_rel),
+        sinks: sinks(&m, v_rel),
+    })
+}
+
+/// The notes on the laws: the paper law's difference from the engine law, the engine law's
+/// regime, and on a sliding heel the sweep's convergence factor.
+fn law_notes(
+    scenario: &Scenario,
+    laws: &BTreeMap<String, LawResult>,
+    sliding: bool,
+    sweep_ratio: f64,
+    relax_iterations: usize,
+) -> Vec<String> {
     let mut notes = Vec::new();
     let paper = &laws["paper"].external;
     let eng = &laws["engine"].external;
@@ -233,18 +292,28 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
                     .to_string()
             } else {
                 format!(
-                    " ({} relax sweeps per substep here; on the default posture at μ = 0.8, \
-                     ratio 0.62, 4 sweeps leave 1.5 % and 8 or more 0.2 %)",
-                    settings.relax_iterations
+                    " ({relax_iterations} relax sweeps per substep here; on the default posture at \
+                     μ = 0.8, ratio 0.62, 4 sweeps leave 1.5 % and 8 or more 0.2 %)"
                 )
             }
         ));
     }
-    match settings.support {
-        SupportHold::Pin => notes.push(format!(
+    notes
+}
+
+/// The note on the support hold: the pin and whether the closed form's support impulse
+/// (`support_cf`, N·s) pulls, or whether the unilateral support lifted or slid.
+fn support_note(
+    hold: SupportHold,
+    support_cf: Xy,
+    entries: &[Entry],
+    v_rel: Vector2<f64>,
+) -> String {
+    match hold {
+        SupportHold::Pin => format!(
             "support ball pinned (revolute joint to the surface body), as the closed form holds it; \
              the pin's impulse is the body's total momentum change minus the heel impulse{}",
-            if pulls {
+            if support_cf[1] < 0.0 {
                 format!(
                     ". The closed form's support impulse pulls the ball down ({:.4} N·s normal): a \
                      unilateral contact cannot, see `unilateral_support`",
@@ -253,11 +322,11 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
             } else {
                 String::new()
             }
-        )),
+        ),
         SupportHold::Surface | SupportHold::Friction(_) => {
             let lifted = entries.iter().any(|e| lifts(&e.engine, v_rel));
             let slid = entries.iter().any(|e| slides(&e.engine, v_rel));
-            notes.push(format!(
+            format!(
                 "support ball on a unilateral contact{}{}",
                 if lifted {
                     format!(
@@ -274,34 +343,25 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
                 } else {
                     ""
                 }
-            ));
+            )
         }
     }
-    notes.push(
-        "rapier's end-of-step restitution pass drives only the bouncing contacts: the support is \
-         not re-solved in it, so the restitution impulse uses the heel's normal mobility with the \
-         support free, and the support hold takes up the ball's resulting velocity in the next \
-         step (hence the two-step window)"
-            .into(),
-    );
+}
 
-    let hold = match settings.support {
-        SupportHold::Pin => "pin (revolute joint)".to_string(),
-        SupportHold::Surface => format!("contact, μ = {}", scenario.friction),
-        SupportHold::Friction(mu) => format!("contact, μ = {mu}"),
-    };
-    Ok(CrossCheck {
-        scenario: scenario.file.display().to_string(),
-        surface: scenario.surface,
-        restitution: scenario.restitution,
-        friction: scenario.friction,
-        heel_velocity_relative_m_per_s: [v_rel.x, v_rel.y],
-        method: Method {
+impl Method {
+    /// The method of a run at `settings` with a window of `window_steps`.
+    fn of(scenario: &Scenario, settings: &EngineSettings, window_steps: usize) -> Method {
+        let support_hold = match settings.support {
+            SupportHold::Pin => "pin (revolute joint)".to_string(),
+            SupportHold::Surface => format!("contact, μ = {}", scenario.friction),
+            SupportHold::Friction(mu) => format!("contact, μ = {mu}"),
+        };
+        Method {
             gravity: "off (no weight in the window; the body starts in free flight at the \
                       scenario's velocity)"
                 .into(),
-            support_hold: hold,
-            window_steps: options.window_steps,
+            support_hold,
+            window_steps,
             substeps: settings.substeps,
             pgs_iterations: settings.pgs_iterations,
             relax_iterations: settings.relax_iterations,
@@ -314,13 +374,8 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
                                steps and extrapolated back to the impact instant with its own \
                                post-impact rate: Q(0+) = Q(n) - n (Q(n+1) - Q(n))"
                 .into(),
-        },
-        closed_form_support_impulse: support_cf,
-        closed_form_support_pulls: pulls,
-        friction_sweep_ratio: sweep_ratio,
-        notes,
-        entries,
-    })
+        }
+    }
 }
 
 fn lifts(m: &EngineMeasurement, v_rel: Vector2<f64>) -> bool {

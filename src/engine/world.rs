@@ -243,7 +243,14 @@ impl World {
         let surface_bodies =
             SurfaceBodies::build(&mut physics, surface.kind, surface.belt_speed_m_per_s)?;
         if settings.support == SupportHold::Pin {
-            pin_support_ball(&mut physics, &body, model, support, surface, &surface_bodies);
+            pin_support_ball(
+                &mut physics,
+                &body,
+                model,
+                support,
+                surface,
+                &surface_bodies,
+            );
         }
         let layout = coordinate_layout(&body, &physics, surface_bodies.belt.is_some());
         let mut world = World {

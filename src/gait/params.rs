@@ -255,38 +255,34 @@ impl Gait {
         Ok(gait)
     }
 
-    /// Checks every value; the error names the field and the value.
+    /// Checks every value, table by table; the error names the field and the value.
     pub fn validate(&self, file: &Path) -> Result<()> {
-        let positive = |field: &str, v: f64| require_positive(file, field, v);
-        let non_negative = |field: &str, v: f64| require_non_negative(file, field, v);
-        let angle = |field: String, v: f64| -> Result<()> {
-            if !v.is_finite() || v.abs() > 180.0 {
-                return Err(Error::invalid(
-                    file,
-                    field,
-                    v,
-                    "must be an angle within ±180°",
-                ));
+        self.check_cycle(file)?;
+        match &self.states {
+            Some(states) => states.check(file)?,
+            None => {
+                check_percent_curve(file, "hip_deg", &self.hip_deg)?;
+                check_percent_curve(file, "knee_deg", &self.knee_deg)?;
+                check_percent_curve(file, "ankle_deg", &self.ankle_deg)?;
             }
-            Ok(())
-        };
-        let percent = |field: &str, v: f64| -> Result<()> {
-            if !v.is_finite() || !(0.0..=100.0).contains(&v) {
-                return Err(Error::invalid(
-                    file,
-                    field,
-                    v,
-                    "must be a percent in [0, 100]",
-                ));
-            }
-            Ok(())
-        };
-        positive("speed_m_per_s", self.speed_m_per_s)?;
-        positive("cycle_period_s", self.cycle_period_s)?;
-        positive("reference_speed_m_per_s", self.reference_speed_m_per_s)?;
-        non_negative("period_speed_exponent", self.period_speed_exponent)?;
-        percent("toe_off_percent", self.toe_off_percent)?;
-        percent("min_strike_percent", self.min_strike_percent)?;
+        }
+        self.gains.check(file)?;
+        self.torque_limits.check(file)?;
+        self.balance.check(file)
+    }
+
+    /// The top-level values: speed, period and its speed scaling, percents, trunk lean.
+    fn check_cycle(&self, file: &Path) -> Result<()> {
+        require_positive(file, "speed_m_per_s", self.speed_m_per_s)?;
+        require_positive(file, "cycle_period_s", self.cycle_period_s)?;
+        require_positive(
+            file,
+            "reference_speed_m_per_s",
+            self.reference_speed_m_per_s,
+        )?;
+        require_non_negative(file, "period_speed_exponent", self.period_speed_exponent)?;
+        check_percent(file, "toe_off_percent", self.toe_off_percent)?;
+        check_percent(file, "min_strike_percent", self.min_strike_percent)?;
         if !self.trunk_lean_deg.is_finite() || self.trunk_lean_deg.abs() > 45.0 {
             return Err(Error::invalid(
                 file,
@@ -295,155 +291,6 @@ impl Gait {
                 "must be within ±45°",
             ));
         }
-        let curves: &[(&str, &Curve)] = if self.states.is_some() {
-            &[]
-        } else {
-            &[
-                ("hip_deg", &self.hip_deg),
-                ("knee_deg", &self.knee_deg),
-                ("ankle_deg", &self.ankle_deg),
-            ]
-        };
-        if let Some(st) = &self.states {
-            positive("states.early_s", st.early_s)?;
-            non_negative("states.min_swing_s", st.min_swing_s)?;
-            non_negative("states.max_lean_change_deg", st.max_lean_change_deg)?;
-            for (name, v) in [
-                ("states.speed_gain", st.speed_gain),
-                ("states.lean_gain", st.lean_gain),
-                ("states.lean_integral_gain", st.lean_integral_gain),
-            ] {
-                if !v.is_finite() {
-                    return Err(Error::invalid(file, name, v, "must be finite"));
-                }
-            }
-            non_negative("states.late_s", st.late_s)?;
-            let mut states = vec![("early", st.early), ("late", st.late)];
-            if let Some(t) = st.terminal {
-                positive("states.late_s", st.late_s)?;
-                states.push(("terminal", t));
-            }
-            for (state, t) in states {
-                for (name, v) in [
-                    ("c_d", t.c_d),
-                    ("c_v", t.c_v),
-                    ("swing_hip_deg", t.swing_hip_deg),
-                    ("swing_knee_deg", t.swing_knee_deg),
-                    ("swing_ankle_deg", t.swing_ankle_deg),
-                    ("stance_knee_deg", t.stance_knee_deg),
-                    ("stance_ankle_deg", t.stance_ankle_deg),
-                ] {
-                    angle(format!("states.{state}.{name}"), v)?;
-                }
-            }
-            non_negative("states.push_off_s", st.push_off_s)?;
-            match &st.push_off {
-                Some(po) => {
-                    for (name, v) in [
-                        ("hip_deg", po.hip_deg),
-                        ("knee_deg", po.knee_deg),
-                        ("ankle_deg", po.ankle_deg),
-                    ] {
-                        angle(format!("states.push_off.{name}"), v)?;
-                    }
-                    non_negative("states.push_off.hip_gain_scale", po.hip_gain_scale)?;
-                    if !(0.0..=1.0).contains(&po.torso_share) {
-                        return Err(Error::invalid(
-                            file,
-                            "states.push_off.torso_share",
-                            po.torso_share,
-                            "must be a fraction in [0, 1]",
-                        ));
-                    }
-                }
-                None if st.push_off_s > 0.0 => {
-                    return Err(Error::invalid(
-                        file,
-                        "states.push_off_s",
-                        st.push_off_s,
-                        "a double-support phase needs a [states.push_off] table of targets",
-                    ));
-                }
-                None => {}
-            }
-            if let Some(sc) = &st.curves {
-                validate_time_curve(file, "states.curves.stance_knee_deg", &sc.stance_knee_deg)?;
-                validate_time_curve(file, "states.curves.stance_ankle_deg", &sc.stance_ankle_deg)?;
-                if let Some(c) = &sc.swing_ankle_deg {
-                    validate_time_curve(file, "states.curves.swing_ankle_deg", c)?;
-                }
-                if let Some(c) = &sc.swing_knee_deg {
-                    validate_time_curve(file, "states.curves.swing_knee_deg", c)?;
-                }
-            }
-        }
-        for &(field, curve) in curves {
-            if curve.len() < 2 {
-                return Err(Error::invalid(
-                    file,
-                    field,
-                    format!("{} points", curve.len()),
-                    "a curve needs at least two [percent, degrees] points",
-                ));
-            }
-            for (i, w) in curve.windows(2).enumerate() {
-                if w[1][0] <= w[0][0] || w[1][0].is_nan() {
-                    return Err(Error::invalid(
-                        file,
-                        format!("{field}[{}]", i + 1),
-                        format!("[{}, {}]", w[1][0], w[1][1]),
-                        "percents must increase strictly",
-                    ));
-                }
-            }
-            for (i, p) in curve.iter().enumerate() {
-                percent(&format!("{field}[{i}][0]"), p[0])?;
-                if !p[1].is_finite() || p[1].abs() > 180.0 {
-                    return Err(Error::invalid(
-                        file,
-                        format!("{field}[{i}][1]"),
-                        p[1],
-                        "must be an angle within ±180°",
-                    ));
-                }
-            }
-        }
-        let g = &self.gains;
-        for (name, pd) in [
-            ("gains.torso", g.torso),
-            ("gains.swing_hip", g.swing_hip),
-            ("gains.knee", g.knee),
-            ("gains.ankle", g.ankle),
-        ]
-        .into_iter()
-        .chain(
-            [
-                ("gains.swing_knee", g.swing_knee),
-                ("gains.swing_ankle", g.swing_ankle),
-                ("gains.stance_knee", g.stance_knee),
-                ("gains.stance_ankle", g.stance_ankle),
-            ]
-            .into_iter()
-            .filter_map(|(name, pd)| pd.map(|pd| (name, pd))),
-        ) {
-            non_negative(&format!("{name}.kp"), pd.kp)?;
-            non_negative(&format!("{name}.kd"), pd.kd)?;
-        }
-        let l = &self.torque_limits;
-        positive("torque_limits.hip_n_m", l.hip_n_m)?;
-        positive("torque_limits.knee_n_m", l.knee_n_m)?;
-        positive("torque_limits.ankle_n_m", l.ankle_n_m)?;
-        let b = &self.balance;
-        for (name, v) in [("balance.c_d", b.c_d), ("balance.c_v", b.c_v)] {
-            if !v.is_finite() {
-                return Err(Error::invalid(file, name, v, "must be finite"));
-            }
-        }
-        non_negative("balance.position_gain_per_s", b.position_gain_per_s)?;
-        non_negative(
-            "balance.max_position_correction_m_per_s",
-            b.max_position_correction_m_per_s,
-        )?;
         Ok(())
     }
 
@@ -452,6 +299,222 @@ impl Gait {
         self.cycle_period_s
             * (self.reference_speed_m_per_s / speed).powf(self.period_speed_exponent)
     }
+}
+
+impl States {
+    /// The `[states]` table: times, lean feedback, each state's targets, the push-off phase and
+    /// the stance and swing curves.
+    fn check(&self, file: &Path) -> Result<()> {
+        require_positive(file, "states.early_s", self.early_s)?;
+        require_non_negative(file, "states.min_swing_s", self.min_swing_s)?;
+        require_non_negative(file, "states.max_lean_change_deg", self.max_lean_change_deg)?;
+        for (name, v) in [
+            ("states.speed_gain", self.speed_gain),
+            ("states.lean_gain", self.lean_gain),
+            ("states.lean_integral_gain", self.lean_integral_gain),
+        ] {
+            check_finite(file, name, v)?;
+        }
+        require_non_negative(file, "states.late_s", self.late_s)?;
+        if self.terminal.is_some() {
+            require_positive(file, "states.late_s", self.late_s)?;
+        }
+        self.early.check(file, "early")?;
+        self.late.check(file, "late")?;
+        if let Some(t) = self.terminal {
+            t.check(file, "terminal")?;
+        }
+        require_non_negative(file, "states.push_off_s", self.push_off_s)?;
+        match &self.push_off {
+            Some(po) => po.check(file)?,
+            None if self.push_off_s > 0.0 => {
+                return Err(Error::invalid(
+                    file,
+                    "states.push_off_s",
+                    self.push_off_s,
+                    "a double-support phase needs a [states.push_off] table of targets",
+                ));
+            }
+            None => {}
+        }
+        if let Some(sc) = &self.curves {
+            sc.check(file)?;
+        }
+        Ok(())
+    }
+}
+
+impl StateTargets {
+    /// The `[states.STATE]` table: every feedback gain and target an angle within ±180°.
+    fn check(&self, file: &Path, state: &str) -> Result<()> {
+        for (name, v) in [
+            ("c_d", self.c_d),
+            ("c_v", self.c_v),
+            ("swing_hip_deg", self.swing_hip_deg),
+            ("swing_knee_deg", self.swing_knee_deg),
+            ("swing_ankle_deg", self.swing_ankle_deg),
+            ("stance_knee_deg", self.stance_knee_deg),
+            ("stance_ankle_deg", self.stance_ankle_deg),
+        ] {
+            check_angle(file, format!("states.{state}.{name}"), v)?;
+        }
+        Ok(())
+    }
+}
+
+impl PushOffTargets {
+    /// The `[states.push_off]` table: targets within ±180°, a gain scale ≥ 0, a torso share in
+    /// [0, 1].
+    fn check(&self, file: &Path) -> Result<()> {
+        for (name, v) in [
+            ("hip_deg", self.hip_deg),
+            ("knee_deg", self.knee_deg),
+            ("ankle_deg", self.ankle_deg),
+        ] {
+            check_angle(file, format!("states.push_off.{name}"), v)?;
+        }
+        require_non_negative(file, "states.push_off.hip_gain_scale", self.hip_gain_scale)?;
+        if !(0.0..=1.0).contains(&self.torso_share) {
+            return Err(Error::invalid(
+                file,
+                "states.push_off.torso_share",
+                self.torso_share,
+                "must be a fraction in [0, 1]",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl StateCurves {
+    /// The `[states.curves]` table: each curve over the time since the strike.
+    fn check(&self, file: &Path) -> Result<()> {
+        validate_time_curve(file, "states.curves.stance_knee_deg", &self.stance_knee_deg)?;
+        validate_time_curve(
+            file,
+            "states.curves.stance_ankle_deg",
+            &self.stance_ankle_deg,
+        )?;
+        if let Some(c) = &self.swing_ankle_deg {
+            validate_time_curve(file, "states.curves.swing_ankle_deg", c)?;
+        }
+        if let Some(c) = &self.swing_knee_deg {
+            validate_time_curve(file, "states.curves.swing_knee_deg", c)?;
+        }
+        Ok(())
+    }
+}
+
+impl Gains {
+    /// The `[gains]` table: every kp and kd given ≥ 0.
+    fn check(&self, file: &Path) -> Result<()> {
+        let required = [
+            ("gains.torso", self.torso),
+            ("gains.swing_hip", self.swing_hip),
+            ("gains.knee", self.knee),
+            ("gains.ankle", self.ankle),
+        ];
+        let per_role = [
+            ("gains.swing_knee", self.swing_knee),
+            ("gains.swing_ankle", self.swing_ankle),
+            ("gains.stance_knee", self.stance_knee),
+            ("gains.stance_ankle", self.stance_ankle),
+        ];
+        let given = per_role
+            .into_iter()
+            .filter_map(|(name, pd)| pd.map(|pd| (name, pd)));
+        for (name, pd) in required.into_iter().chain(given) {
+            require_non_negative(file, &format!("{name}.kp"), pd.kp)?;
+            require_non_negative(file, &format!("{name}.kd"), pd.kd)?;
+        }
+        Ok(())
+    }
+}
+
+impl TorqueLimits {
+    /// The `[torque_limits]` table: every limit > 0, N·m.
+    fn check(&self, file: &Path) -> Result<()> {
+        require_positive(file, "torque_limits.hip_n_m", self.hip_n_m)?;
+        require_positive(file, "torque_limits.knee_n_m", self.knee_n_m)?;
+        require_positive(file, "torque_limits.ankle_n_m", self.ankle_n_m)
+    }
+}
+
+impl Balance {
+    /// The `[balance]` table: finite feedback gains, position gain and correction ≥ 0.
+    fn check(&self, file: &Path) -> Result<()> {
+        check_finite(file, "balance.c_d", self.c_d)?;
+        check_finite(file, "balance.c_v", self.c_v)?;
+        require_non_negative(
+            file,
+            "balance.position_gain_per_s",
+            self.position_gain_per_s,
+        )?;
+        require_non_negative(
+            file,
+            "balance.max_position_correction_m_per_s",
+            self.max_position_correction_m_per_s,
+        )
+    }
+}
+
+fn check_finite(file: &Path, field: &str, v: f64) -> Result<()> {
+    if !v.is_finite() {
+        return Err(Error::invalid(file, field, v, "must be finite"));
+    }
+    Ok(())
+}
+
+fn check_angle(file: &Path, field: String, v: f64) -> Result<()> {
+    if !v.is_finite() || v.abs() > 180.0 {
+        return Err(Error::invalid(
+            file,
+            field,
+            v,
+            "must be an angle within ±180°",
+        ));
+    }
+    Ok(())
+}
+
+fn check_percent(file: &Path, field: &str, v: f64) -> Result<()> {
+    if !v.is_finite() || !(0.0..=100.0).contains(&v) {
+        return Err(Error::invalid(
+            file,
+            field,
+            v,
+            "must be a percent in [0, 100]",
+        ));
+    }
+    Ok(())
+}
+
+/// A curve over the gait cycle: at least two `[percent, degrees]` points, percents in [0, 100]
+/// strictly increasing, angles within ±180°.
+fn check_percent_curve(file: &Path, field: &str, curve: &Curve) -> Result<()> {
+    if curve.len() < 2 {
+        return Err(Error::invalid(
+            file,
+            field,
+            format!("{} points", curve.len()),
+            "a curve needs at least two [percent, degrees] points",
+        ));
+    }
+    for (i, w) in curve.windows(2).enumerate() {
+        if w[1][0] <= w[0][0] || w[1][0].is_nan() {
+            return Err(Error::invalid(
+                file,
+                format!("{field}[{}]", i + 1),
+                format!("[{}, {}]", w[1][0], w[1][1]),
+                "percents must increase strictly",
+            ));
+        }
+    }
+    for (i, p) in curve.iter().enumerate() {
+        check_percent(file, &format!("{field}[{i}][0]"), p[0])?;
+        check_angle(file, format!("{field}[{i}][1]"), p[1])?;
+    }
+    Ok(())
 }
 
 /// A curve over time since an event: at least one `[seconds, degrees]` point, the first at 0 s,

@@ -172,91 +172,146 @@ pub fn evaluate_law(
     }
 }
 
-/// Runs the whole analysis of a scenario.
+/// Runs the whole analysis of a scenario: every law on the impact system with its self-checks,
+/// then the report (inputs, segments, points, measures, ellipsoids).
 pub fn analyse(scenario: &Scenario) -> Analysis {
     let system = ImpactSystem::new(&scenario.model, &scenario.posture, scenario.surface);
     let v_rel = scenario.relative_heel_velocity();
     let qd_before = system.pre_impact_velocity(v_rel);
     let ke_before = system.kinetic_energy(&qd_before);
-    let chain = &system.chain;
-    let heel_world_before = scenario.heel_velocity;
-
     let mut laws = BTreeMap::new();
-    let mut momentum_residual: f64 = 0.0;
-    let mut routes: f64 = 0.0;
-    let mut moments: f64 = 0.0;
+    let mut checks = Checks {
+        momentum_residual: 0.0,
+        internal_routes_difference: 0.0,
+        joint_moment_residual: 0.0,
+    };
     for &law in &scenario.laws {
         let out = evaluate_law(&system, law, v_rel, scenario.restitution, scenario.friction);
+        checks.include(&system, &out);
+        let result = law_result(&system, &out, scenario, &qd_before, ke_before);
+        laws.insert(law.name().to_string(), result);
+    }
+    let d = system.delassus;
+    Analysis {
+        scenario: ScenarioEcho::of(scenario),
+        segments: segment_reports(&system, scenario.front),
+        points: scenario
+            .posture
+            .points(&scenario.model)
+            .named()
+            .into_iter()
+            .map(|(n, p)| (n.to_string(), xy(p)))
+            .collect(),
+        joint_names: joint_names(scenario.front),
+        q: system.chain.q.iter().copied().collect(),
+        qd_before: qd_before.iter().copied().collect(),
+        delassus: [[d[(0, 0)], d[(0, 1)]], [d[(1, 0)], d[(1, 1)]]],
+        laws,
+        impulse_measure: Measures {
+            joints: JOINTS
+                .iter()
+                .zip(&system.internal_map)
+                .map(|(name, s)| (name.to_string(), joint_measure(s)))
+                .collect(),
+            stack: stack_measure(&system.internal_map),
+        },
+        ellipsoids: Ellipsoids::of(&system, scenario.restitution),
+        checks,
+    }
+}
+
+impl Checks {
+    /// Takes one law's residuals into the maxima: eq (4)'s momentum balance, the S-matrix route
+    /// against Newton–Euler, and each segment's angular impulse–momentum balance.
+    fn include(&mut self, system: &ImpactSystem, out: &LawOutcome) {
         let f = out.external.vector;
         let jt_f = system.heel_jacobian.transpose() * f;
         let residual = &system.mass_matrix * &out.velocity_jump - &jt_f;
-        momentum_residual =
-            momentum_residual.max(residual.amax() / jt_f.amax().max(f64::MIN_POSITIVE));
-        let ne = newton_euler_internal(&system, &out.velocity_jump, f);
+        self.momentum_residual = self
+            .momentum_residual
+            .max(residual.amax() / jt_f.amax().max(f64::MIN_POSITIVE));
+        let ne = newton_euler_internal(system, &out.velocity_jump, f);
         let scale = f.amax().max(f64::MIN_POSITIVE);
         for (a, b) in out.internal.iter().zip(&ne) {
-            routes = routes.max((a - b).amax() / scale);
+            self.internal_routes_difference =
+                self.internal_routes_difference.max((a - b).amax() / scale);
         }
-        for r in moment_residuals(&system, &out.velocity_jump, f, &out.internal) {
-            moments = moments.max(r.abs());
+        for r in moment_residuals(system, &out.velocity_jump, f, &out.internal) {
+            self.joint_moment_residual = self.joint_moment_residual.max(r.abs());
         }
-        let qd_after = &qd_before + &out.velocity_jump;
-        let dv_world = &system.heel_jacobian_world * &out.velocity_jump;
-        let internal = JOINTS
-            .iter()
-            .zip(&out.internal)
-            .map(|(name, v)| {
-                (
-                    name.to_string(),
-                    Internal {
-                        vector: xy(*v),
-                        magnitude: v.norm(),
-                    },
-                )
-            })
-            .collect();
-        laws.insert(
-            law.name().to_string(),
-            LawResult {
-                external: External {
-                    normal: f.y,
-                    tangential: f.x,
-                    vector: xy(f),
-                    magnitude: f.norm(),
-                },
-                regime: out.external.regime,
-                internal,
-                heel_velocity_after: [
-                    heel_world_before.x + dv_world[0],
-                    heel_world_before.y + dv_world[1],
-                ],
-                heel_velocity_after_relative: xy(v_rel + system.delassus * f),
-                kinetic_energy_before: ke_before,
-                kinetic_energy_after: system.kinetic_energy(&qd_after),
-                velocity_jump: out.velocity_jump.iter().copied().collect(),
-            },
-        );
     }
+}
 
-    let joint_measures = JOINTS
+/// One law's report: impulses, heel velocities after the impact and energies
+/// (`ke_before`, J, at `qd_before`).
+fn law_result(
+    system: &ImpactSystem,
+    out: &LawOutcome,
+    scenario: &Scenario,
+    qd_before: &DVector<f64>,
+    ke_before: f64,
+) -> LawResult {
+    let f = out.external.vector;
+    let qd_after = qd_before + &out.velocity_jump;
+    let dv_world = &system.heel_jacobian_world * &out.velocity_jump;
+    let internal = JOINTS
         .iter()
-        .zip(&system.internal_map)
-        .map(|(name, s)| (name.to_string(), joint_measure(s)))
+        .zip(&out.internal)
+        .map(|(name, v)| {
+            (
+                name.to_string(),
+                Internal {
+                    vector: xy(*v),
+                    magnitude: v.norm(),
+                },
+            )
+        })
         .collect();
-    let heel_points = heel_ellipsoid(&system.delassus, scenario.restitution, ELLIPSOID_SAMPLES);
-    let mut sites = BTreeMap::new();
-    for (name, s) in JOINTS.iter().zip(&system.internal_map) {
-        sites.insert(
-            name.to_string(),
-            heel_points.iter().map(|p| xy(s * p)).collect(),
-        );
+    let heel_world_before = scenario.heel_velocity;
+    LawResult {
+        external: External {
+            normal: f.y,
+            tangential: f.x,
+            vector: xy(f),
+            magnitude: f.norm(),
+        },
+        regime: out.external.regime,
+        internal,
+        heel_velocity_after: [
+            heel_world_before.x + dv_world[0],
+            heel_world_before.y + dv_world[1],
+        ],
+        heel_velocity_after_relative: xy(scenario.relative_heel_velocity() + system.delassus * f),
+        kinetic_energy_before: ke_before,
+        kinetic_energy_after: system.kinetic_energy(&qd_after),
+        velocity_jump: out.velocity_jump.iter().copied().collect(),
     }
-    sites.insert(
-        "front_heel".to_string(),
-        heel_points.iter().map(|p| xy(*p)).collect(),
-    );
+}
 
-    let front = scenario.front;
+impl Ellipsoids {
+    /// Eq (24)'s boundary points of the heel's ellipsoid at restitution `e` and each joint's.
+    fn of(system: &ImpactSystem, e: f64) -> Ellipsoids {
+        let heel_points = heel_ellipsoid(&system.delassus, e, ELLIPSOID_SAMPLES);
+        let mut sites = BTreeMap::new();
+        for (name, s) in JOINTS.iter().zip(&system.internal_map) {
+            sites.insert(
+                name.to_string(),
+                heel_points.iter().map(|p| xy(s * p)).collect(),
+            );
+        }
+        sites.insert(
+            "front_heel".to_string(),
+            heel_points.iter().map(|p| xy(*p)).collect(),
+        );
+        Ellipsoids {
+            samples: ELLIPSOID_SAMPLES,
+            sites,
+        }
+    }
+}
+
+/// Each segment of the chain by role, with its anatomical name for `front` striking.
+fn segment_reports(system: &ImpactSystem, front: Side) -> Vec<SegmentReport> {
     let support = front.other();
     let anatomical = |role: Role| -> String {
         let (kind, side) = match role {
@@ -270,9 +325,10 @@ pub fn analyse(scenario: &Scenario) -> Analysis {
         };
         format!("{kind}{}", side.suffix())
     };
+    let chain = &system.chain;
     let tree = &chain.tree;
     let k = &chain.kinematics;
-    let segments = Role::ALL
+    Role::ALL
         .into_iter()
         .map(|role| {
             let i = chain.body(role);
@@ -286,15 +342,13 @@ pub fn analyse(scenario: &Scenario) -> Analysis {
                 angle_deg: k.angle[i].to_degrees(),
             }
         })
-        .collect();
-    let points = scenario
-        .posture
-        .points(&scenario.model)
-        .named()
-        .into_iter()
-        .map(|(n, p)| (n.to_string(), xy(p)))
-        .collect();
-    let joint_names = JOINTS
+        .collect()
+}
+
+/// The anatomical name of each joint role for `front` striking (`support_knee` → `knee_l`).
+fn joint_names(front: Side) -> BTreeMap<String, String> {
+    let support = front.other();
+    JOINTS
         .iter()
         .map(|&j| {
             let name = match j {
@@ -308,46 +362,29 @@ pub fn analyse(scenario: &Scenario) -> Analysis {
             };
             (j.to_string(), name)
         })
-        .collect();
-    let mut posture_deg = BTreeMap::new();
-    let mut p = scenario.posture;
-    for which in PostureAngle::ALL {
-        posture_deg.insert(which.field().to_string(), p.angle_mut(which).to_degrees());
-    }
-    let d = system.delassus;
-    Analysis {
-        scenario: ScenarioEcho {
+        .collect()
+}
+
+impl ScenarioEcho {
+    /// The inputs of `scenario`, angles in degrees.
+    fn of(scenario: &Scenario) -> ScenarioEcho {
+        let mut posture_deg = BTreeMap::new();
+        let mut p = scenario.posture;
+        for which in PostureAngle::ALL {
+            posture_deg.insert(which.field().to_string(), p.angle_mut(which).to_degrees());
+        }
+        ScenarioEcho {
             file: scenario.file.display().to_string(),
             model: scenario.model.name.clone(),
-            front,
+            front: scenario.front,
             surface: scenario.surface,
             heel_velocity_m_per_s: xy(scenario.heel_velocity),
             belt_velocity_m_per_s: xy(scenario.belt_velocity),
-            heel_velocity_relative_m_per_s: xy(v_rel),
+            heel_velocity_relative_m_per_s: xy(scenario.relative_heel_velocity()),
             restitution: scenario.restitution,
             friction: scenario.friction,
             posture_deg,
             solved: scenario.solved.map(|a| a.field().to_string()),
-        },
-        segments,
-        points,
-        joint_names,
-        q: chain.q.iter().copied().collect(),
-        qd_before: qd_before.iter().copied().collect(),
-        delassus: [[d[(0, 0)], d[(0, 1)]], [d[(1, 0)], d[(1, 1)]]],
-        laws,
-        impulse_measure: Measures {
-            joints: joint_measures,
-            stack: stack_measure(&system.internal_map),
-        },
-        ellipsoids: Ellipsoids {
-            samples: ELLIPSOID_SAMPLES,
-            sites,
-        },
-        checks: Checks {
-            momentum_residual,
-            internal_routes_difference: routes,
-            joint_moment_residual: moments,
-        },
+        }
     }
 }
