@@ -2,6 +2,7 @@
 //! the body at heel strike (ground case), each centred on its site; and each one alone at its own
 //! scale, since the support leg's are two orders of magnitude smaller than the front leg's.
 
+use super::chart::{line_key, notes};
 use super::font::FAMILY as F;
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
@@ -66,11 +67,23 @@ impl Figure for EllipsoidFigure {
             (F, palette::TITLE),
         )?;
         let (left, right) = root.split_horizontally(860);
+        self.draw_on_body(&left)?;
+        self.draw_each_alone(&right.margin(30, 10, 10, 10))
+    }
+}
 
-        // Body panel, world metres, equal aspect.
+/// The closed outline through `boundary`, each point mapped by `at`.
+fn outline(boundary: &[[f64; 2]], at: impl Fn(&[f64; 2]) -> (f64, f64)) -> Vec<(f64, f64)> {
+    boundary.iter().chain(boundary.first()).map(at).collect()
+}
+
+impl EllipsoidFigure {
+    /// The body panel, world metres at equal aspect: every ellipsoid centred on its site at
+    /// [`SCALE_M_PER_UNIT`].
+    fn draw_on_body<DB: DrawingBackend>(&self, left: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let (w_px, h_px) = (860.0 - 80.0, 880.0 - 120.0);
         let (xr, yr) = equal_aspect((-0.4, 0.75), (-0.3, 1.55), w_px, h_px);
-        let mut chart = ChartBuilder::on(&left)
+        let mut chart = ChartBuilder::on(left)
             .caption(
                 format!(
                     "on the body, common scale: 1 N·s per m/s = {:.0} cm",
@@ -99,16 +112,12 @@ impl Figure for EllipsoidFigure {
                 continue;
             };
             let colour = palette::site_colour(site);
-            let outline: Vec<(f64, f64)> = boundary
-                .iter()
-                .chain(boundary.first())
-                .map(|p| {
-                    (
-                        centre.x + SCALE_M_PER_UNIT * p[0],
-                        centre.y + SCALE_M_PER_UNIT * p[1],
-                    )
-                })
-                .collect();
+            let outline = outline(boundary, |p| {
+                (
+                    centre.x + SCALE_M_PER_UNIT * p[0],
+                    centre.y + SCALE_M_PER_UNIT * p[1],
+                )
+            });
             chart.draw_series(std::iter::once(Polygon::new(
                 outline.clone(),
                 colour.mix(0.12).filled(),
@@ -123,20 +132,17 @@ impl Figure for EllipsoidFigure {
                     site_label(site),
                     radius_max(boundary)
                 ))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                });
+                .legend(line_key(colour));
         }
-        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
+    }
 
-        // Each site alone, at its own scale.
-        let right = right.margin(30, 10, 10, 10);
+    /// Each site alone at its own scale, under a note on how much smaller the support leg's are.
+    fn draw_each_alone<DB: DrawingBackend>(
+        &self,
+        right: &DrawingArea<DB, Shift>,
+    ) -> DrawResult<DB> {
         let (note, grid) = right.split_vertically(60);
-        note.draw(&Text::new(
-            "each site alone, own scale (axes: impulse per unit normal heel velocity, N·s per m/s)",
-            (0, 5),
-            (F, palette::NOTE),
-        ))?;
         let size_of = |leg: &str| {
             self.sites
                 .iter()
@@ -147,59 +153,72 @@ impl Figure for EllipsoidFigure {
                 })
         };
         let (front, support) = (size_of("front"), size_of("support"));
-        note.draw(&Text::new(
-            format!(
-                "the support leg's ellipsoids are {:.0}–{:.0}× smaller than the front leg's",
-                front.0 / support.1,
-                front.1 / support.0
-            ),
-            (0, 28),
-            (F, palette::NOTE),
-        ))?;
+        let smaller = format!(
+            "the support leg's ellipsoids are {:.0}–{:.0}× smaller than the front leg's",
+            front.0 / support.1,
+            front.1 / support.0
+        );
+        notes(
+            &note,
+            &[
+                (
+                    "each site alone, own scale (axes: impulse per unit normal heel velocity, \
+                     N·s per m/s)",
+                    (0, 5),
+                ),
+                (&smaller, (0, 28)),
+            ],
+        )?;
         let cells = grid.split_evenly((4, 2));
         for (cell, (site, boundary)) in cells.iter().zip(&self.sites) {
-            let r = 1.1 * radius_max(boundary);
-            let colour = palette::site_colour(site);
-            let (cw, ch) = cell.dim_in_pixel();
-            let (xr, yr) = equal_aspect(
-                (-r, r),
-                (-r, r),
-                f64::from(cw) - 12.0 - 46.0,
-                f64::from(ch) - 12.0 - 26.0 - 22.0,
-            );
-            let decimals = if r < 1.0 { 2 } else { 0 };
-            let mut c = ChartBuilder::on(cell)
-                .caption(
-                    format!("{} (max {:.2})", site_label(site), radius_max(boundary)),
-                    (F, palette::NOTE + 1),
-                )
-                .margin(6)
-                .x_label_area_size(26)
-                .y_label_area_size(46)
-                .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-            c.configure_mesh()
-                .x_labels(7)
-                .y_labels(5)
-                .light_line_style(WHITE)
-                .label_style((F, palette::TICK - 2))
-                .x_label_formatter(&|v| palette::tick(*v, decimals))
-                .y_label_formatter(&|v| palette::tick(*v, decimals))
-                .draw()?;
-            let outline: Vec<(f64, f64)> = boundary
-                .iter()
-                .chain(boundary.first())
-                .map(|p| (p[0], p[1]))
-                .collect();
-            c.draw_series(std::iter::once(Polygon::new(
-                outline.clone(),
-                colour.mix(0.15).filled(),
-            )))?;
-            c.draw_series(std::iter::once(PathElement::new(
-                outline,
-                colour.stroke_width(2),
-            )))?;
-            c.draw_series(std::iter::once(Circle::new((0.0, 0.0), 2, BLACK.filled())))?;
+            draw_alone(cell, site, boundary)?;
         }
         Ok(())
     }
+}
+
+/// One site's ellipsoid on `cell`, equal aspect, N·s per m/s, its centre marked.
+fn draw_alone<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    site: &str,
+    boundary: &[[f64; 2]],
+) -> DrawResult<DB> {
+    let r = 1.1 * radius_max(boundary);
+    let colour = palette::site_colour(site);
+    let (cw, ch) = cell.dim_in_pixel();
+    let (xr, yr) = equal_aspect(
+        (-r, r),
+        (-r, r),
+        f64::from(cw) - 12.0 - 46.0,
+        f64::from(ch) - 12.0 - 26.0 - 22.0,
+    );
+    let decimals = if r < 1.0 { 2 } else { 0 };
+    let mut c = ChartBuilder::on(cell)
+        .caption(
+            format!("{} (max {:.2})", site_label(site), radius_max(boundary)),
+            (F, palette::NOTE + 1),
+        )
+        .margin(6)
+        .x_label_area_size(26)
+        .y_label_area_size(46)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+    c.configure_mesh()
+        .x_labels(7)
+        .y_labels(5)
+        .light_line_style(WHITE)
+        .label_style((F, palette::TICK - 2))
+        .x_label_formatter(&|v| palette::tick(*v, decimals))
+        .y_label_formatter(&|v| palette::tick(*v, decimals))
+        .draw()?;
+    let outline = outline(boundary, |p| (p[0], p[1]));
+    c.draw_series(std::iter::once(Polygon::new(
+        outline.clone(),
+        colour.mix(0.15).filled(),
+    )))?;
+    c.draw_series(std::iter::once(PathElement::new(
+        outline,
+        colour.stroke_width(2),
+    )))?;
+    c.draw_series(std::iter::once(Circle::new((0.0, 0.0), 2, BLACK.filled())))?;
+    Ok(())
 }

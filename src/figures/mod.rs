@@ -8,10 +8,11 @@
 //! - [`speed_walks`]: Fig 8 (walks), impulse per site against speed from the walks' strikes;
 //! - [`force_plate`]: Fig 10, the 1 ms force-platform trace around heel strikes;
 //! - [`walks`]: what the walk figures read from a walking sweep folder;
-//! - [`render`], [`font`], [`palette`], [`stick`], [`sites`]: what they share.
+//! - [`render`], [`chart`], [`font`], [`palette`], [`stick`], [`sites`]: what they share.
 
 pub mod arrows;
 pub mod belt_mass;
+pub mod chart;
 pub mod ellipsoids;
 pub mod font;
 pub mod force_plate;

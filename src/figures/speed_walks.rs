@@ -3,6 +3,7 @@
 //! engine's pre-impact state), ground vs driven belt vs inertial belts, supporting leg and front
 //! leg; at the heel also the engine's own contact impulse.
 
+use super::chart::{error_bars, grid, line_key, notes};
 use super::font::FAMILY as F;
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
@@ -12,6 +13,7 @@ use crate::impulse::{JOINTS, Law};
 use crate::scenario::Surface;
 use crate::sweep::Stat;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
 
@@ -159,30 +161,7 @@ impl Figure for WalkSpeedFigure {
             (F, palette::TITLE),
         )?;
         let (body, foot) = root.split_vertically(H - 40 - 60);
-        let strikes: Vec<usize> = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.strikes))
-            .collect();
-        foot.draw(&Text::new(
-            format!(
-                "Each point: one {:.0} s walk, {}–{} heel strikes; bars ± 1 s.d. (population). Law \
-                 `engine`: the closed form at the engine's pre-impact state of each strike \
-                 (inelastic Coulomb, then normal restitution).",
-                self.duration_s,
-                strikes.iter().min().copied().unwrap_or(0),
-                strikes.iter().max().copied().unwrap_or(0),
-            ),
-            (20, 8),
-            (F, palette::NOTE),
-        ))?;
-        foot.draw(&Text::new(
-            "Heel panel, open squares and dashed: the engine's own heel contact impulse over the \
-             impact step. Points of one speed are spread sideways by 0.01 m/s to keep the bars apart."
-                .to_string(),
-            (20, 30),
-            (F, palette::NOTE),
-        ))?;
+        self.draw_notes(&foot)?;
         if self.series.is_empty() {
             body.draw(&Text::new(
                 "no walks with heel strikes in this folder",
@@ -198,108 +177,148 @@ impl Figure for WalkSpeedFigure {
             .collect();
         let v0 = speeds.iter().copied().fold(f64::INFINITY, f64::min) - 0.06;
         let v1 = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max) + 0.06;
-        let n = self.series.len() as f64;
         let cells = body.split_evenly((2, 4));
         for (row, sites) in PANELS.iter().enumerate() {
             for (col, &site) in sites.iter().enumerate() {
-                let cell = &cells[4 * row + col];
-                let top = self
-                    .series
-                    .iter()
-                    .flat_map(|s| &s.points)
-                    .flat_map(|p| {
-                        let own = (site == "front_heel")
-                            .then_some(p.engine_heel.mean + p.engine_heel.std);
-                        p.sites
-                            .get(site)
-                            .map(|st| st.mean + st.std)
-                            .into_iter()
-                            .chain(own)
-                    })
-                    .filter(|x| x.is_finite())
-                    .fold(0.0, f64::max);
-                let leg = if row == 0 {
-                    "supporting leg"
-                } else {
-                    "front leg"
-                };
-                let mut chart = ChartBuilder::on(cell)
-                    .caption(
-                        format!("{leg}: {}", site_label(site)),
-                        (F, palette::CAPTION),
-                    )
-                    .margin(10)
-                    .x_label_area_size(42)
-                    .y_label_area_size(62)
-                    .build_cartesian_2d(v0..v1, 0.0..(1.3 * top).max(1e-3))?;
-                chart
-                    .configure_mesh()
-                    .x_desc("speed v (m/s)")
-                    .y_desc("impulse (N·s)")
-                    .axis_desc_style((F, palette::AXIS))
-                    .label_style((F, palette::TICK))
-                    .x_labels(5)
-                    .x_label_formatter(&|v| palette::tick(*v, 1))
-                    .light_line_style(WHITE)
-                    .bold_line_style(RGBColor(225, 225, 225))
-                    .draw()?;
-                for (k, s) in self.series.iter().enumerate() {
-                    let colour = palette::surface_colour(s.surface);
-                    let dx = 0.01 * (k as f64 - (n - 1.0) / 2.0);
-                    let pts: Vec<(f64, Stat)> = s
-                        .points
-                        .iter()
-                        .filter_map(|p| p.sites.get(site).map(|st| (p.speed_m_per_s + dx, *st)))
-                        .collect();
-                    let width = if s.surface == Surface::Ground { 3 } else { 2 };
-                    chart
-                        .draw_series(LineSeries::new(
-                            pts.iter().map(|(v, st)| (*v, st.mean)),
-                            colour.stroke_width(width),
-                        ))?
-                        .label(self.label(s))
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                        });
-                    for (v, st) in &pts {
-                        let (lo, hi, c) = (st.mean - st.std, st.mean + st.std, 0.004);
-                        for line in [
-                            vec![(*v, lo), (*v, hi)],
-                            vec![(v - c, lo), (v + c, lo)],
-                            vec![(v - c, hi), (v + c, hi)],
-                        ] {
-                            chart.draw_series(std::iter::once(PathElement::new(
-                                line,
-                                colour.stroke_width(1),
-                            )))?;
-                        }
-                    }
-                    chart.draw_series(
-                        pts.iter()
-                            .map(|(v, st)| Circle::new((*v, st.mean), 4, colour.filled())),
-                    )?;
-                    if site == "front_heel" {
-                        let own: Vec<(f64, Stat)> = s
-                            .points
-                            .iter()
-                            .map(|p| (p.speed_m_per_s + dx, p.engine_heel))
-                            .collect();
-                        chart.draw_series(DashedLineSeries::new(
-                            own.iter().map(|(v, st)| (*v, st.mean)),
-                            6,
-                            4,
-                            colour.stroke_width(1),
-                        ))?;
-                        chart.draw_series(own.iter().map(|(v, st)| {
-                            EmptyElement::at((*v, st.mean))
-                                + Rectangle::new([(-4, -4), (4, 4)], colour.stroke_width(1))
-                        }))?;
-                    }
-                }
-                if row == 0 && col == 0 {
-                    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
-                }
+                let legend = row == 0 && col == 0;
+                self.draw_panel(&cells[4 * row + col], row, site, v0..v1, legend)?;
             }
+        }
+        Ok(())
+    }
+}
+
+impl WalkSpeedFigure {
+    /// The two lines under the panels: what a point is, and the heel panel's extra series.
+    fn draw_notes<DB: DrawingBackend>(&self, foot: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let strikes: Vec<usize> = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.strikes))
+            .collect();
+        let first = format!(
+            "Each point: one {:.0} s walk, {}–{} heel strikes; bars ± 1 s.d. (population). Law \
+             `engine`: the closed form at the engine's pre-impact state of each strike \
+             (inelastic Coulomb, then normal restitution).",
+            self.duration_s,
+            strikes.iter().min().copied().unwrap_or(0),
+            strikes.iter().max().copied().unwrap_or(0),
+        );
+        notes(
+            foot,
+            &[
+                (&first, (20, 8)),
+                (
+                    "Heel panel, open squares and dashed: the engine's own heel contact impulse \
+                     over the impact step. Points of one speed are spread sideways by 0.01 m/s to \
+                     keep the bars apart.",
+                    (20, 30),
+                ),
+            ],
+        )
+    }
+
+    /// One site's panel (`row` 0: supporting leg, 1: front leg) over the speeds `x`, m/s.
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        cell: &DrawingArea<DB, Shift>,
+        row: usize,
+        site: &str,
+        x: std::ops::Range<f64>,
+        legend: bool,
+    ) -> DrawResult<DB> {
+        let top = self
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .flat_map(|p| {
+                let own = (site == "front_heel").then_some(p.engine_heel.mean + p.engine_heel.std);
+                p.sites
+                    .get(site)
+                    .map(|st| st.mean + st.std)
+                    .into_iter()
+                    .chain(own)
+            })
+            .filter(|x| x.is_finite())
+            .fold(0.0, f64::max);
+        let leg = if row == 0 {
+            "supporting leg"
+        } else {
+            "front leg"
+        };
+        let mut chart = ChartBuilder::on(cell)
+            .caption(
+                format!("{leg}: {}", site_label(site)),
+                (F, palette::CAPTION),
+            )
+            .margin(10)
+            .x_label_area_size(42)
+            .y_label_area_size(62)
+            .build_cartesian_2d(x, 0.0..(1.3 * top).max(1e-3))?;
+        grid(&mut chart, "speed v (m/s)", "impulse (N·s)")
+            .x_labels(5)
+            .x_label_formatter(&|v| palette::tick(*v, 1))
+            .draw()?;
+        let n = self.series.len() as f64;
+        for (k, s) in self.series.iter().enumerate() {
+            let dx = 0.01 * (k as f64 - (n - 1.0) / 2.0);
+            self.draw_series(&mut chart, s, site, dx)?;
+        }
+        if legend {
+            draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+        }
+        Ok(())
+    }
+
+    /// One surface's points at `site`, shifted by `dx` m/s: the mean line, bars and dots; on the
+    /// heel panel also the engine's own heel impulse (dashed, open squares).
+    fn draw_series<'a, DB: DrawingBackend + 'a>(
+        &self,
+        chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        s: &WalkSeries,
+        site: &str,
+        dx: f64,
+    ) -> DrawResult<DB> {
+        let colour = palette::surface_colour(s.surface);
+        let pts: Vec<(f64, Stat)> = s
+            .points
+            .iter()
+            .filter_map(|p| p.sites.get(site).map(|st| (p.speed_m_per_s + dx, *st)))
+            .collect();
+        let width = if s.surface == Surface::Ground { 3 } else { 2 };
+        chart
+            .draw_series(LineSeries::new(
+                pts.iter().map(|(v, st)| (*v, st.mean)),
+                colour.stroke_width(width),
+            ))?
+            .label(self.label(s))
+            .legend(line_key(colour));
+        error_bars(
+            chart,
+            pts.iter().map(|(v, st)| (*v, st.mean, st.std)),
+            0.004,
+            colour,
+        )?;
+        chart.draw_series(
+            pts.iter()
+                .map(|(v, st)| Circle::new((*v, st.mean), 4, colour.filled())),
+        )?;
+        if site == "front_heel" {
+            let own: Vec<(f64, Stat)> = s
+                .points
+                .iter()
+                .map(|p| (p.speed_m_per_s + dx, p.engine_heel))
+                .collect();
+            chart.draw_series(DashedLineSeries::new(
+                own.iter().map(|(v, st)| (*v, st.mean)),
+                6,
+                4,
+                colour.stroke_width(1),
+            ))?;
+            chart.draw_series(own.iter().map(|(v, st)| {
+                EmptyElement::at((*v, st.mean))
+                    + Rectangle::new([(-4, -4), (4, 4)], colour.stroke_width(1))
+            }))?;
         }
         Ok(())
     }
