@@ -2,6 +2,7 @@
 //! belt's effective mass (log axis), with the driven belt (m_B → ∞) as a horizontal limit. Above
 //! the line ratio = 1 the paper's conclusion (the treadmill loads the support leg more) holds.
 
+use super::chart::{grid, line_key, notes};
 use super::font::FAMILY as F;
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
@@ -9,8 +10,10 @@ use super::sites::site_label;
 use crate::error::Result;
 use crate::impulse::Law;
 use crate::scenario::Scenario;
-use crate::study::{BeltMassStudy, belt_mass_study, log_spaced};
+use crate::study::{BeltMassStudy, JointRatio, belt_mass_study, log_spaced};
 use plotters::coord::Shift;
+use plotters::coord::combinators::{LogCoord, WithKeyPoints};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// Belt mass range (kg) and sample count of the figure.
@@ -65,111 +68,133 @@ impl Figure for BeltMassFigure {
             (F, palette::TITLE),
         )?;
         let (body, foot) = root.split_vertically(760 - 40 - 60);
-        foot.draw(&Text::new(
-            format!(
-                "Inertial belt: the belt's effective mass m_B on a free prismatic joint under the support foot; \
-                 ground e = {}, treadmill e = {}. Dashed: the driven belt (m_B → ∞).",
-                self.e_ground, self.e_treadmill
-            ),
-            (20, 8),
-            (F, palette::NOTE),
-        ))?;
-        foot.draw(&Text::new(
-            "Above ratio 1 the paper's conclusion holds (treadmill loads the joint more); ◆ marks where it stops holding.",
-            (20, 30),
-            (F, palette::NOTE),
-        ))?;
+        let inertial = format!(
+            "Inertial belt: the belt's effective mass m_B on a free prismatic joint under the support foot; \
+             ground e = {}, treadmill e = {}. Dashed: the driven belt (m_B → ∞).",
+            self.e_ground, self.e_treadmill
+        );
+        notes(
+            &foot,
+            &[
+                (&inertial, (20, 8)),
+                (
+                    "Above ratio 1 the paper's conclusion holds (treadmill loads the joint more); ◆ marks where it stops holding.",
+                    (20, 30),
+                ),
+            ],
+        )?;
         let cells = body.split_evenly((1, 2));
-        let (m0, m1) = MASS_RANGE_KG;
         for (cell, joint) in cells.iter().zip(JOINTS) {
-            let curves: Vec<_> = LAWS
-                .iter()
-                .filter_map(|&l| self.study.get(l, joint))
-                .collect();
-            let hi = curves
-                .iter()
-                .flat_map(|c| c.ratio.iter().copied().chain([c.driven]))
-                .fold(1.0, f64::max);
-            let lo = curves
-                .iter()
-                .flat_map(|c| c.ratio.iter().copied().chain([c.driven]))
-                .fold(1.0, f64::min);
-            let pad = 0.06 * (hi - lo);
-            let mut chart = ChartBuilder::on(cell)
-                .caption(site_label(joint), (F, palette::CAPTION))
-                .margin(14)
-                .x_label_area_size(50)
-                .y_label_area_size(70)
-                .build_cartesian_2d(
-                    (m0..m1)
-                        .log_scale()
-                        .with_key_points(vec![5.0, 10.0, 20.0, 50.0, 100.0, 200.0]),
-                    (lo - pad)..(hi + pad),
-                )?;
-            chart
-                .configure_mesh()
-                .x_desc("belt mass m_B (kg, log scale)")
-                .y_desc("impulse ratio treadmill ÷ ground")
-                .axis_desc_style((F, palette::AXIS))
-                .label_style((F, palette::TICK))
-                .light_line_style(WHITE)
-                .bold_line_style(RGBColor(225, 225, 225))
-                .x_label_formatter(&|m| format!("{m:.0}"))
-                .draw()?;
-            chart.draw_series(std::iter::once(Rectangle::new(
-                [(m0, 1.0), (m1, hi + pad)],
-                RGBColor(255, 235, 205).mix(0.5).filled(),
-            )))?;
-            chart.draw_series(std::iter::once(PathElement::new(
-                vec![(m0, 1.0), (m1, 1.0)],
-                BLACK.stroke_width(2),
-            )))?;
+            self.draw_joint(cell, joint)?;
+        }
+        Ok(())
+    }
+}
+
+type MassChart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<WithKeyPoints<LogCoord<f64>>, RangedCoordf64>>;
+
+impl BeltMassFigure {
+    /// One joint's panel: every law's ratio against m_B (kg, log axis) over the shaded
+    /// treadmill > ground band.
+    fn draw_joint<DB: DrawingBackend>(
+        &self,
+        cell: &DrawingArea<DB, Shift>,
+        joint: &str,
+    ) -> DrawResult<DB> {
+        let (m0, m1) = MASS_RANGE_KG;
+        let curves: Vec<_> = LAWS
+            .iter()
+            .filter_map(|&l| self.study.get(l, joint))
+            .collect();
+        let hi = curves
+            .iter()
+            .flat_map(|c| c.ratio.iter().copied().chain([c.driven]))
+            .fold(1.0, f64::max);
+        let lo = curves
+            .iter()
+            .flat_map(|c| c.ratio.iter().copied().chain([c.driven]))
+            .fold(1.0, f64::min);
+        let pad = 0.06 * (hi - lo);
+        let mut chart = ChartBuilder::on(cell)
+            .caption(site_label(joint), (F, palette::CAPTION))
+            .margin(14)
+            .x_label_area_size(50)
+            .y_label_area_size(70)
+            .build_cartesian_2d(
+                (m0..m1)
+                    .log_scale()
+                    .with_key_points(vec![5.0, 10.0, 20.0, 50.0, 100.0, 200.0]),
+                (lo - pad)..(hi + pad),
+            )?;
+        grid(
+            &mut chart,
+            "belt mass m_B (kg, log scale)",
+            "impulse ratio treadmill ÷ ground",
+        )
+        .x_label_formatter(&|m| format!("{m:.0}"))
+        .draw()?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(m0, 1.0), (m1, hi + pad)],
+            RGBColor(255, 235, 205).mix(0.5).filled(),
+        )))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(m0, 1.0), (m1, 1.0)],
+            BLACK.stroke_width(2),
+        )))?;
+        chart.draw_series(std::iter::once(
+            EmptyElement::at((m0, 1.0))
+                + Text::new("treadmill > ground (shaded)", (8, -22), (F, palette::NOTE)),
+        ))?;
+        for c in curves {
+            self.draw_curve(&mut chart, c)?;
+        }
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+    }
+
+    /// One law's ratio curve with its driven-belt limit (dashed) and its crossings of 1 (◆, kg).
+    fn draw_curve<'a, DB: DrawingBackend + 'a>(
+        &self,
+        chart: &mut MassChart<'a, DB>,
+        c: &JointRatio,
+    ) -> DrawResult<DB> {
+        let (m0, m1) = MASS_RANGE_KG;
+        let colour = palette::law(c.law);
+        let points: Vec<(f64, f64)> = self
+            .study
+            .masses_kg
+            .iter()
+            .copied()
+            .zip(c.ratio.iter().copied())
+            .collect();
+        chart
+            .draw_series(LineSeries::new(points.clone(), colour.stroke_width(3)))?
+            .label(format!(
+                "{}: ratio 1 at {}; driven belt {:.3}",
+                law_label(c.law),
+                c.first_crossing_kg
+                    .map(|m| format!("{m:.0} kg"))
+                    .unwrap_or_else(|| "never".into()),
+                c.driven
+            ))
+            .legend(line_key(colour));
+        chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
+        chart.draw_series(DashedLineSeries::new(
+            vec![(m0, c.driven), (m1, c.driven)],
+            10,
+            6,
+            colour.stroke_width(2),
+        ))?;
+        for &m in &c.crossings_kg {
             chart.draw_series(std::iter::once(
-                EmptyElement::at((m0, 1.0))
-                    + Text::new("treadmill > ground (shaded)", (8, -22), (F, palette::NOTE)),
+                EmptyElement::at((m, 1.0))
+                    + Polygon::new(vec![(0, -7), (7, 0), (0, 7), (-7, 0)], colour.filled())
+                    + Text::new(
+                        format!("{m:.0} kg"),
+                        (-16, -26),
+                        (F, palette::NOTE).into_font().color(&colour),
+                    ),
             ))?;
-            for c in curves {
-                let colour = palette::law(c.law);
-                let points: Vec<(f64, f64)> = self
-                    .study
-                    .masses_kg
-                    .iter()
-                    .copied()
-                    .zip(c.ratio.iter().copied())
-                    .collect();
-                chart
-                    .draw_series(LineSeries::new(points.clone(), colour.stroke_width(3)))?
-                    .label(format!(
-                        "{}: ratio 1 at {}; driven belt {:.3}",
-                        law_label(c.law),
-                        c.first_crossing_kg
-                            .map(|m| format!("{m:.0} kg"))
-                            .unwrap_or_else(|| "never".into()),
-                        c.driven
-                    ))
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                    });
-                chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
-                chart.draw_series(DashedLineSeries::new(
-                    vec![(m0, c.driven), (m1, c.driven)],
-                    10,
-                    6,
-                    colour.stroke_width(2),
-                ))?;
-                for &m in &c.crossings_kg {
-                    chart.draw_series(std::iter::once(
-                        EmptyElement::at((m, 1.0))
-                            + Polygon::new(vec![(0, -7), (7, 0), (0, 7), (-7, 0)], colour.filled())
-                            + Text::new(
-                                format!("{m:.0} kg"),
-                                (-16, -26),
-                                (F, palette::NOTE).into_font().color(&colour),
-                            ),
-                    ))?;
-                }
-            }
-            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         Ok(())
     }

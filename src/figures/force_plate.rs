@@ -3,6 +3,7 @@
 //! contacts), as the walks' MCAP `/force_plate` channel samples it every 1 ms, aligned on the
 //! strike time, in body weights.
 
+use super::chart::{grid, line_key, notes};
 use super::font::FAMILY as F;
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
@@ -11,6 +12,7 @@ use super::walks::{WalkRun, read_force_plate};
 use crate::error::Result;
 use crate::scenario::Surface;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// The window around each strike, ms: bins (−50, 150].
@@ -129,7 +131,10 @@ impl ForcePlateFigure {
 const W: u32 = 1600;
 const H: u32 = 1200;
 
-/// Draws one panel: per series the mean (thick) and either the strikes (thin) or a ± s.d. band.
+type PlateChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws one panel: per series the mean (thick) and either the strikes (thin) or a ± s.d. band;
+/// force `component` (0 horizontal, 1 vertical) in body weights over `y`.
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     fig: &ForcePlateFigure,
@@ -139,7 +144,6 @@ fn panel<DB: DrawingBackend>(
     strikes: bool,
     legend: bool,
 ) -> DrawResult<DB> {
-    let bins = PlateSeries::bins_ms();
     let x = (f64::from(WINDOW_MS.0), f64::from(WINDOW_MS.1));
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (F, palette::CAPTION))
@@ -147,66 +151,18 @@ fn panel<DB: DrawingBackend>(
         .x_label_area_size(45)
         .y_label_area_size(65)
         .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-    chart
-        .configure_mesh()
-        .x_desc("time from heel strike (ms)")
-        .y_desc(if component == 1 {
-            "vertical force (body weights)"
-        } else {
-            "horizontal force, + forward (body weights)"
-        })
-        .axis_desc_style((F, palette::AXIS))
-        .label_style((F, palette::TICK))
+    let y_desc = if component == 1 {
+        "vertical force (body weights)"
+    } else {
+        "horizontal force, + forward (body weights)"
+    };
+    grid(&mut chart, "time from heel strike (ms)", y_desc)
         .x_labels(11)
         .x_label_formatter(&|v| palette::tick(*v, 0))
         .y_label_formatter(&|v| palette::tick(*v, 1))
-        .light_line_style(WHITE)
-        .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
-    let clip = |v: f64| v.clamp(y.0, y.1);
     for s in &fig.series {
-        let colour = palette::surface_colour(s.surface);
-        if strikes {
-            for w in &s.windows {
-                chart.draw_series(LineSeries::new(
-                    bins.iter()
-                        .zip(w)
-                        .map(|(&t, f)| (f64::from(t), clip(f[component]))),
-                    colour.mix(0.25).stroke_width(1),
-                ))?;
-            }
-        } else {
-            let upper = bins
-                .iter()
-                .zip(s.mean_bw.iter().zip(&s.sd_bw))
-                .map(|(&t, (m, d))| (f64::from(t), clip(m[component] + d[component])));
-            let lower = bins
-                .iter()
-                .zip(s.mean_bw.iter().zip(&s.sd_bw))
-                .map(|(&t, (m, d))| (f64::from(t), clip(m[component] - d[component])));
-            let band: Vec<(f64, f64)> = upper.chain(lower.rev()).collect();
-            chart.draw_series(std::iter::once(Polygon::new(
-                band,
-                colour.mix(0.15).filled(),
-            )))?;
-        }
-        let label = format!(
-            "{} (e = {}), {} strikes",
-            surface_label(s.surface),
-            s.restitution,
-            s.windows.len()
-        );
-        chart
-            .draw_series(LineSeries::new(
-                bins.iter()
-                    .zip(&s.mean_bw)
-                    .map(|(&t, m)| (f64::from(t), clip(m[component]))),
-                colour.stroke_width(if s.surface == Surface::Ground { 3 } else { 2 }),
-            ))?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-            });
+        draw_plate_series(&mut chart, s, component, y, strikes)?;
     }
     chart.draw_series(LineSeries::new(
         [(x.0, 0.0), (x.1, 0.0)],
@@ -229,6 +185,60 @@ fn panel<DB: DrawingBackend>(
     if legend {
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
+    Ok(())
+}
+
+/// One surface's trace of force `component` (BW, clipped to `y`): each strike (thin) or the
+/// ± s.d. band, then the mean (thick).
+fn draw_plate_series<'a, DB: DrawingBackend + 'a>(
+    chart: &mut PlateChart<'a, DB>,
+    s: &PlateSeries,
+    component: usize,
+    y: (f64, f64),
+    strikes: bool,
+) -> DrawResult<DB> {
+    let bins = PlateSeries::bins_ms();
+    let clip = |v: f64| v.clamp(y.0, y.1);
+    let colour = palette::surface_colour(s.surface);
+    if strikes {
+        for w in &s.windows {
+            chart.draw_series(LineSeries::new(
+                bins.iter()
+                    .zip(w)
+                    .map(|(&t, f)| (f64::from(t), clip(f[component]))),
+                colour.mix(0.25).stroke_width(1),
+            ))?;
+        }
+    } else {
+        let upper = bins
+            .iter()
+            .zip(s.mean_bw.iter().zip(&s.sd_bw))
+            .map(|(&t, (m, d))| (f64::from(t), clip(m[component] + d[component])));
+        let lower = bins
+            .iter()
+            .zip(s.mean_bw.iter().zip(&s.sd_bw))
+            .map(|(&t, (m, d))| (f64::from(t), clip(m[component] - d[component])));
+        let band: Vec<(f64, f64)> = upper.chain(lower.rev()).collect();
+        chart.draw_series(std::iter::once(Polygon::new(
+            band,
+            colour.mix(0.15).filled(),
+        )))?;
+    }
+    let label = format!(
+        "{} (e = {}), {} strikes",
+        surface_label(s.surface),
+        s.restitution,
+        s.windows.len()
+    );
+    chart
+        .draw_series(LineSeries::new(
+            bins.iter()
+                .zip(&s.mean_bw)
+                .map(|(&t, m)| (f64::from(t), clip(m[component]))),
+            colour.stroke_width(if s.surface == Surface::Ground { 3 } else { 2 }),
+        ))?
+        .label(label)
+        .legend(line_key(colour));
     Ok(())
 }
 
@@ -263,6 +273,14 @@ impl Figure for ForcePlateFigure {
             body.draw(&Text::new(why, (40, 60), (F, palette::CAPTION)))?;
             return Ok(());
         }
+        self.draw_panels(&body)?;
+        self.draw_notes(&foot)
+    }
+}
+
+impl ForcePlateFigure {
+    /// The vertical force at full scale (every strike) over the vertical and horizontal means.
+    fn draw_panels<DB: DrawingBackend>(&self, body: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let peak = self
             .series
             .iter()
@@ -307,7 +325,11 @@ impl Figure for ForcePlateFigure {
             (-1.1 * hx, 1.1 * hx),
             false,
             false,
-        )?;
+        )
+    }
+
+    /// What the force is, how the impact sample reads, and the strikes with the impact seen.
+    fn draw_notes<DB: DrawingBackend>(&self, foot: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let seen: Vec<String> = self
             .series
             .iter()
@@ -322,24 +344,23 @@ impl Figure for ForcePlateFigure {
                 )
             })
             .collect();
-        let lines = [
-            "Force of the surface on the body, total of both feet, in body weights (BW = m·g). Each \
-             1 ms sample is the mean force over its 1 ms (the engine steps' contact impulses summed); \
-             bin k holds the sample nearest k ms after the strike."
-                .to_string(),
-            format!(
-                "The impact is resolved within one short engine step, so its sample is the impact \
-                 impulse spread over 1 ms. Strikes whose first-ms sample exceeds {IMPACT_SEEN_BW} BW:"
-            ),
-            seen.join(", "),
-        ];
-        for (k, line) in lines.iter().enumerate() {
-            foot.draw(&Text::new(
-                line.clone(),
-                (20, 6 + 24 * k as i32),
-                (F, palette::NOTE),
-            ))?;
-        }
-        Ok(())
+        let impact = format!(
+            "The impact is resolved within one short engine step, so its sample is the impact \
+             impulse spread over 1 ms. Strikes whose first-ms sample exceeds {IMPACT_SEEN_BW} BW:"
+        );
+        let seen = seen.join(", ");
+        notes(
+            foot,
+            &[
+                (
+                    "Force of the surface on the body, total of both feet, in body weights (BW = \
+                     m·g). Each 1 ms sample is the mean force over its 1 ms (the engine steps' \
+                     contact impulses summed); bin k holds the sample nearest k ms after the strike.",
+                    (20, 6),
+                ),
+                (&impact, (20, 30)),
+                (&seen, (20, 54)),
+            ],
+        )
     }
 }

@@ -1,6 +1,7 @@
 //! Fig 8 (closed-form version): impulse at every site against speed, 0.8–1.6 m/s, ground (solid)
 //! and treadmill (dashed), supporting leg and front leg, under the paper's law and under `stick`.
 
+use super::chart::{grid, line_key, notes};
 use super::font::FAMILY as F;
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
@@ -10,6 +11,7 @@ use crate::impulse::Law;
 use crate::scenario::Scenario;
 use crate::study::{SpeedSweep, speed_sweep};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// Speeds of the figure, m/s.
@@ -67,111 +69,113 @@ impl Figure for SpeedFigure {
             (F, palette::TITLE),
         )?;
         let (body, foot) = root.split_vertically(1150 - 40 - 50);
-        foot.draw(&Text::new(
-            format!(
-                "Ground: heel (v, −0.15) m/s, e = {}. Treadmill ({}): heel (0, −0.15) m/s, belt (−v, 0) m/s, \
-                 e = {}. Same heel velocity relative to the surface: only e differs.",
-                self.e_ground,
-                self.treadmill_surface,
-                self.e_treadmill
-            ),
-            (20, 10),
-            (F, palette::NOTE),
-        ))?;
+        let note = format!(
+            "Ground: heel (v, −0.15) m/s, e = {}. Treadmill ({}): heel (0, −0.15) m/s, belt (−v, 0) m/s, \
+             e = {}. Same heel velocity relative to the surface: only e differs.",
+            self.e_ground, self.treadmill_surface, self.e_treadmill
+        );
+        notes(&foot, &[(&note, (20, 10))])?;
         let cells = body.split_evenly((2, 2));
-        let v = &self.ground.speeds_m_per_s;
-        let (v0, v1) = (v[0] - 0.02, v[v.len() - 1] + 0.02);
         for (row, law) in LAWS.into_iter().enumerate() {
             for (col, (leg, sites)) in [("supporting leg", SUPPORT), ("front leg", FRONT)]
                 .into_iter()
                 .enumerate()
             {
-                let cell = &cells[2 * row + col];
-                let top = sites
-                    .iter()
-                    .flat_map(|s| {
-                        [&self.ground, &self.treadmill]
-                            .into_iter()
-                            .flat_map(move |sw| sw.series(law, s).unwrap_or(&[]).iter().copied())
-                    })
-                    .fold(0.0, f64::max);
-                let law_name = match law {
-                    Law::Paper => "law `paper` (as printed)",
-                    _ => "law `stick` (consistent)",
-                };
-                let mut chart = ChartBuilder::on(cell)
-                    .caption(format!("{leg}, {law_name}"), (F, palette::CAPTION))
-                    .margin(12)
-                    .x_label_area_size(45)
-                    .y_label_area_size(65)
-                    .build_cartesian_2d(v0..v1, 0.0..1.75 * top)?;
-                chart
-                    .configure_mesh()
-                    .x_desc("speed v (m/s)")
-                    .y_desc("impulse (N·s)")
-                    .axis_desc_style((F, palette::AXIS))
-                    .label_style((F, palette::TICK))
-                    .x_labels(9)
-                    .light_line_style(WHITE)
-                    .bold_line_style(RGBColor(225, 225, 225))
-                    .draw()?;
-                for site in sites {
-                    let colour = palette::site_colour(site);
-                    let g: Vec<(f64, f64)> = v
-                        .iter()
-                        .copied()
-                        .zip(self.ground.series(law, site).unwrap_or(&[]).iter().copied())
-                        .collect();
-                    let t: Vec<(f64, f64)> = v
-                        .iter()
-                        .copied()
-                        .zip(
-                            self.treadmill
-                                .series(law, site)
-                                .unwrap_or(&[])
-                                .iter()
-                                .copied(),
-                        )
-                        .collect();
-                    chart
-                        .draw_series(LineSeries::new(g.clone(), colour.stroke_width(2)))?
-                        .label(if site == "support_contact" {
-                            "support ball (contact), ≈ support ankle"
-                        } else {
-                            site_label(site)
-                        })
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                        });
-                    chart.draw_series(g.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
-                    chart.draw_series(DashedLineSeries::new(
-                        t.clone(),
-                        8,
-                        5,
-                        colour.stroke_width(2),
-                    ))?;
-                    chart.draw_series(
-                        t.iter()
-                            .map(|&p| TriangleMarker::new(p, 5, colour.stroke_width(1))),
-                    )?;
-                }
-                chart
-                    .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-                    .label("ground (solid, ●)")
-                    .legend(|(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2))
-                    });
-                chart
-                    .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-                    .label("treadmill (dashed, △)")
-                    .legend(|(x, y)| {
-                        EmptyElement::at((x, y))
-                            + PathElement::new(vec![(0, 0), (6, 0)], BLACK.stroke_width(2))
-                            + PathElement::new(vec![(10, 0), (16, 0)], BLACK.stroke_width(2))
-                    });
-                draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+                self.draw_panel(&cells[2 * row + col], law, leg, &sites)?;
             }
         }
+        Ok(())
+    }
+}
+
+type SpeedChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+impl SpeedFigure {
+    /// One law's panel for one leg's `sites`: impulse (N·s) against speed (m/s).
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        cell: &DrawingArea<DB, Shift>,
+        law: Law,
+        leg: &str,
+        sites: &[&str],
+    ) -> DrawResult<DB> {
+        let v = &self.ground.speeds_m_per_s;
+        let (v0, v1) = (v[0] - 0.02, v[v.len() - 1] + 0.02);
+        let top = sites
+            .iter()
+            .flat_map(|s| {
+                [&self.ground, &self.treadmill]
+                    .into_iter()
+                    .flat_map(move |sw| sw.series(law, s).unwrap_or(&[]).iter().copied())
+            })
+            .fold(0.0, f64::max);
+        let law_name = match law {
+            Law::Paper => "law `paper` (as printed)",
+            _ => "law `stick` (consistent)",
+        };
+        let mut chart = ChartBuilder::on(cell)
+            .caption(format!("{leg}, {law_name}"), (F, palette::CAPTION))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(65)
+            .build_cartesian_2d(v0..v1, 0.0..1.75 * top)?;
+        grid(&mut chart, "speed v (m/s)", "impulse (N·s)")
+            .x_labels(9)
+            .draw()?;
+        for site in sites {
+            self.draw_site(&mut chart, law, site)?;
+        }
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label("ground (solid, ●)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label("treadmill (dashed, △)")
+            .legend(|(x, y)| {
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (6, 0)], BLACK.stroke_width(2))
+                    + PathElement::new(vec![(10, 0), (16, 0)], BLACK.stroke_width(2))
+            });
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
+    }
+
+    /// One site's impulse under `law`: the ground solid with dots, the treadmill dashed with
+    /// triangles.
+    fn draw_site<'a, DB: DrawingBackend + 'a>(
+        &self,
+        chart: &mut SpeedChart<'a, DB>,
+        law: Law,
+        site: &str,
+    ) -> DrawResult<DB> {
+        let v = &self.ground.speeds_m_per_s;
+        let colour = palette::site_colour(site);
+        let along = |sweep: &SpeedSweep| -> Vec<(f64, f64)> {
+            v.iter()
+                .copied()
+                .zip(sweep.series(law, site).unwrap_or(&[]).iter().copied())
+                .collect()
+        };
+        let (g, t) = (along(&self.ground), along(&self.treadmill));
+        chart
+            .draw_series(LineSeries::new(g.clone(), colour.stroke_width(2)))?
+            .label(if site == "support_contact" {
+                "support ball (contact), ≈ support ankle"
+            } else {
+                site_label(site)
+            })
+            .legend(line_key(colour));
+        chart.draw_series(g.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
+        chart.draw_series(DashedLineSeries::new(
+            t.clone(),
+            8,
+            5,
+            colour.stroke_width(2),
+        ))?;
+        chart.draw_series(
+            t.iter()
+                .map(|&p| TriangleMarker::new(p, 5, colour.stroke_width(1))),
+        )?;
         Ok(())
     }
 }
