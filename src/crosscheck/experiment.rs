@@ -17,6 +17,7 @@ use super::roles::internal_impulses;
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SupportHold, World};
 use crate::error::{Error, Result};
 use crate::impulse::JOINTS;
+use crate::posture::Side;
 use crate::scenario::{Scenario, Surface};
 use nalgebra::Vector2;
 use serde::Serialize;
@@ -164,9 +165,21 @@ pub fn measure(
         scenario.belt_velocity,
     )?;
     world.set_generalized_velocity(&qd)?;
-    let front = scenario.front;
-    let support = front.other();
-    for (side, point) in [(front, FootPoint::Heel), (support, FootPoint::Ball)] {
+    check_touching(&world, scenario.front)?;
+    let (heel_per_step, samples) = run_window(&mut world, window_steps)?;
+    Ok(EngineMeasurement::of(
+        scenario,
+        &settings,
+        &samples,
+        heel_per_step,
+        window_steps,
+    ))
+}
+
+/// The front heel and the support ball must start on the surface (within
+/// [`TOUCH_TOLERANCE_M`]).
+fn check_touching(world: &World, front: Side) -> Result<()> {
+    for (side, point) in [(front, FootPoint::Heel), (front.other(), FootPoint::Ball)] {
         let y = world.contact_sphere_lowest_point(side, point).y;
         if y.abs() > TOUCH_TOLERANCE_M {
             return Err(Error::Engine(format!(
@@ -179,14 +192,16 @@ pub fn measure(
             )));
         }
     }
+    Ok(())
+}
 
+/// Steps through the window and one step more: the heel impulse of each step (N·s) and a sample
+/// before the first step and after each. Errors if the heel carried no impulse in the first.
+fn run_window(world: &mut World, window_steps: usize) -> Result<(Vec<Vector2<f64>>, Vec<Sample>)> {
+    let front = world.front();
+    let support = front.other();
     let mut heel_per_step = Vec::new();
-    let mut samples = vec![Sample::read(
-        &world,
-        Vector2::zeros(),
-        Vector2::zeros(),
-        0.0,
-    )];
+    let mut samples = vec![Sample::read(world, Vector2::zeros(), Vector2::zeros(), 0.0)];
     for _ in 0..=window_steps {
         world.step();
         let h = world.contact_impulse(front, FootPoint::Heel).on_body;
@@ -197,7 +212,7 @@ pub fn measure(
             last.support_contact + world.contact_impulse(support, FootPoint::Ball).on_body,
             last.drive + world.last_drive_impulse(),
         );
-        samples.push(Sample::read(&world, heel, ball, drive));
+        samples.push(Sample::read(world, heel, ball, drive));
     }
     let first = heel_per_step[0];
     if first.y <= 0.0 {
@@ -206,66 +221,79 @@ pub fn measure(
              it should touch the surface at the start"
         )));
     }
-    let before = &samples[0];
-    let end = &samples[window_steps];
-    let next = &samples[window_steps + 1];
-    // Q(0⁺) = Q(n) − n·(Q(n+1) − Q(n)).
-    let after = Sample::lerp(end, next, -(window_steps as f64));
+    Ok((heel_per_step, samples))
+}
 
-    let heel_impulse = after.heel - before.heel;
-    let delta: [Vector2<f64>; 7] = std::array::from_fn(|i| after.momentum[i] - before.momentum[i]);
-    let total = after.total_momentum() - before.total_momentum();
-    let contact_support = after.support_contact - before.support_contact;
-    let (support_impulse, raw_support, source, momentum_residual) = match settings.support {
-        SupportHold::Pin => (
-            total - heel_impulse,
-            end.total_momentum() - before.total_momentum() - end.heel,
-            "momentum balance",
-            None,
-        ),
-        SupportHold::Surface | SupportHold::Friction(_) => (
-            contact_support,
-            end.support_contact,
-            "contact",
-            Some(xy(total - heel_impulse - contact_support)),
-        ),
-    };
-    let internal = JOINTS
-        .iter()
-        .zip(internal_impulses(&delta, front, heel_impulse))
-        .map(|(joint, f)| (joint.to_string(), xy(f)))
-        .collect();
-    let momentum_change = SegmentId::ALL
-        .iter()
-        .map(|s| (s.name(), xy(delta[s.index()])))
-        .collect();
-    // The drive is known exactly and is not part of the impact: the extrapolation above assumed
-    // the drive's post-impact rate from the impact instant on, so its extrapolated impulse is
-    // returned to the belt.
-    let mut surface_after = after.surface_velocity;
-    if let Surface::BeltInertial { mass_kg } = scenario.surface {
-        surface_after.x += after.drive / mass_kg;
+impl EngineMeasurement {
+    /// The impact's effect from the window's `samples` (before, after each step), each quantity
+    /// extrapolated back to the impact instant.
+    fn of(
+        scenario: &Scenario,
+        settings: &EngineSettings,
+        samples: &[Sample],
+        heel_per_step: Vec<Vector2<f64>>,
+        window_steps: usize,
+    ) -> EngineMeasurement {
+        let before = &samples[0];
+        let end = &samples[window_steps];
+        let next = &samples[window_steps + 1];
+        // Q(0⁺) = Q(n) − n·(Q(n+1) − Q(n)).
+        let after = Sample::lerp(end, next, -(window_steps as f64));
+        let heel_impulse = after.heel - before.heel;
+        let delta: [Vector2<f64>; 7] =
+            std::array::from_fn(|i| after.momentum[i] - before.momentum[i]);
+        let total = after.total_momentum() - before.total_momentum();
+        let contact_support = after.support_contact - before.support_contact;
+        let (support_impulse, raw_support, source, momentum_residual) = match settings.support {
+            SupportHold::Pin => (
+                total - heel_impulse,
+                end.total_momentum() - before.total_momentum() - end.heel,
+                "momentum balance",
+                None,
+            ),
+            SupportHold::Surface | SupportHold::Friction(_) => (
+                contact_support,
+                end.support_contact,
+                "contact",
+                Some(xy(total - heel_impulse - contact_support)),
+            ),
+        };
+        let internal = JOINTS
+            .iter()
+            .zip(internal_impulses(&delta, scenario.front, heel_impulse))
+            .map(|(joint, f)| (joint.to_string(), xy(f)))
+            .collect();
+        let momentum_change = SegmentId::ALL
+            .iter()
+            .map(|s| (s.name(), xy(delta[s.index()])))
+            .collect();
+        // The drive is known exactly and is not part of the impact: the extrapolation above
+        // assumed the drive's post-impact rate from the impact instant on, so its extrapolated
+        // impulse is returned to the belt.
+        let mut surface_after = after.surface_velocity;
+        if let Surface::BeltInertial { mass_kg } = scenario.surface {
+            surface_after.x += after.drive / mass_kg;
+        }
+        EngineMeasurement {
+            heel_impulse: xy(heel_impulse),
+            support_impulse: xy(support_impulse),
+            support_impulse_source: source.into(),
+            momentum_residual,
+            heel_velocity_before: xy(before.heel_velocity),
+            heel_velocity_after: xy(after.heel_velocity),
+            heel_velocity_after_relative: xy(after.heel_velocity - surface_after),
+            support_ball_velocity_after_relative: xy(after.ball_velocity - surface_after),
+            internal,
+            segment_momentum_change: momentum_change,
+            drive_impulse: end.drive,
+            heel_impulse_per_step: heel_per_step.iter().map(|v| xy(*v)).collect(),
+            window_steps,
+            window_s: window_steps as f64 * settings.dt_s,
+            raw: RawWindow {
+                heel_impulse: xy(end.heel),
+                support_impulse: xy(raw_support),
+                heel_velocity_after: xy(end.heel_velocity),
+            },
+        }
     }
-    let dt = settings.dt_s;
-    Ok(EngineMeasurement {
-        heel_impulse: xy(heel_impulse),
-        support_impulse: xy(support_impulse),
-        support_impulse_source: source.into(),
-        momentum_residual,
-        heel_velocity_before: xy(before.heel_velocity),
-        heel_velocity_after: xy(after.heel_velocity),
-        heel_velocity_after_relative: xy(after.heel_velocity - surface_after),
-        support_ball_velocity_after_relative: xy(after.ball_velocity - surface_after),
-        internal,
-        segment_momentum_change: momentum_change,
-        drive_impulse: end.drive,
-        heel_impulse_per_step: heel_per_step.iter().map(|v| xy(*v)).collect(),
-        window_steps,
-        window_s: window_steps as f64 * dt,
-        raw: RawWindow {
-            heel_impulse: xy(end.heel),
-            support_impulse: xy(raw_support),
-            heel_velocity_after: xy(end.heel_velocity),
-        },
-    })
 }

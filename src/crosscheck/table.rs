@@ -1,6 +1,6 @@
 //! The cross-check as text: one table per time step, then the convergence over time steps.
 
-use super::check::CrossCheck;
+use super::check::{CrossCheck, Entry};
 use std::fmt::Write;
 
 /// Formats the cross-check for the terminal.
@@ -27,56 +27,71 @@ pub fn crosscheck_table(c: &CrossCheck) -> String {
         m.gravity.split(' ').next().unwrap_or("")
     );
     for e in &c.entries {
-        let _ = writeln!(
-            out,
-            "\ndt = {} ms (window {:.2} ms)",
-            e.dt_s * 1e3,
-            e.engine.window_s * 1e3
-        );
-        let _ = writeln!(
-            out,
-            "{:<38}{:>13}{:>13}{:>12}",
-            "quantity", "closed form", "engine", "rel. error"
-        );
-        for r in &e.comparison {
-            let _ = writeln!(
-                out,
-                "{:<38}{:>13.5}{:>13.5}{:>11.3}%",
-                r.quantity,
-                r.closed_form,
-                r.engine,
-                100.0 * r.relative_error
-            );
-        }
-        if let Some(u) = &e.unilateral_support {
-            let _ = writeln!(
-                out,
-                "unilateral support (μ = {}): heel [{:.5}, {:.5}] N·s, support [{:.5}, {:.5}] \
-                 N·s, ball v after [{:.5}, {:.5}] m/s{}{}{}",
-                u.support_friction,
-                u.heel_impulse[0],
-                u.heel_impulse[1],
-                u.support_impulse[0],
-                u.support_impulse[1],
-                u.support_ball_velocity_after_relative[0],
-                u.support_ball_velocity_after_relative[1],
-                if u.lifts { " — the ball lifts" } else { "" },
-                if u.slides { " — the ball slides" } else { "" },
-                if u.sinks {
-                    " — the ball sinks (no consistent contact solution)"
-                } else {
-                    ""
-                }
-            );
-        }
-        if e.engine.drive_impulse != 0.0 {
-            let _ = writeln!(
-                out,
-                "belt drive impulse over the window: {:.5} N·s (from the step after the impact on)",
-                e.engine.drive_impulse
-            );
-        }
+        write_entry(&mut out, e);
     }
+    write_convergence(&mut out, c);
+    let _ = writeln!(out);
+    for n in &c.notes {
+        let _ = writeln!(out, "note: {n}");
+    }
+    out
+}
+
+/// One time step's table: each compared quantity, the unilateral support and the drive.
+fn write_entry(out: &mut String, e: &Entry) {
+    let _ = writeln!(
+        out,
+        "\ndt = {} ms (window {:.2} ms)",
+        e.dt_s * 1e3,
+        e.engine.window_s * 1e3
+    );
+    let _ = writeln!(
+        out,
+        "{:<38}{:>13}{:>13}{:>12}",
+        "quantity", "closed form", "engine", "rel. error"
+    );
+    for r in &e.comparison {
+        let _ = writeln!(
+            out,
+            "{:<38}{:>13.5}{:>13.5}{:>11.3}%",
+            r.quantity,
+            r.closed_form,
+            r.engine,
+            100.0 * r.relative_error
+        );
+    }
+    if let Some(u) = &e.unilateral_support {
+        let _ = writeln!(
+            out,
+            "unilateral support (μ = {}): heel [{:.5}, {:.5}] N·s, support [{:.5}, {:.5}] \
+                 N·s, ball v after [{:.5}, {:.5}] m/s{}{}{}",
+            u.support_friction,
+            u.heel_impulse[0],
+            u.heel_impulse[1],
+            u.support_impulse[0],
+            u.support_impulse[1],
+            u.support_ball_velocity_after_relative[0],
+            u.support_ball_velocity_after_relative[1],
+            if u.lifts { " — the ball lifts" } else { "" },
+            if u.slides { " — the ball slides" } else { "" },
+            if u.sinks {
+                " — the ball sinks (no consistent contact solution)"
+            } else {
+                ""
+            }
+        );
+    }
+    if e.engine.drive_impulse != 0.0 {
+        let _ = writeln!(
+            out,
+            "belt drive impulse over the window: {:.5} N·s (from the step after the impact on)",
+            e.engine.drive_impulse
+        );
+    }
+}
+
+/// The relative error (%) of each quantity at every time step.
+fn write_convergence(out: &mut String, c: &CrossCheck) {
     if let Some(first) = c.entries.first() {
         let _ = writeln!(out, "\nconvergence: relative error (%) by time step");
         let _ = write!(out, "{:<38}", "quantity");
@@ -92,9 +107,4 @@ pub fn crosscheck_table(c: &CrossCheck) -> String {
             let _ = writeln!(out);
         }
     }
-    let _ = writeln!(out);
-    for n in &c.notes {
-        let _ = writeln!(out, "note: {n}");
-    }
-    out
 }

@@ -30,6 +30,59 @@ pub struct SurfaceBodies {
     pub belt_speed: f64,
 }
 
+/// The surface's half-plane y ≤ 0, massless; the feet's spheres carry the contact material.
+fn plane() -> ColliderBuilder {
+    ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y))
+        .friction(0.0)
+        .restitution(0.0)
+        .density(0.0)
+}
+
+/// The inertial belt: a body of `mass_kg` (kg) carrying the plane, on a prismatic multibody
+/// joint to `fixed`, moving at `belt_speed` (m/s); its collider and body.
+fn insert_belt(
+    physics: &mut PhysicsWorld,
+    fixed: RigidBodyHandle,
+    mass_kg: f64,
+    belt_speed: f64,
+) -> Result<(ColliderHandle, RigidBodyHandle)> {
+    if !mass_kg.is_finite() || mass_kg <= 0.0 {
+        return Err(Error::Engine(format!(
+            "belt mass {mass_kg} kg: an inertial belt needs a finite mass > 0"
+        )));
+    }
+    // The prismatic joint removes rotation; the inertia only has to be positive.
+    let belt = physics.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .additional_mass_properties(MassProperties::new(Vector::ZERO, mass_kg, mass_kg))
+            .can_sleep(false)
+            .build(),
+    );
+    let collider = physics
+        .colliders
+        .insert_with_parent(plane().build(), belt, &mut physics.bodies);
+    let slide = PrismaticJointBuilder::new(Vector::X)
+        .contacts_enabled(false)
+        .build();
+    physics
+        .multibody_joints
+        .insert(fixed, belt, slide, true)
+        .ok_or_else(|| Error::Engine("cannot attach the belt to the world".into()))?;
+    let link = *physics
+        .multibody_joints
+        .rigid_body_link(belt)
+        .expect("the belt is a multibody link");
+    physics.bodies[belt].recompute_mass_properties_from_colliders(&physics.colliders);
+    let mb = physics
+        .multibody_joints
+        .get_multibody_mut(link.multibody)
+        .expect("the belt's multibody");
+    mb.damping_mut().fill(0.0);
+    mb.forward_kinematics(&physics.bodies, true);
+    mb.generalized_velocity_mut().fill(belt_speed);
+    Ok((collider, belt))
+}
+
 impl SurfaceBodies {
     /// Builds the surface in `physics`; an inertial belt starts at `belt_speed`.
     pub fn build(physics: &mut PhysicsWorld, kind: Surface, belt_speed: f64) -> Result<Self> {
@@ -44,12 +97,6 @@ impl SurfaceBodies {
             )));
         }
         let fixed = physics.bodies.insert(RigidBodyBuilder::fixed().build());
-        let plane = || {
-            ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y))
-                .friction(0.0)
-                .restitution(0.0)
-                .density(0.0)
-        };
         let (collider, belt) = match kind {
             Surface::Ground => (
                 physics
@@ -68,46 +115,7 @@ impl SurfaceBodies {
                 None,
             ),
             Surface::BeltInertial { mass_kg } => {
-                if !mass_kg.is_finite() || mass_kg <= 0.0 {
-                    return Err(Error::Engine(format!(
-                        "belt mass {mass_kg} kg: an inertial belt needs a finite mass > 0"
-                    )));
-                }
-                // The prismatic joint removes rotation; the inertia only has to be positive.
-                let belt = physics.bodies.insert(
-                    RigidBodyBuilder::dynamic()
-                        .additional_mass_properties(MassProperties::new(
-                            Vector::ZERO,
-                            mass_kg,
-                            mass_kg,
-                        ))
-                        .can_sleep(false)
-                        .build(),
-                );
-                let collider = physics.colliders.insert_with_parent(
-                    plane().build(),
-                    belt,
-                    &mut physics.bodies,
-                );
-                let slide = PrismaticJointBuilder::new(Vector::X)
-                    .contacts_enabled(false)
-                    .build();
-                physics
-                    .multibody_joints
-                    .insert(fixed, belt, slide, true)
-                    .ok_or_else(|| Error::Engine("cannot attach the belt to the world".into()))?;
-                let link = *physics
-                    .multibody_joints
-                    .rigid_body_link(belt)
-                    .expect("the belt is a multibody link");
-                physics.bodies[belt].recompute_mass_properties_from_colliders(&physics.colliders);
-                let mb = physics
-                    .multibody_joints
-                    .get_multibody_mut(link.multibody)
-                    .expect("the belt's multibody");
-                mb.damping_mut().fill(0.0);
-                mb.forward_kinematics(&physics.bodies, true);
-                mb.generalized_velocity_mut().fill(belt_speed);
+                let (collider, belt) = insert_belt(physics, fixed, mass_kg, belt_speed)?;
                 (collider, Some(belt))
             }
         };
