@@ -7,7 +7,7 @@
 //! ankle = θ_foot − θ_shank (= ankle dorsiflexion). A torque τ acts on the child segment and −τ on
 //! the parent, about the joint.
 
-use super::params::{Gait, Pd, sample, slope};
+use super::params::{Gait, Pd, sample};
 
 /// Right = 0, left = 1.
 pub const LEGS: [usize; 2] = [0, 1];
@@ -81,13 +81,10 @@ pub struct Controller {
     gait: Gait,
     /// Target speed relative to the surface, m/s.
     speed: f64,
-    period: f64,
     /// Where the COM is held on a treadmill (surface-frame x of the deck centre), m.
     hold_x: Option<f64>,
     mode: [LegMode; 2],
-    /// Time of the leg's last heel strike (start of its cycle), s.
-    cycle_start: [f64; 2],
-    /// SIMBICON states: time of the last strike (start of the current swing), s.
+    /// Time of the last strike (start of the current swing), s.
     last_strike: f64,
     /// In double support (`states.push_off_s` > 0): the trailing leg, which pushes off until it
     /// lifts into the swing.
@@ -101,17 +98,13 @@ pub struct Controller {
 
 impl Controller {
     /// A controller for `gait` at `speed` (m/s relative to the surface). `hold_x` (world x, m)
-    /// enables the treadmill position hold. The walk starts with the right leg in stance at 0 %
-    /// and the left at 50 %.
+    /// enables the treadmill position hold. Set the start with [`Controller::set_phase`].
     pub fn new(gait: &Gait, speed: f64, hold_x: Option<f64>) -> Controller {
-        let period = gait.period_at(speed);
         Controller {
             gait: gait.clone(),
             speed,
-            period,
             hold_x,
             mode: [LegMode::Stance, LegMode::Stance],
-            cycle_start: [0.0, -0.5 * period],
             last_strike: 0.0,
             push_off_leg: None,
             speed_integral: 0.0,
@@ -184,34 +177,22 @@ impl Controller {
         );
     }
 
-    /// Gait-cycle period, s.
-    pub fn period(&self) -> f64 {
-        self.period
-    }
-
     /// Mode of a leg.
     pub fn mode(&self, leg: usize) -> LegMode {
         self.mode[leg]
     }
 
-    /// Percent of its cycle a leg is at, at `time`.
-    pub fn percent(&self, leg: usize, time: f64) -> f64 {
-        100.0 * (time - self.cycle_start[leg]) / self.period
-    }
-
-    /// Sets a leg's cycle so that it is at `percent` at `time`, in `mode` (initial conditions).
-    pub fn set_phase(&mut self, leg: usize, time: f64, percent: f64, mode: LegMode) {
-        self.cycle_start[leg] = time - percent / 100.0 * self.period;
+    /// Puts `leg` in `mode` and the other leg in the opposite mode, as if `leg` had struck at
+    /// `time` (initial conditions).
+    pub fn set_phase(&mut self, leg: usize, time: f64, mode: LegMode) {
         self.mode[leg] = mode;
-        if self.gait.states.is_some() {
-            // One leg swings at a time: the other takes the opposite mode.
-            self.mode[1 - leg] = match mode {
-                LegMode::Stance => LegMode::Swing,
-                LegMode::Swing => LegMode::Stance,
-            };
-            self.last_strike = time;
-            self.push_off_leg = None;
-        }
+        // One leg swings at a time: the other takes the opposite mode.
+        self.mode[1 - leg] = match mode {
+            LegMode::Stance => LegMode::Swing,
+            LegMode::Swing => LegMode::Stance,
+        };
+        self.last_strike = time;
+        self.push_off_leg = None;
     }
 
     /// The trailing leg while it pushes off in double support.
@@ -221,24 +202,18 @@ impl Controller {
 
     /// Time since the swing leg lifted off: since the last strike, less the double support.
     fn swing_time(&self, time: f64) -> f64 {
-        let since = time - self.last_strike;
-        match &self.gait.states {
-            Some(st) if st.push_off_s > 0.0 => since - st.push_off_s,
-            _ => since,
-        }
+        time - self.last_strike - self.gait.states.push_off_s.max(0.0)
     }
 
     /// Whether the swing leg is in SIMBICON's late (foot-placement) state.
     fn late(&self, time: f64) -> bool {
-        self.gait
-            .states
-            .as_ref()
-            .is_some_and(|st| self.swing_time(time) >= st.early_s)
+        self.swing_time(time) >= self.gait.states.early_s
     }
 
-    /// SIMBICON transitions: the swing foot's touchdown (after `min_swing_s`) swaps the legs.
-    fn update_states(&mut self, s: &BodyState) -> Option<Strike> {
-        let st = self.gait.states.as_ref()?;
+    /// Updates the state machine and returns the accepted heel strike, if any. SIMBICON
+    /// transitions: the swing foot's touchdown (after `min_swing_s`) swaps the legs.
+    pub fn update(&mut self, s: &BodyState) -> Option<Strike> {
+        let st = &self.gait.states;
         let dt = self.last_time.map_or(0.0, |t| s.time - t);
         self.last_time = Some(s.time);
         if st.lean_integral_gain != 0.0 {
@@ -264,8 +239,6 @@ impl Controller {
             } else {
                 self.mode[1 - swing] = LegMode::Swing;
             }
-            self.cycle_start[swing] = s.time;
-            self.cycle_start[1 - swing] = s.time - 0.5 * self.period;
             self.last_strike = s.time;
             return Some(Strike {
                 leg: swing,
@@ -278,22 +251,19 @@ impl Controller {
     /// Forward trunk lean target (rad, positive forward) with the speed regulation.
     fn lean(&self, s: &BodyState) -> f64 {
         let base = self.gait.trunk_lean_deg.to_radians();
-        match &self.gait.states {
-            Some(st) => {
-                let max = st.max_lean_change_deg.to_radians();
-                base + (st.lean_gain * (self.desired_speed(s) - s.com_vx)
-                    + st.lean_integral_gain * self.speed_integral)
-                    .clamp(-max, max)
-            }
-            None => base,
-        }
+        let st = &self.gait.states;
+        let max = st.max_lean_change_deg.to_radians();
+        base + (st.lean_gain * (self.desired_speed(s) - s.com_vx)
+            + st.lean_integral_gain * self.speed_integral)
+            .clamp(-max, max)
     }
 
-    /// SIMBICON torques: constant targets per state, swing hip in the world frame with balance
-    /// feedback, torso through the stance hip.
-    fn torques_states(&self, s: &BodyState) -> JointTorques {
+    /// Joint torques for the current state (call [`Controller::update`] first). SIMBICON
+    /// torques: constant targets per state, swing hip in the world frame with balance feedback,
+    /// torso through the stance hip.
+    pub fn torques(&self, s: &BodyState) -> JointTorques {
         let g = &self.gait;
-        let st = g.states.as_ref().expect("states");
+        let st = &g.states;
         let lim = &g.torque_limits;
         let since = s.time - self.last_strike;
         // The swing states run from the lift-off (the strike, without double support).
@@ -410,35 +380,6 @@ impl Controller {
         out
     }
 
-    /// Updates the state machine (touchdowns, lift-offs) and returns the accepted heel strike, if any.
-    pub fn update(&mut self, s: &BodyState) -> Option<Strike> {
-        if self.gait.states.is_some() {
-            return self.update_states(s);
-        }
-        let mut strike = None;
-        for leg in LEGS {
-            let other = 1 - leg;
-            let pct = self.percent(leg, s.time);
-            match self.mode[leg] {
-                LegMode::Swing => {
-                    if s.legs[leg].touchdown && pct >= self.gait.min_strike_percent {
-                        self.mode[leg] = LegMode::Stance;
-                        // The legs stay half a cycle apart: a strike restarts both clocks.
-                        self.cycle_start[leg] = s.time;
-                        self.cycle_start[other] = s.time - 0.5 * self.period;
-                        strike = Some(Strike { leg, time: s.time });
-                    }
-                }
-                LegMode::Stance => {
-                    if pct >= self.gait.toe_off_percent && self.mode[other] == LegMode::Stance {
-                        self.mode[leg] = LegMode::Swing;
-                    }
-                }
-            }
-        }
-        strike
-    }
-
     /// Desired COM speed relative to the surface, with the treadmill position hold, m/s.
     fn desired_speed(&self, s: &BodyState) -> f64 {
         let b = &self.gait.balance;
@@ -452,87 +393,6 @@ impl Controller {
             }
             None => self.speed,
         }
-    }
-
-    /// Joint torques for the current state (call [`Controller::update`] first).
-    pub fn torques(&self, s: &BodyState) -> JointTorques {
-        if self.gait.states.is_some() {
-            return self.torques_states(s);
-        }
-        let g = &self.gait;
-        let lim = &g.torque_limits;
-        let trunk_target = -g.trunk_lean_deg.to_radians();
-        let torso =
-            g.gains.torso.kp * (trunk_target - s.trunk_angle) - g.gains.torso.kd * s.trunk_rate;
-        let rate_scale = 100.0 / self.period; // percent per second
-        let mut out = JointTorques::default();
-        let mut swing_hip_sum = 0.0;
-        let stance_ankle_x = self.stance_ankle_x(s);
-        let v_d = self.desired_speed(s);
-        for leg in LEGS {
-            let l = &s.legs[leg];
-            let pct = self.percent(leg, s.time).clamp(0.0, 100.0);
-            let knee_t = -sample(&g.knee_deg, pct).to_radians();
-            let knee_rate_t = -slope(&g.knee_deg, pct).to_radians() * rate_scale;
-            let ankle_t = sample(&g.ankle_deg, pct).to_radians();
-            let ankle_rate_t = slope(&g.ankle_deg, pct).to_radians() * rate_scale;
-            self.knee_and_ankle(
-                &mut out,
-                leg,
-                l,
-                [g.gains.knee, g.gains.ankle],
-                [[knee_t, knee_rate_t], [ankle_t, ankle_rate_t]],
-                self.mode[leg] == LegMode::Swing,
-            );
-            if self.mode[leg] == LegMode::Swing {
-                let d = s.com_x - stance_ankle_x;
-                let hip_t = trunk_target
-                    + sample(&g.hip_deg, pct).to_radians()
-                    + g.balance.c_d * d
-                    + g.balance.c_v * (s.com_vx - v_d);
-                let hip_rate_t = slope(&g.hip_deg, pct).to_radians() * rate_scale;
-                // Tracked in the world frame: the thigh's absolute angle.
-                let hip = g.gains.swing_hip.kp * (hip_t - l.thigh_angle)
-                    + g.gains.swing_hip.kd * (hip_rate_t - l.thigh_rate);
-                let hip = hip.clamp(-lim.hip_n_m, lim.hip_n_m);
-                out.legs[leg][0] = hip;
-                swing_hip_sum += hip;
-            }
-        }
-        // The stance hip(s) hold the torso: the trunk receives −Σ τ_hip = τ_torso. In double
-        // support the share follows the vertical load.
-        let stance: Vec<usize> = LEGS
-            .into_iter()
-            .filter(|&l| self.mode[l] == LegMode::Stance)
-            .collect();
-        let total_load: f64 = stance.iter().map(|&l| s.legs[l].load_n.max(0.0)).sum();
-        for &leg in &stance {
-            let share = if total_load > 0.0 {
-                s.legs[leg].load_n.max(0.0) / total_load
-            } else {
-                1.0 / stance.len() as f64
-            };
-            let hip = share * (-torso - swing_hip_sum);
-            out.legs[leg][0] = hip.clamp(-lim.hip_n_m, lim.hip_n_m);
-        }
-        out
-    }
-
-    /// x of the ankle of the leg the balance feedback refers to (the stance leg; in double support
-    /// the one that struck last), m.
-    fn stance_ankle_x(&self, s: &BodyState) -> f64 {
-        let leg = match self.mode {
-            [LegMode::Stance, LegMode::Swing] => 0,
-            [LegMode::Swing, LegMode::Stance] => 1,
-            _ => {
-                if self.cycle_start[0] >= self.cycle_start[1] {
-                    0
-                } else {
-                    1
-                }
-            }
-        };
-        s.legs[leg].ankle_x
     }
 }
 
@@ -570,7 +430,7 @@ mod tests {
     /// the damper, and changes nothing else; a saturated PD keeps its limit and gets no damper.
     #[test]
     fn implicit_damping_moves_the_damping_term_only() {
-        for file in ["gaits/walk.toml", "gaits/walk_winter.toml"] {
+        for file in ["gaits/walk.toml", "gaits/walk_double_support.toml"] {
             let gait = Gait::load(Path::new(file)).expect("gait");
             let mut c = Controller::new(&gait, 1.2, None);
             c.mode = [LegMode::Swing, LegMode::Stance];
@@ -623,7 +483,7 @@ mod tests {
     }
 
     fn with_push_off(mut gait: Gait, push_off_s: f64) -> Gait {
-        let st = gait.states.as_mut().expect("states");
+        let st = &mut gait.states;
         st.push_off_s = push_off_s;
         st.push_off = Some(PushOffTargets {
             hip_deg: 10.0,
@@ -680,24 +540,24 @@ mod tests {
     #[test]
     fn without_push_off_the_torques_are_those_of_the_gait_without_the_field() {
         let gait = default_gait();
-        assert_eq!(gait.states.as_ref().unwrap().push_off_s, 0.0);
-        assert!(gait.states.as_ref().unwrap().push_off.is_none());
+        assert_eq!(gait.states.push_off_s, 0.0);
+        assert!(gait.states.push_off.is_none());
         // A push-off table with push_off_s = 0 is inactive.
         let zero = with_push_off(gait.clone(), 0.0);
         let mut a = Controller::new(&gait, 1.2, None);
         let mut b = Controller::new(&zero, 1.2, None);
-        a.set_phase(0, 0.0, 0.0, LegMode::Stance);
-        b.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        a.set_phase(0, 0.0, LegMode::Stance);
+        b.set_phase(0, 0.0, LegMode::Stance);
         agree(&mut a, &mut b);
     }
 
     #[test]
     fn in_double_support_the_trailing_leg_gets_the_push_off_targets() {
         let gait = with_push_off(default_gait(), 0.1);
-        let st = gait.states.clone().unwrap();
+        let st = gait.states.clone();
         let po = st.push_off.unwrap();
         let mut c = Controller::new(&gait, 1.2, None);
-        c.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        c.set_phase(0, 0.0, LegMode::Stance);
         assert_eq!((c.mode(0), c.mode(1)), (LegMode::Stance, LegMode::Swing));
         // The left foot strikes at 0.3 s: the right leg stays down and pushes off.
         let strike = c.update(&body(0.3, [true, true])).expect("a strike");
@@ -760,10 +620,10 @@ mod tests {
     #[test]
     fn a_swing_knee_curve_replaces_the_states_targets() {
         let mut gait = Gait::load(Path::new("gaits/walk.toml")).expect("gait");
-        let curves = gait.states.as_mut().unwrap().curves.as_mut().unwrap();
+        let curves = gait.states.curves.as_mut().unwrap();
         curves.swing_knee_deg = Some(vec![[0.0, 40.0], [1.0, 40.0]]);
         let mut c = Controller::new(&gait, 1.2, None);
-        c.set_phase(0, 0.0, 0.0, LegMode::Stance);
+        c.set_phase(0, 0.0, LegMode::Stance);
         let (g, lim) = (&gait.gains.knee, gait.torque_limits.knee_n_m);
         let mut checked = 0;
         for i in 0..600 {

@@ -1,16 +1,15 @@
 //! Walking-controller parameters as data (`gaits/walk*.toml`).
 //!
-//! The controller is a two-state machine per leg (stance, swing) in the manner of SIMBICON: PD
-//! targets per joint, a torso held upright in the world frame through the stance hip(s), and
-//! balance feedback on the swing hip. Its targets are not constants per state but keyframe curves
-//! over the gait cycle (percent of the cycle → clinical degrees), so that a human reference
-//! (Winter's normal gait) is tracked; constant SIMBICON targets are the special case of flat curves.
+//! The controller is SIMBICON's finite-state machine: PD targets per state and joint, a torso held
+//! upright in the world frame through the stance hip(s), and balance feedback on the swing hip;
+//! optional curves over the time since a strike or a lift-off replace a state's constant
+//! knee and ankle targets.
 
 use crate::error::{Error, Result, read_text, require_non_negative, require_positive};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// A curve over the gait cycle: `[percent, value]` pairs, percent strictly increasing in [0, 100].
+/// A curve over time: `[seconds, value]` pairs, times strictly increasing.
 pub type Curve = Vec<[f64; 2]>;
 
 /// Proportional and derivative gain of one joint.
@@ -32,31 +31,10 @@ pub struct Gait {
     pub description: String,
     /// Walking speed the gait is made for, m/s (`--speed` overrides).
     pub speed_m_per_s: f64,
-    /// Gait-cycle period at `reference_speed_m_per_s`, s.
-    pub cycle_period_s: f64,
-    /// Speed at which `cycle_period_s` holds, m/s.
-    pub reference_speed_m_per_s: f64,
-    /// The period scales as (v_ref / v)^exponent (human stride frequency rises with speed).
-    pub period_speed_exponent: f64,
-    /// Percent of the cycle at which the stance leg lifts off (toe-off), if the other leg is down.
-    pub toe_off_percent: f64,
-    /// A swing foot contact counts as a heel strike only after this percent of the cycle.
-    pub min_strike_percent: f64,
     /// Forward lean of the trunk held by the torso controller, degrees.
     pub trunk_lean_deg: f64,
-    /// Hip flexion target over the cycle (the swing hip tracks it in the world frame), degrees.
-    /// Unused (and may be empty) when `states` is given.
-    #[serde(default)]
-    pub hip_deg: Curve,
-    /// Knee flexion target over the cycle, degrees.
-    #[serde(default)]
-    pub knee_deg: Curve,
-    /// Ankle dorsiflexion target over the cycle, degrees.
-    #[serde(default)]
-    pub ankle_deg: Curve,
-    /// SIMBICON constant-target states; when given they replace the curves.
-    #[serde(default)]
-    pub states: Option<States>,
+    /// SIMBICON's walking states.
+    pub states: States,
     /// Gains.
     pub gains: Gains,
     /// Torque limits, N·m (symmetric).
@@ -258,31 +236,15 @@ impl Gait {
     /// Checks every value, table by table; the error names the field and the value.
     pub fn validate(&self, file: &Path) -> Result<()> {
         self.check_cycle(file)?;
-        match &self.states {
-            Some(states) => states.check(file)?,
-            None => {
-                check_percent_curve(file, "hip_deg", &self.hip_deg)?;
-                check_percent_curve(file, "knee_deg", &self.knee_deg)?;
-                check_percent_curve(file, "ankle_deg", &self.ankle_deg)?;
-            }
-        }
+        self.states.check(file)?;
         self.gains.check(file)?;
         self.torque_limits.check(file)?;
         self.balance.check(file)
     }
 
-    /// The top-level values: speed, period and its speed scaling, percents, trunk lean.
+    /// The top-level values: speed and trunk lean.
     fn check_cycle(&self, file: &Path) -> Result<()> {
         require_positive(file, "speed_m_per_s", self.speed_m_per_s)?;
-        require_positive(file, "cycle_period_s", self.cycle_period_s)?;
-        require_positive(
-            file,
-            "reference_speed_m_per_s",
-            self.reference_speed_m_per_s,
-        )?;
-        require_non_negative(file, "period_speed_exponent", self.period_speed_exponent)?;
-        check_percent(file, "toe_off_percent", self.toe_off_percent)?;
-        check_percent(file, "min_strike_percent", self.min_strike_percent)?;
         if !self.trunk_lean_deg.is_finite() || self.trunk_lean_deg.abs() > 45.0 {
             return Err(Error::invalid(
                 file,
@@ -292,12 +254,6 @@ impl Gait {
             ));
         }
         Ok(())
-    }
-
-    /// Gait-cycle period at walking speed `speed` (m/s), s.
-    pub fn period_at(&self, speed: f64) -> f64 {
-        self.cycle_period_s
-            * (self.reference_speed_m_per_s / speed).powf(self.period_speed_exponent)
     }
 }
 
@@ -477,46 +433,6 @@ fn check_angle(file: &Path, field: String, v: f64) -> Result<()> {
     Ok(())
 }
 
-fn check_percent(file: &Path, field: &str, v: f64) -> Result<()> {
-    if !v.is_finite() || !(0.0..=100.0).contains(&v) {
-        return Err(Error::invalid(
-            file,
-            field,
-            v,
-            "must be a percent in [0, 100]",
-        ));
-    }
-    Ok(())
-}
-
-/// A curve over the gait cycle: at least two `[percent, degrees]` points, percents in [0, 100]
-/// strictly increasing, angles within ±180°.
-fn check_percent_curve(file: &Path, field: &str, curve: &Curve) -> Result<()> {
-    if curve.len() < 2 {
-        return Err(Error::invalid(
-            file,
-            field,
-            format!("{} points", curve.len()),
-            "a curve needs at least two [percent, degrees] points",
-        ));
-    }
-    for (i, w) in curve.windows(2).enumerate() {
-        if w[1][0] <= w[0][0] || w[1][0].is_nan() {
-            return Err(Error::invalid(
-                file,
-                format!("{field}[{}]", i + 1),
-                format!("[{}, {}]", w[1][0], w[1][1]),
-                "percents must increase strictly",
-            ));
-        }
-    }
-    for (i, p) in curve.iter().enumerate() {
-        check_percent(file, &format!("{field}[{i}][0]"), p[0])?;
-        check_angle(file, format!("{field}[{i}][1]"), p[1])?;
-    }
-    Ok(())
-}
-
 /// A curve over time since an event: at least one `[seconds, degrees]` point, the first at 0 s,
 /// times strictly increasing, angles within ±180°.
 fn validate_time_curve(file: &Path, field: &str, curve: &Curve) -> Result<()> {
@@ -559,31 +475,19 @@ fn validate_time_curve(file: &Path, field: &str, curve: &Curve) -> Result<()> {
     Ok(())
 }
 
-/// Linear interpolation of a curve at `percent` (clamped to the curve's ends).
-pub fn sample(curve: &Curve, percent: f64) -> f64 {
+/// Linear interpolation of a curve at `x` (clamped to the curve's ends).
+pub fn sample(curve: &Curve, x: f64) -> f64 {
     let first = curve[0];
     let last = curve[curve.len() - 1];
-    if percent <= first[0] {
+    if x <= first[0] {
         return first[1];
     }
-    if percent >= last[0] {
+    if x >= last[0] {
         return last[1];
     }
-    let i = curve.partition_point(|p| p[0] <= percent);
+    let i = curve.partition_point(|p| p[0] <= x);
     let (a, b) = (curve[i - 1], curve[i]);
-    a[1] + (b[1] - a[1]) * (percent - a[0]) / (b[0] - a[0])
-}
-
-/// Rate of a curve at `percent`, degrees per percent (0 outside the curve).
-pub fn slope(curve: &Curve, percent: f64) -> f64 {
-    let first = curve[0];
-    let last = curve[curve.len() - 1];
-    if percent <= first[0] || percent >= last[0] {
-        return 0.0;
-    }
-    let i = curve.partition_point(|p| p[0] <= percent);
-    let (a, b) = (curve[i - 1], curve[i]);
-    (b[1] - a[1]) / (b[0] - a[0])
+    a[1] + (b[1] - a[1]) * (x - a[0]) / (b[0] - a[0])
 }
 
 #[cfg(test)]
@@ -597,7 +501,7 @@ mod tests {
     #[test]
     fn a_negative_push_off_time_is_rejected_by_name() {
         let mut gait = default_gait();
-        let st = gait.states.as_mut().unwrap();
+        let st = &mut gait.states;
         st.push_off_s = -0.1;
         st.push_off = Some(PushOffTargets {
             hip_deg: 10.0,
@@ -616,7 +520,7 @@ mod tests {
     #[test]
     fn a_push_off_time_needs_push_off_targets() {
         let mut gait = default_gait();
-        gait.states.as_mut().unwrap().push_off_s = 0.1;
+        gait.states.push_off_s = 0.1;
         let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
         assert!(
             err.contains("states.push_off_s") && err.contains("[states.push_off]"),
@@ -659,10 +563,10 @@ mod tests {
         let text = text.replace("late_s = 0.0587", "late_s = 0.0587\npush_off_s = 0.08");
         let gait: Gait = toml::from_str(&text).unwrap();
         gait.validate(Path::new("g.toml")).unwrap();
-        let st = gait.states.unwrap();
+        let st = gait.states;
         assert_eq!(st.push_off_s, 0.08);
         let po = st.push_off.unwrap();
         assert_eq!((po.hip_gain_scale, po.torso_share), (1.0, 0.0));
-        assert!(default_gait().states.unwrap().push_off.is_none());
+        assert!(default_gait().states.push_off.is_none());
     }
 }

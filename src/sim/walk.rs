@@ -264,10 +264,7 @@ impl WalkData {
         // The position hold is for a treadmill deck only.
         let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
         let mut controller = Controller::new(&o.gait, o.speed_m_per_s, hold_x);
-        controller.set_phase(0, 0.0, 0.0, LegMode::Stance);
-        if o.gait.states.is_none() {
-            controller.set_phase(1, 0.0, 50.0, LegMode::Stance);
-        }
+        controller.set_phase(0, 0.0, LegMode::Stance);
         let (log, strikes_file) = match out {
             Some(dir) => {
                 std::fs::create_dir_all(dir).map_err(|source| Error::Write {
@@ -450,21 +447,17 @@ impl WalkData {
     /// The feet whose touchdown after a coarse step of `m` × dt the controller would take as a
     /// strike.
     fn may_strike(&self, o: &WalkOptions, m: u64) -> Vec<Side> {
-        match &o.gait.states {
-            Some(st) => {
-                let last = self
-                    .strike_times
-                    .iter()
-                    .flatten()
-                    .fold(0.0_f64, |a, &b| a.max(b));
-                let soon = self.world.time_s() + 2.0 * m as f64 * self.dt >= last + st.min_swing_s;
-                (0..2)
-                    .filter(|&l| soon && self.controller.mode(l) == LegMode::Swing)
-                    .map(|l| SIDES[l])
-                    .collect()
-            }
-            None => SIDES.to_vec(),
-        }
+        let last = self
+            .strike_times
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |a, &b| a.max(b));
+        let soon =
+            self.world.time_s() + 2.0 * m as f64 * self.dt >= last + o.gait.states.min_swing_s;
+        (0..2)
+            .filter(|&l| soon && self.controller.mode(l) == LegMode::Swing)
+            .map(|l| SIDES[l])
+            .collect()
     }
 
     /// The controller's torques and dampers into the engine, and the chosen step's settings.
@@ -601,7 +594,7 @@ impl WalkData {
     }
 }
 
-/// The `--trace` line: leg modes and phases, trunk pitch, COM, joint angles (clinical degrees),
+/// The `--trace` line: leg modes, trunk pitch, COM, joint angles (clinical degrees),
 /// torques (N·m) and foot loads (N).
 fn trace_line(
     world: &World,
@@ -612,12 +605,10 @@ fn trace_line(
     let (com, comv) = centre_of_mass(world);
     let [r, l] = &state.legs;
     format!(
-        "t {:.3} modes {:?}/{:?} pct {:.0}/{:.0} trunk {:.1} com ({:.2},{:.2}) v {:.2} R[h {:.0} k {:.0} a {:.0}] L[h {:.0} k {:.0} a {:.0}] tau R{:?} L{:?} load {:.0}/{:.0}",
+        "t {:.3} modes {:?}/{:?} trunk {:.1} com ({:.2},{:.2}) v {:.2} R[h {:.0} k {:.0} a {:.0}] L[h {:.0} k {:.0} a {:.0}] tau R{:?} L{:?} load {:.0}/{:.0}",
         state.time,
         controller.mode(0),
         controller.mode(1),
-        controller.percent(0, state.time),
-        controller.percent(1, state.time),
         -state.trunk_angle.to_degrees(),
         com.x,
         com.y,
