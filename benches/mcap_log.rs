@@ -1,6 +1,6 @@
 //! Cost of logging one simulated second of a walking run at the rates the walking code uses:
 //! `/joints`, `/contacts` and `/force_plate` at 1 kHz, `/scene` and `/tf` at 50 Hz, two strikes.
-//! Compare with the run's own cost per simulated second (issue 5: logging adds ≤ 15 %). Opening
+//! Compare with the run's own cost per simulated second (the target: logging adds ≤ 15 %). Opening
 //! and finishing a log (with its fsync) is measured apart: it is paid once per run.
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -1,6 +1,16 @@
 //! The physics engine boundary: the body of a [`crate::model::Model`] as one rapier2d-f64
 //! multibody on a ground or belt surface. This module is the only place with rapier types and
 //! with glam ⇄ nalgebra conversion; its public API is nalgebra and SI units.
+//!
+//! - [`world`]: [`World`], the body placed at a posture on a surface, stepped, read out;
+//! - [`body`]: the human multibody (segments, foot contacts, joints, limits);
+//! - [`surface`], [`spec`], [`conveyor`], [`drive`]: the ground or belt under the feet, the
+//!   driven belt's tangent velocity and the inertial belt's speed servo;
+//! - [`settings`], [`support_hold`], [`material`], [`validate`]: how a world is set up and
+//!   what it refuses;
+//! - [`layout`], [`segment`], [`foot_point`], [`placement`]: coordinates and names;
+//! - [`jacobian`], [`contact`], [`convert`]: Jacobians and the inertia matrix, contact impulses,
+//!   the glam ⇄ nalgebra boundary.
 
 pub mod body;
 pub mod contact;

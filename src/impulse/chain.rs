@@ -98,92 +98,32 @@ pub struct PinnedChain {
 }
 
 impl PinnedChain {
-    /// Builds the chain for a (closed) posture with the support ball at the origin.
+    /// Builds the chain for a (closed) posture with the support ball at the origin: the belt
+    /// body (for `belt_inertial`), then the seven segments from the support foot out.
     pub fn new(model: &Model, posture: &Posture, surface: Surface) -> PinnedChain {
-        let a = posture.segment_angles();
         let mut bodies = Vec::new();
         let mut q = Vec::new();
-        let belt = match surface {
-            Surface::BeltInertial { mass_kg } => {
-                bodies.push(TreeBody {
-                    name: "belt".into(),
-                    parent: None,
-                    joint: JointKind::Prismatic(Vector2::x()),
-                    parent_anchor: Vector2::zeros(),
-                    child_anchor: Vector2::zeros(),
-                    mass: mass_kg,
-                    inertia: 0.0,
-                    com: Vector2::zeros(),
-                });
-                q.push(0.0);
-                Some(0)
-            }
-            Surface::Ground | Surface::BeltKinematic => None,
-        };
-        let origin = Vector2::zeros();
-        // (role, parent anchor in parent frame, child anchor in own frame, relative angle)
-        let lt = model.thigh.length_m;
-        let ls = model.shank.length_m;
-        let links: [(Role, Vector2<f64>, Vector2<f64>, f64); 7] = [
-            (
-                Role::SupportFoot,
-                origin, // the ball, at the world (or belt) origin
-                model.ball_local(),
-                a.support_foot,
-            ),
-            (
-                Role::SupportShank,
-                origin, // ankle = foot origin
-                Vector2::new(0.0, -ls),
-                a.support_shank - a.support_foot,
-            ),
-            (
-                Role::SupportThigh,
-                origin, // knee = shank origin
-                Vector2::new(0.0, -lt),
-                a.support_thigh - a.support_shank,
-            ),
-            (
-                Role::Trunk,
-                origin, // hip = thigh origin
-                origin,
-                a.trunk - a.support_thigh,
-            ),
-            (
-                Role::FrontThigh,
-                origin, // hip = trunk origin
-                origin,
-                a.front_thigh - a.trunk,
-            ),
-            (
-                Role::FrontShank,
-                Vector2::new(0.0, -lt),
-                origin,
-                a.front_shank - a.front_thigh,
-            ),
-            (
-                Role::FrontFoot,
-                Vector2::new(0.0, -ls),
-                origin,
-                a.front_foot - a.front_shank,
-            ),
-        ];
+        let belt = belt_body(surface).map(|body| {
+            bodies.push(body);
+            q.push(0.0);
+            0
+        });
         let mut segment = [0; 7];
-        for (k, (role, parent_anchor, child_anchor, angle)) in links.into_iter().enumerate() {
-            let inertial = model.inertial(role.kind());
+        for (k, link) in links(model, posture).into_iter().enumerate() {
+            let inertial = model.inertial(link.role.kind());
             let parent = if k == 0 { belt } else { Some(segment[k - 1]) };
             segment[k] = bodies.len();
             bodies.push(TreeBody {
-                name: role.name().into(),
+                name: link.role.name().into(),
                 parent,
                 joint: JointKind::Revolute,
-                parent_anchor,
-                child_anchor,
+                parent_anchor: link.parent_anchor,
+                child_anchor: link.child_anchor,
                 mass: inertial.mass,
                 inertia: inertial.inertia,
                 com: inertial.com,
             });
-            q.push(angle);
+            q.push(link.angle);
         }
         let tree = Tree { bodies };
         let q = DVector::from_vec(q);
@@ -211,4 +151,81 @@ impl PinnedChain {
             self.heel_local,
         )
     }
+}
+
+/// The belt's body on its prismatic degree of freedom along x, for `belt_inertial` only.
+fn belt_body(surface: Surface) -> Option<TreeBody> {
+    match surface {
+        Surface::BeltInertial { mass_kg } => Some(TreeBody {
+            name: "belt".into(),
+            parent: None,
+            joint: JointKind::Prismatic(Vector2::x()),
+            parent_anchor: Vector2::zeros(),
+            child_anchor: Vector2::zeros(),
+            mass: mass_kg,
+            inertia: 0.0,
+            com: Vector2::zeros(),
+        }),
+        Surface::Ground | Surface::BeltKinematic => None,
+    }
+}
+
+/// One segment of the chain: its joint's anchors (parent frame, own frame; m) and relative angle
+/// (rad).
+struct Link {
+    role: Role,
+    parent_anchor: Vector2<f64>,
+    child_anchor: Vector2<f64>,
+    angle: f64,
+}
+
+/// The seven segments from the support foot (pinned at its ball) to the front foot.
+fn links(model: &Model, posture: &Posture) -> [Link; 7] {
+    let a = posture.segment_angles();
+    let origin = Vector2::zeros();
+    let lt = model.thigh.length_m;
+    let ls = model.shank.length_m;
+    let link = |role, parent_anchor, child_anchor, angle| Link {
+        role,
+        parent_anchor,
+        child_anchor,
+        angle,
+    };
+    [
+        // The ball at the world (or belt) origin.
+        link(
+            Role::SupportFoot,
+            origin,
+            model.ball_local(),
+            a.support_foot,
+        ),
+        // Ankle = foot origin, knee = shank origin, hip = thigh origin.
+        link(
+            Role::SupportShank,
+            origin,
+            Vector2::new(0.0, -ls),
+            a.support_shank - a.support_foot,
+        ),
+        link(
+            Role::SupportThigh,
+            origin,
+            Vector2::new(0.0, -lt),
+            a.support_thigh - a.support_shank,
+        ),
+        link(Role::Trunk, origin, origin, a.trunk - a.support_thigh),
+        // Hip = trunk origin.
+        link(Role::FrontThigh, origin, origin, a.front_thigh - a.trunk),
+        link(
+            Role::FrontShank,
+            Vector2::new(0.0, -lt),
+            origin,
+            a.front_shank - a.front_thigh,
+        ),
+        link(
+            Role::FrontFoot,
+            Vector2::new(0.0, -ls),
+            origin,
+            a.front_foot - a.front_shank,
+        ),
+    ]
 }

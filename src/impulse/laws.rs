@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "snake_case")]
 pub enum Law {
     /// The paper as printed: eq (10) normal, eq (12) tangential with (1 + e), eq (13) magnitude.
-    /// Uncoupled and not physically consistent (see DESIGN.md): neither condition holds afterwards.
+    /// Uncoupled and not physically consistent (docs/decisions.md): neither condition holds afterwards.
     Paper,
     /// Eq (10) alone: frictionless, normal restitution e.
     Normal,

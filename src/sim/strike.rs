@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// A strike agrees with the closed form when its engine heel impulse is within this fraction of
-/// the `engine` law's (the 2 %).
+/// the `engine` law's (2 %: the walking targets in docs/walking.md).
 pub const AGREEMENT_TOLERANCE: f64 = 0.02;
 
 /// Fraction of the impact step after which a heel contact begins late enough for rapier to cut
