@@ -1,5 +1,6 @@
 //! Cost of logging one simulated second of a walking run at the rates the walking code uses:
-//! `/joints`, `/contacts` and `/force_plate` at 1 kHz, `/scene` and `/tf` at 50 Hz, two strikes.
+//! `/contacts` and `/force_plate` at 1 kHz, `/joints` at 200 Hz, `/scene` and `/tf` at 50 Hz, two
+//! strikes.
 //! Compare with the run's own cost per simulated second (issue 5: logging adds ≤ 15 %). Opening
 //! and finishing a log (with its fsync) is measured apart: it is paid once per run.
 
@@ -28,16 +29,18 @@ fn one_simulated_second(c: &mut Criterion) {
     let dir = std::env::temp_dir().join("heelstrike-bench-mcap");
     std::fs::create_dir_all(&dir).unwrap();
     c.bench_function(
-        "log 1 simulated s (3 × 1 kHz + 2 × 50 Hz + 2 strikes)",
+        "log 1 simulated s (2 × 1 kHz + 200 Hz + 2 × 50 Hz + 2 strikes)",
         |b| {
             let mut log = McapLog::create(dir.join("bench.mcap")).unwrap();
             let mut second = 0u64;
             b.iter(|| {
                 for step in 0..1000u64 {
                     let t = (second * 1000 + step) as f64 * 1e-3;
-                    let mut j = JointsMessage::default();
-                    j.knee_r.angle = t;
-                    log.write(t, &j).unwrap();
+                    if step % 5 == 0 {
+                        let mut j = JointsMessage::default();
+                        j.knee_r.angle = t;
+                        log.write(t, &j).unwrap();
+                    }
                     log.write(t, &ContactsMessage::default()).unwrap();
                     let f = ForcePlateMessage {
                         force_y: 800.0 + t,

@@ -35,15 +35,11 @@ fn joint() -> impl Strategy<Value = JointState> {
 }
 
 fn point() -> impl Strategy<Value = ContactPoint> {
-    (any::<bool>(), value(), value(), value(), value()).prop_map(
-        |(active, force_x, force_y, x, y)| ContactPoint {
-            active,
-            force_x,
-            force_y,
-            x,
-            y,
-        },
-    )
+    (any::<bool>(), value(), value()).prop_map(|(active, force_x, force_y)| ContactPoint {
+        active,
+        force_x,
+        force_y,
+    })
 }
 
 proptest! {
@@ -61,10 +57,9 @@ proptest! {
     }
 
     #[test]
-    fn force_plate_matches_serde(v in proptest::array::uniform6(value()), loaded in any::<bool>()) {
+    fn force_plate_matches_serde(v in proptest::array::uniform4(value()), loaded in any::<bool>()) {
         same_bytes(&ForcePlateMessage {
-            force_x: v[0], force_y: v[1], loaded, cop_x: v[2], impulse_x: v[3], impulse_y: v[4],
-            sample_period: v[5],
+            force_x: v[0], force_y: v[1], loaded, cop_x: v[2], sample_period: v[3],
         });
     }
 }

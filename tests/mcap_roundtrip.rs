@@ -73,18 +73,16 @@ fn write_synthetic(path: &Path) -> (PathBuf, Expected) {
             };
             log.write(t, &j).unwrap();
             expected.entry("/joints").or_default().push(ns);
-            let point = |on: bool, x: f64| ContactPoint {
+            let point = |on: bool| ContactPoint {
                 active: on,
                 force_x: if on { 50.0 * phase } else { 0.0 },
                 force_y: if on { 400.0 } else { 0.0 },
-                x,
-                y: 0.0,
             };
             let c = ContactsMessage {
-                heel_r: point(phase > 0.0, 0.3),
-                ball_r: point(phase > 0.5, 0.55),
-                heel_l: point(phase < 0.0, -0.24),
-                ball_l: point(true, 0.0),
+                heel_r: point(phase > 0.0),
+                ball_r: point(phase > 0.5),
+                heel_l: point(phase < 0.0),
+                ball_l: point(true),
             };
             log.write(t, &c).unwrap();
             expected.entry("/contacts").or_default().push(ns);
@@ -95,9 +93,7 @@ fn write_synthetic(path: &Path) -> (PathBuf, Expected) {
                 force_y: 800.0 + 100.0 * phase,
                 loaded: true,
                 cop_x: 0.1 * phase,
-                impulse_x: 30.0 * phase * 1e-3,
-                impulse_y: (800.0 + 100.0 * phase) * 1e-3,
-                sample_period: 1e-3,
+                sample_period: 5e-3,
             };
             log.write(t, &f).unwrap();
             expected.entry("/force_plate").or_default().push(ns);
@@ -338,10 +334,13 @@ fn our_schemas_reject_missing_extra_and_mistyped_fields() {
     extra["knee_r"]["stiffness"] = 1.0.into();
     assert!(!validator.is_valid(&extra));
     let mut missing = good.clone();
-    missing["knee_r"].as_object_mut().unwrap().remove("torque");
+    missing["knee_r"]
+        .as_object_mut()
+        .unwrap()
+        .remove("torque_n_m");
     assert!(!validator.is_valid(&missing));
     let mut null = good;
-    null["knee_r"]["angle"] = serde_json::Value::Null;
+    null["knee_r"]["angle_deg"] = serde_json::Value::Null;
     assert!(!validator.is_valid(&null), "no field may be null");
 }
 
@@ -365,6 +364,56 @@ fn bad_times_and_folders_are_errors() {
     assert!(log.write(-1.0, &ForcePlateMessage::default()).is_err());
     assert!(log.write(f64::NAN, &ForcePlateMessage::default()).is_err());
     assert!(McapLog::create(dir.join("no/such/folder/x.mcap")).is_err());
+}
+
+/// Every number in our schemas names its unit: its own key ends in a unit (`angle_deg`,
+/// `force_y_n`, `time_s`), or it is a component (`x`, `y`, `magnitude`) of an object whose key
+/// does (`external_n_s`, `heel_velocity_relative_m_per_s`), or a dimensionless coefficient.
+#[test]
+fn every_number_of_our_schemas_names_its_unit() {
+    const UNITS: [&str; 10] = [
+        "_deg",
+        "_deg_per_s",
+        "_n",
+        "_n_m",
+        "_n_s",
+        "_m",
+        "_m_per_s",
+        "_s",
+        "_kg",
+        "_fraction",
+    ];
+    const COMPONENTS: [&str; 3] = ["x", "y", "magnitude"];
+    const DIMENSIONLESS: [&str; 2] = ["restitution", "friction"];
+    fn has_unit(key: &str) -> bool {
+        UNITS.iter().any(|u| key.ends_with(u))
+    }
+    fn walk(path: &str, unit_above: bool, schema: &serde_json::Value) {
+        let Some(properties) = schema.get("properties").and_then(|p| p.as_object()) else {
+            return;
+        };
+        for (field, sub) in properties {
+            let here = format!("{path}.{field}");
+            let key = field.as_str();
+            if sub["type"] == "number" {
+                assert!(
+                    has_unit(key)
+                        || (unit_above && COMPONENTS.contains(&key))
+                        || DIMENSIONLESS.contains(&key),
+                    "{here}: no unit in the name"
+                );
+            }
+            walk(&here, unit_above || has_unit(key), sub);
+        }
+    }
+    for topic in [
+        Topic::Joints,
+        Topic::Contacts,
+        Topic::ForcePlate,
+        Topic::Impacts,
+    ] {
+        walk(topic.name(), false, &schema_value(topic));
+    }
 }
 
 /// Every property of our hand-written schemas has a concrete type (Foxglove's Plot panel needs

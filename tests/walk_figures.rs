@@ -249,24 +249,28 @@ fn fig10_force_platform_carries_the_body_weight_and_peaks_after_the_strike() {
 
 #[test]
 fn every_impact_is_in_the_force_platform_trace() {
-    // A sample is the contact impulse summed over its 1 ms: the one whose period holds a strike's
-    // impact step carries at least that step's heel and support impulse (the other steps of the
-    // period only add load), and its force is far above body weight.
+    // A sample is the contact impulse summed over its 1 ms (its mean force × its period, the period
+    // being the time since the previous sample): the one whose period holds a strike's impact
+    // step carries at least that step's heel and support impulse (the other steps of the period
+    // only add load), and its force is far above body weight.
     let runs = load_runs(walks()).expect("runs");
     let mut seen = 0;
     for run in &runs {
         let bytes = std::fs::read(run.mcap()).expect("run.mcap");
-        let mut plate = Vec::new();
+        let mut plate: Vec<(u64, f64)> = Vec::new();
         for message in mcap::MessageStream::new(&bytes).expect("MCAP") {
             let m = message.expect("message");
             if m.channel.topic == "/force_plate" {
                 let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
-                let impulse = v["impulse_y"].as_f64().expect("impulse_y");
-                let period = v["sample_period"].as_f64().expect("sample_period");
-                assert!(
-                    (v["force_y"].as_f64().unwrap() * period - impulse).abs() < 1e-12,
-                    "force × period = impulse"
-                );
+                let period = v["sample_period_s"].as_f64().expect("sample_period_s");
+                if let Some(&(previous_ns, _)) = plate.last() {
+                    let since_s = (m.log_time - previous_ns) as f64 * 1e-9;
+                    assert!(
+                        (period - since_s).abs() < 2e-9,
+                        "period {period} s = time since the previous sample {since_s} s"
+                    );
+                }
+                let impulse = v["force_y_n"].as_f64().expect("force_y_n") * period;
                 plate.push((m.log_time, impulse));
             }
         }

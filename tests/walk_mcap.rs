@@ -1,6 +1,7 @@
 //! A walk's MCAP log: finished under its final name (no `.tmp` left), every channel present, the
-//! force platform sampled once per 1 ms of simulated time, log times = simulated time, one
-//! `/impacts` message per strike record at its time, valid against its schema.
+//! force platform and the contacts sampled once per 1 ms of simulated time and the joints once per
+//! 5 ms, log times = simulated time, one `/impacts` message per strike record at its time, valid
+//! against its schema.
 
 use heelstrike::scenario::Surface;
 use heelstrike::sim::setup::{WalkArgs, walk_options};
@@ -48,7 +49,7 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
             assert!(m.log_time > last_plate_ns, "log times increase");
             last_plate_ns = m.log_time;
             let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
-            assert!(v["force_y"].as_f64().expect("typed") >= 0.0);
+            assert!(v["force_y_n"].as_f64().expect("typed") >= 0.0);
         }
         if m.channel.topic == "/impacts" {
             let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
@@ -71,24 +72,24 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
             "at the strike's time"
         );
         assert_eq!(v["strike"].as_u64(), Some(record.index as u64));
-        let engine = &v["engine"]["external"];
+        let engine = &v["engine"]["external_n_s"];
         assert_eq!(engine["x"].as_f64(), Some(record.engine_heel_impulse[0]));
         assert_eq!(engine["y"].as_f64(), Some(record.engine_heel_impulse[1]));
         let law = &record.laws["engine"].external;
-        let logged = &v["laws"]["engine"]["external"];
+        let logged = &v["laws"]["engine"]["external_n_s"];
         assert_eq!(
             logged["x"].as_f64(),
             Some(law[0]),
             "the record's closed form"
         );
         assert_eq!(logged["y"].as_f64(), Some(law[1]));
-        let error = v["cross_check"]["relative_error"]
+        let error = v["cross_check"]["relative_error_fraction"]
             .as_f64()
             .expect("a number");
         assert!((error - record.engine_law_error).abs() < 1e-12);
         // The engine's joint impulses are the record's (one Newton–Euler route, in the record).
         for site in heelstrike::impulse::JOINTS {
-            let logged = v["engine"]["internal"][site]["magnitude"]
+            let logged = v["engine"]["internal_n_s"][site]["magnitude"]
                 .as_f64()
                 .expect("a number");
             assert!(
@@ -116,6 +117,12 @@ fn a_walk_writes_a_finished_log_with_every_channel() {
     }
     let samples = (outcome.summary.simulated_s / 1e-3 + 1e-6).floor() as usize;
     assert_eq!(count["/force_plate"], samples, "one sample per ms");
+    assert_eq!(count["/contacts"], samples, "one contacts sample per ms");
+    let joint_samples = (outcome.summary.simulated_s / 5e-3 + 1e-6).floor() as usize;
+    assert_eq!(
+        count["/joints"], joint_samples,
+        "one joints sample per 5 ms"
+    );
     assert!(
         (last_plate_ns as f64 - 1e9 * samples as f64 * 1e-3).abs() <= 1e9 * dt,
         "the last sample at the last whole ms: {last_plate_ns} ns"

@@ -1,4 +1,6 @@
-//! `/contacts`: the force at every foot contact point (heel and ball of each foot).
+//! `/contacts`: the mean force over each sample period at every foot contact point (heel and
+//! ball of each foot). The points' positions are not repeated here: they are fixed in the foot
+//! frames of `/tf` and drawn on `/scene`.
 
 use super::topic::{LogMessage, Topic};
 use serde::{Deserialize, Serialize};
@@ -6,18 +8,17 @@ use serde::{Deserialize, Serialize};
 /// One contact point of a foot.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ContactPoint {
-    /// Whether the point touches the surface this step.
+    /// Whether the point touched the surface in any step of the period.
     pub active: bool,
-    /// Force of the surface on the foot, world x (along the surface), N.
+    /// Mean force of the surface on the foot, world x (along the surface), N (`force_x_n`).
+    #[serde(rename = "force_x_n")]
     pub force_x: f64,
-    /// Force of the surface on the foot, world y (normal), N.
+    /// Mean force of the surface on the foot, world y (normal), N (`force_y_n`).
+    #[serde(rename = "force_y_n")]
     pub force_y: f64,
-    /// Point position, world, m.
-    pub x: f64,
-    pub y: f64,
 }
 
-/// Every foot contact point at one instant.
+/// Every foot contact point over one sample period.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ContactsMessage {
     pub heel_r: ContactPoint,

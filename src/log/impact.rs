@@ -1,5 +1,6 @@
 //! `/impacts`: one message per heel strike: the closed-form impulses under every law, what the
-//! engine did, and how far the two are apart.
+//! engine did, and how far the two are apart. Every key names its unit (serde renames of the
+//! fields; an object's unit, e.g. `external_n_s`, covers its `x`, `y` and `magnitude`).
 
 use super::topic::{LogMessage, Topic};
 use crate::impulse::analysis::LawOutcome;
@@ -69,10 +70,13 @@ impl JointImpulses {
 /// What one law predicts.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct LawImpulses {
-    /// External impulse on the heel, N·s.
+    /// External impulse on the heel, N·s (`external_n_s`).
+    #[serde(rename = "external_n_s")]
     pub external: Impulse,
     /// `not_applicable`, `stick`, `slide` or `ill_posed`.
     pub regime: RegimeName,
+    /// Internal impulse at every joint, N·s (`internal_n_s`).
+    #[serde(rename = "internal_n_s")]
     pub internal: JointImpulses,
 }
 
@@ -152,11 +156,14 @@ impl ImpactLaws {
 /// What the engine did at a strike.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct EngineImpulses {
-    /// Heel contact impulse integrated over the impact window, N·s.
+    /// Heel contact impulse integrated over the impact window, N·s (`external_n_s`).
+    #[serde(rename = "external_n_s")]
     pub external: Impulse,
-    /// Joint impulses from the segments' momentum change over the window, N·s.
+    /// Joint impulses from the segments' momentum change over the window, N·s (`internal_n_s`).
+    #[serde(rename = "internal_n_s")]
     pub internal: JointImpulses,
-    /// Length of the impact window, s.
+    /// Length of the impact window, s (`window_s`).
+    #[serde(rename = "window_s")]
     pub window: f64,
 }
 
@@ -165,7 +172,8 @@ pub struct EngineImpulses {
 pub struct CrossCheck {
     /// The law compared with (normally `engine`).
     pub law: String,
-    /// |engine − law| / |law| of the external impulse.
+    /// |engine − law| / |law| of the external impulse, a fraction (`relative_error_fraction`).
+    #[serde(rename = "relative_error_fraction")]
     pub relative_error: f64,
 }
 
@@ -174,7 +182,8 @@ pub struct CrossCheck {
 pub struct ImpactMessage {
     /// Strike number in the run, from 0.
     pub strike: u32,
-    /// Simulated time of the strike, s.
+    /// Simulated time of the strike, s (`time_s`).
+    #[serde(rename = "time_s")]
     pub time: f64,
     /// `right` or `left`: the striking foot.
     pub foot: String,
@@ -182,9 +191,12 @@ pub struct ImpactMessage {
     pub surface: String,
     /// Belt mass, kg; 0 unless `belt_inertial`.
     pub belt_mass_kg: f64,
+    /// Coefficient of restitution and Coulomb friction coefficient of the heel contact.
     pub restitution: f64,
     pub friction: f64,
-    /// Heel velocity relative to the surface just before impact, m/s.
+    /// Heel velocity relative to the surface just before impact, world axes, m/s
+    /// (`heel_velocity_relative_m_per_s`).
+    #[serde(rename = "heel_velocity_relative_m_per_s")]
     pub heel_velocity_relative: Vec2,
     pub laws: ImpactLaws,
     pub engine: EngineImpulses,

@@ -1,6 +1,6 @@
-//! JSON of the 1 kHz messages written straight into the log's buffer: the same bytes as
-//! `serde_json::to_writer` (field order, shortest round-trip numbers, `null` for non-finite
-//! values), without its per-key escaping (tested against it).
+//! JSON of the frequent messages (`/joints`, `/contacts`, `/force_plate`) written straight into
+//! the log's buffer: the same bytes as `serde_json::to_writer` (field order, shortest round-trip
+//! numbers, `null` for non-finite values), without its per-key escaping (tested against it).
 
 use super::contacts::{ContactPoint, ContactsMessage};
 use super::force_plate::ForcePlateMessage;
@@ -34,11 +34,11 @@ fn boolean(out: &mut Vec<u8>, v: bool) {
 
 fn joint(out: &mut Vec<u8>, j: &JointState) {
     out.push(b'{');
-    key(out, true, "angle");
+    key(out, true, "angle_deg");
     number(out, j.angle);
-    key(out, false, "velocity");
+    key(out, false, "rate_deg_per_s");
     number(out, j.velocity);
-    key(out, false, "torque");
+    key(out, false, "torque_n_m");
     number(out, j.torque);
     out.push(b'}');
 }
@@ -60,7 +60,7 @@ pub fn joints(out: &mut Vec<u8>, m: &JointsMessage) {
         key(out, i == 0, k);
         joint(out, j);
     }
-    key(out, false, "trunk_lean");
+    key(out, false, "trunk_lean_deg");
     number(out, m.trunk_lean);
     out.push(b'}');
 }
@@ -69,15 +69,10 @@ fn point(out: &mut Vec<u8>, c: &ContactPoint) {
     out.push(b'{');
     key(out, true, "active");
     boolean(out, c.active);
-    for (k, v) in [
-        ("force_x", c.force_x),
-        ("force_y", c.force_y),
-        ("x", c.x),
-        ("y", c.y),
-    ] {
-        key(out, false, k);
-        number(out, v);
-    }
+    key(out, false, "force_x_n");
+    number(out, c.force_x);
+    key(out, false, "force_y_n");
+    number(out, c.force_y);
     out.push(b'}');
 }
 
@@ -102,20 +97,15 @@ pub fn contacts(out: &mut Vec<u8>, m: &ContactsMessage) {
 /// `/force_plate`.
 pub fn force_plate(out: &mut Vec<u8>, m: &ForcePlateMessage) {
     out.push(b'{');
-    key(out, true, "force_x");
+    key(out, true, "force_x_n");
     number(out, m.force_x);
-    key(out, false, "force_y");
+    key(out, false, "force_y_n");
     number(out, m.force_y);
     key(out, false, "loaded");
     boolean(out, m.loaded);
-    for (k, v) in [
-        ("cop_x", m.cop_x),
-        ("impulse_x", m.impulse_x),
-        ("impulse_y", m.impulse_y),
-        ("sample_period", m.sample_period),
-    ] {
-        key(out, false, k);
-        number(out, v);
-    }
+    key(out, false, "cop_x_m");
+    number(out, m.cop_x);
+    key(out, false, "sample_period_s");
+    number(out, m.sample_period);
     out.push(b'}');
 }

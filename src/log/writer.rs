@@ -18,9 +18,10 @@ use std::thread::JoinHandle;
 pub const SCHEMA_ENCODING: &str = "jsonschema";
 /// Message encoding of every channel.
 pub const MESSAGE_ENCODING: &str = "json";
-/// zstd level of the chunks: zstd's fast negative level −3 (a 60 s walk: 0.5 the compression
-/// work of level 3, 1.5 times the file; docs/benchmarks.md).
-pub const ZSTD_LEVEL: i32 = -3;
+/// zstd level of the chunks: 1, zstd's fastest positive level. On a walk's log it compresses
+/// better than the default 3 (0.6 of level −3's file) at about level −3's cost
+/// (docs/benchmarks.md, "Disk").
+pub const ZSTD_LEVEL: i32 = 1;
 
 /// An MCAP log being written. The calling thread serialises the messages; a writer thread owns
 /// the file and does the chunking, zstd compression and writing, so a walk does not wait for them.

@@ -1,4 +1,4 @@
-//! The MCAP log of a walk: `/joints` every 1 ms, `/contacts` and `/force_plate` as means over each
+//! The MCAP log of a walk: `/joints` every 5 ms, `/contacts` and `/force_plate` as means over each
 //! 1 ms, `/scene` and `/tf` every 20 ms, `/impacts` once per heel strike (at its pre-impact time), log
 //! time = simulated time. Written as `run.mcap.tmp` and renamed when the walk ends.
 
@@ -18,16 +18,19 @@ use crate::posture::Side;
 use nalgebra::Vector2;
 use std::path::{Path, PathBuf};
 
-/// Sample period of `/joints`, `/contacts` and `/force_plate`, s (the paper's force platform).
+/// Sample period of `/contacts` and `/force_plate`, s (the paper's force platform).
 pub const SAMPLE_PERIOD_S: f64 = 1e-3;
+/// Period of `/joints`, s (200 Hz is smooth at gait frequencies; at 1 kHz it was half the log).
+pub const JOINTS_PERIOD_S: f64 = 5e-3;
 /// Period of `/scene` and `/tf`, s.
 pub const SCENE_PERIOD_S: f64 = 0.02;
 
 /// A walk's log.
 pub struct WalkLog {
     log: McapLog,
-    /// Sample and scene periods begun so far (⌊t / period⌋ at the last call).
+    /// Sample, joints and scene periods begun so far (⌊t / period⌋ at the last call).
     samples: u64,
+    joints: u64,
     scenes: u64,
     /// Contact impulses since the last sample.
     period: PeriodSum,
@@ -45,6 +48,7 @@ impl WalkLog {
         Ok(WalkLog {
             log: McapLog::create(dir.join("run.mcap"))?,
             samples: 0,
+            joints: 0,
             scenes: 0,
             period: PeriodSum::default(),
         })
@@ -56,10 +60,14 @@ impl WalkLog {
         let t = world.time_s();
         self.period.add(world);
         let (samples, scenes) = (periods(t, SAMPLE_PERIOD_S), periods(t, SCENE_PERIOD_S));
+        let joint_samples = periods(t, JOINTS_PERIOD_S);
+        if joint_samples > self.joints {
+            self.joints = joint_samples;
+            self.log.write(t, &joints(world))?;
+        }
         if samples > self.samples {
             self.samples = samples;
-            self.log.write(t, &joints(world))?;
-            let (contacts, plate) = self.period.messages(world);
+            let (contacts, plate) = self.period.messages();
             self.period = PeriodSum::default();
             self.log.write(t, &contacts)?;
             self.log.write(t, &plate)?;
@@ -184,18 +192,12 @@ impl PeriodSum {
     }
 
     /// Mean force at every foot point and the force-platform sample over the period.
-    fn messages(&self, world: &World) -> (ContactsMessage, ForcePlateMessage) {
+    fn messages(&self) -> (ContactsMessage, ForcePlateMessage) {
         let period = self.elapsed_s;
-        let point = |k: usize| {
-            let (side, p) = POINTS[k];
-            let at = world.foot_point_world(side, p);
-            ContactPoint {
-                active: self.active[k],
-                force_x: self.impulse[k].x / period,
-                force_y: self.impulse[k].y / period,
-                x: at.x,
-                y: at.y,
-            }
+        let point = |k: usize| ContactPoint {
+            active: self.active[k],
+            force_x: self.impulse[k].x / period,
+            force_y: self.impulse[k].y / period,
         };
         let m = ContactsMessage {
             heel_r: point(0),
@@ -210,8 +212,6 @@ impl PeriodSum {
             force_y: total.y / period,
             loaded,
             cop_x: if loaded { self.moment / total.y } else { 0.0 },
-            impulse_x: total.x,
-            impulse_y: total.y,
             sample_period: period,
         };
         (m, plate)
