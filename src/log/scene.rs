@@ -202,6 +202,18 @@ pub fn scene_update(
     style: &SceneStyle,
 ) -> Result<SceneUpdate> {
     let stamp = Timestamp::from_ns(log_time_ns(t_s)?);
+    Ok(SceneUpdate {
+        deletions: Vec::new(),
+        entities: vec![
+            body_entity(stamp, figure, style),
+            surface_entity(stamp, surface, style),
+            arrows_entity(stamp, arrows, style),
+        ],
+    })
+}
+
+/// Entity `body`: the trunk and both legs as lines, the hip, knees and ankles as spheres.
+fn body_entity(stamp: Timestamp, figure: &StickFigure, style: &SceneStyle) -> SceneEntity {
     let mut body = SceneEntity::new(stamp, WORLD_FRAME, "body");
     body.lines = vec![
         lines(
@@ -239,7 +251,11 @@ pub fn scene_update(
         joint(figure.left.knee, LEFT),
         joint(figure.left.ankle, LEFT),
     ];
+    body
+}
 
+/// Entity `surface`: the ground line, or the belt with marks every 0.1 m that travel with it.
+fn surface_entity(stamp: Timestamp, surface: &SurfaceView, style: &SceneStyle) -> SceneEntity {
     let mut ground = SceneEntity::new(stamp, WORLD_FRAME, "surface");
     let [x0, x1] = surface.x_range;
     match surface.surface {
@@ -269,7 +285,11 @@ pub fn scene_update(
             ];
         }
     }
+    ground
+}
 
+/// Entity `arrows`: each arrow coloured and scaled by its kind.
+fn arrows_entity(stamp: Timestamp, arrows: &[SceneArrow], style: &SceneStyle) -> SceneEntity {
     let mut shown = SceneEntity::new(stamp, WORLD_FRAME, "arrows");
     shown.arrows = arrows
         .iter()
@@ -282,11 +302,7 @@ pub fn scene_update(
             arrow(a.tail, [a.value[0] * scale, a.value[1] * scale], color)
         })
         .collect();
-
-    Ok(SceneUpdate {
-        deletions: Vec::new(),
-        entities: vec![body, ground, shown],
-    })
+    shown
 }
 
 /// [`scene_update`] as a JSON value.
