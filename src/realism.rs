@@ -112,7 +112,8 @@ fn interpolate(times: &[f64], values: &[f64], t: f64) -> f64 {
 /// RMS difference and Pearson correlation of two curves of equal length.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Agreement {
-    /// Same unit as the curves.
+    /// Same unit as the curves (degrees in `run.json`, hence its name there).
+    #[serde(rename = "rms_deg")]
     pub rms: f64,
     pub correlation: f64,
 }

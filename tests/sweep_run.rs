@@ -44,7 +44,7 @@ fn documented_columns() -> Vec<String> {
         c.push(format!("{site}_mean_n_s"));
         c.push(format!("{site}_std_n_s"));
     }
-    c.push("cross_check_error".into());
+    c.push("heel_error_max_fraction".into());
     c
 }
 
@@ -128,7 +128,7 @@ fn csv_and_json_read_back_with_the_runner_values() {
         }
         assert!(row.joints[2].unwrap().std > 0.0);
         assert_eq!(
-            row.cross_check_error,
+            row.heel_error_max_fraction,
             (law == 1).then_some(0.01 * spec.speed_m_per_s)
         );
         if spec.id == fall_id {

@@ -23,8 +23,10 @@ pub fn body_weight_n(model: &Model) -> f64 {
 #[derive(Debug, Clone, Deserialize)]
 pub struct StrikeLaw {
     /// External heel impulse magnitude, N·s.
+    #[serde(rename = "external_magnitude_n_s", alias = "magnitude")]
     pub magnitude: f64,
     /// Internal impulse magnitude per joint (`impulse::JOINTS` names), N·s.
+    #[serde(rename = "internal_magnitude_n_s", alias = "internal")]
     pub internal: BTreeMap<String, f64>,
 }
 
@@ -39,6 +41,7 @@ pub struct Strike {
     pub first_contact: String,
     pub laws: BTreeMap<String, StrikeLaw>,
     /// The engine's heel contact impulse over the impact window [x, y], N·s.
+    #[serde(rename = "engine_heel_impulse_n_s", alias = "engine_heel_impulse")]
     pub engine_heel_impulse: [f64; 2],
 }
 

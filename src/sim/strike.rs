@@ -43,11 +43,15 @@ pub struct PreImpact {
 /// One law's prediction at a strike.
 #[derive(Debug, Clone, Serialize)]
 pub struct LawRecord {
-    /// External heel impulse on the body [x, y], N·s.
+    /// External heel impulse on the body [x, y], world frame, N·s.
+    #[serde(rename = "external_n_s")]
     pub external: [f64; 2],
+    /// Its magnitude, N·s.
+    #[serde(rename = "external_magnitude_n_s")]
     pub magnitude: f64,
     pub regime: Regime,
     /// Internal impulse magnitude per joint (`JOINTS` names), N·s.
+    #[serde(rename = "internal_magnitude_n_s")]
     pub internal: BTreeMap<String, f64>,
 }
 
@@ -97,6 +101,7 @@ pub struct StrikeRecord {
     pub foot: Side,
     pub surface: Surface,
     /// Striking heel velocity relative to the surface before impact, m/s.
+    #[serde(rename = "heel_velocity_relative_m_per_s")]
     pub heel_velocity_m_per_s: [f64; 2],
     /// Clinical angles at the pre-impact state, degrees.
     pub posture_deg: BTreeMap<String, f64>,
@@ -110,22 +115,29 @@ pub struct StrikeRecord {
     pub laws: BTreeMap<String, LawRecord>,
     /// Which points of the striking foot carried load in the first step.
     pub first_contact: FirstContact,
-    /// Engine heel contact impulse over the impact window [x, y], N·s.
+    /// Engine heel contact impulse over the impact window [x, y], world frame, N·s.
+    #[serde(rename = "engine_heel_impulse_n_s")]
     pub engine_heel_impulse: [f64; 2],
-    /// Engine contact impulse on the support foot (heel + ball) over the same window [x, y], N·s.
-    /// The closed form pins the support point; this shows what the engine's support carried.
+    /// Engine contact impulse on the support foot (heel + ball) over the same window [x, y],
+    /// world frame, N·s. The closed form pins the support point; this shows what the engine's
+    /// support carried.
+    #[serde(rename = "engine_support_impulse_n_s")]
     pub engine_support_impulse: [f64; 2],
     /// Steps in the impact window.
     pub window_steps: usize,
     /// Length of the impact step (the first of the window), s.
     pub impact_step_s: f64,
-    /// |engine − `engine` law| / |`engine` law| of the heel impulse vector (NaN without the
-    /// `engine` law in the run).
+    /// |engine − `engine` law| / |`engine` law| of the heel impulse vector, a fraction (NaN
+    /// without the `engine` law in the run).
+    #[serde(rename = "heel_error_fraction")]
     pub engine_law_error: f64,
     /// The engine's internal impulse magnitude per site (`JOINTS` names), N·s: impulsive
     /// Newton–Euler on the segments' momentum changes over the window.
+    #[serde(rename = "engine_internal_magnitude_n_s")]
     pub engine_internal: BTreeMap<String, f64>,
-    /// |engine − `engine` law| / |`engine` law| of the internal impulse vector per site.
+    /// |engine − `engine` law| / |`engine` law| of the internal impulse vector per site, a
+    /// fraction.
+    #[serde(rename = "internal_error_fraction")]
     pub engine_internal_error: BTreeMap<String, f64>,
     /// The engine's internal impulse vectors, `JOINTS` order, N·s (for the `/impacts` log).
     #[serde(skip)]
@@ -268,7 +280,8 @@ pub struct Disagreement {
     pub index: usize,
     pub time_s: f64,
     pub foot: Side,
-    /// |engine − `engine` law| / |`engine` law|.
+    /// |engine − `engine` law| / |`engine` law| of the heel impulse, a fraction.
+    #[serde(rename = "heel_error_fraction")]
     pub error: f64,
     pub cause: &'static str,
 }

@@ -63,7 +63,12 @@ impl LimitExcursion {
 #[serde(rename_all = "snake_case", tag = "status")]
 pub enum Status {
     Completed,
-    Fell { time_s: f64, cause: String },
+    /// `fall_time_s`: simulated time of the fall, s.
+    Fell {
+        #[serde(rename = "fall_time_s")]
+        time_s: f64,
+        cause: String,
+    },
 }
 
 /// Joint-angle agreement with Winter's normal gait over the run's cycles.
@@ -73,6 +78,7 @@ pub struct Realism {
     /// Per joint (`hip`, `knee`, `ankle`), RMS difference in degrees and correlation.
     pub joints: BTreeMap<String, Agreement>,
     /// Per joint, the simulated mean curve at 0, 2, …, 100 % of the cycle, clinical degrees.
+    #[serde(rename = "curves_deg")]
     pub curves: BTreeMap<String, Vec<f64>>,
 }
 
@@ -82,17 +88,24 @@ pub struct RunSummary {
     #[serde(flatten)]
     pub status: Status,
     pub simulated_s: f64,
-    /// Mean COM speed relative to the surface over the second half of the run, m/s.
+    /// Mean COM speed along x relative to the surface (to a belt at its set speed) over the
+    /// second half of the run, m/s.
+    #[serde(rename = "mean_com_speed_relative_m_per_s")]
     pub mean_speed_m_per_s: f64,
-    /// Mean COM x drift in the world over the run (treadmill deck position), m.
-    pub drift_m: f64,
+    /// COM x displacement from the start, world frame, m: on the ground the distance walked; on
+    /// a treadmill (whose deck is fixed in the world) the drift from the start position.
+    pub com_displacement_world_m: f64,
+    /// COM x displacement from the start relative to the surface material, m: the distance
+    /// walked on it (on the ground the same as the world one; on a belt, along the belt).
+    pub com_displacement_relative_m: f64,
     pub strikes: usize,
     /// Strikes whose heel impulse is within 2 % of the `engine` law.
     pub strikes_within_2_percent: usize,
     /// The other strikes, each with its cause.
     pub strikes_outside_2_percent: Vec<Disagreement>,
     /// Median over heel strikes of |engine − `engine` law| / |`engine` law| of the internal
-    /// impulse, per site.
+    /// impulse, per site, a fraction.
+    #[serde(rename = "internal_error_median_fraction")]
     pub internal_error_median: BTreeMap<String, f64>,
     pub cadence_steps_per_min: f64,
     /// Largest |torque| applied at any hip, knee and ankle over the run (explicit torque plus
@@ -133,7 +146,7 @@ impl RunSummary {
             (Some(a), Some(b)) if b.0 > a.0 => (b.1 - a.1) / (b.0 - a.0) - d.surface_speed,
             _ => f64::NAN,
         };
-        let drift = d.com_track.last().map(|(_, x)| x - d.com0_x).unwrap_or(0.0);
+        let world = d.com_track.last().map(|(_, x)| x - d.com0_x).unwrap_or(0.0);
         let all_strikes: usize = d.strike_times.iter().map(Vec::len).sum();
         let cadence = if simulated_s > 0.0 {
             60.0 * all_strikes as f64 / simulated_s
@@ -148,7 +161,8 @@ impl RunSummary {
             status: d.status.clone(),
             simulated_s,
             mean_speed_m_per_s: mean_speed,
-            drift_m: drift,
+            com_displacement_world_m: world,
+            com_displacement_relative_m: world - d.surface_travel_m,
             strikes: strikes.len(),
             strikes_within_2_percent: strikes
                 .iter()
@@ -241,16 +255,28 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         Status::Completed => "completed".to_string(),
         Status::Fell { time_s, cause } => format!("fell at {time_s:.3} s: {cause}"),
     };
+    // On the ground the world and relative displacements are one; on a treadmill the world one
+    // is the drift on the deck.
+    let walked = match s.settings.surface {
+        Surface::Ground => format!(
+            "walked {:.3} m (COM, world frame)",
+            s.com_displacement_world_m
+        ),
+        _ => format!(
+            "walked {:.3} m along the belt, drift on the deck {:.3} m (COM, world frame)",
+            s.com_displacement_relative_m, s.com_displacement_world_m
+        ),
+    };
     let mut out = format!(
         "{} on {} at {:.2} m/s for {:.1} s: {status}\n\
-         mean speed {:.3} m/s (second half), drift {:.3} m, cadence {:.0} steps/min\n\
+         mean speed {:.3} m/s relative to the surface (second half), cadence {:.0} steps/min\n\
+         {walked}\n\
          strikes {} ({} within 2 % of the engine law)\n",
         s.settings.gait,
         s.settings.surface.name(),
         s.settings.speed_m_per_s,
         s.simulated_s,
         s.mean_speed_m_per_s,
-        s.drift_m,
         s.cadence_steps_per_min,
         s.strikes,
         s.strikes_within_2_percent

@@ -231,6 +231,10 @@ pub(super) struct WalkData {
     coarse_step: Option<Coarse>,
     /// (time, COM x) every 5 ms (`record`).
     pub com_track: Vec<(f64, f64)>,
+    /// How far the surface material has moved along x, up to the last step and up to the last
+    /// `com_track` sample, m (`record`; 0 on the ground, −speed·t on the driven belt).
+    surface_x_m: f64,
+    pub surface_travel_m: f64,
     /// (time, [right, left] [hip, knee, ankle] clinical degrees) every 5 ms (`record`).
     pub samples: Vec<(f64, [[f64; 3]; 2])>,
     /// (time, right foot's vertical force, N) after every engine step (`advance`).
@@ -307,6 +311,8 @@ impl WalkData {
             near: false,
             coarse_step: None,
             com_track: Vec::new(),
+            surface_x_m: 0.0,
+            surface_travel_m: 0.0,
             samples: Vec::new(),
             right_grf: Vec::with_capacity(steps),
             peak_torque: PeakTorque::default(),
@@ -390,10 +396,12 @@ impl WalkData {
         } else {
             0.0
         };
+        self.surface_x_m += world.surface_velocity().x * world.last_step_s();
         if self.sample_due {
             let state = &self.state;
             let (com, _) = centre_of_mass(world);
             self.com_track.push((state.time, com.x));
+            self.surface_travel_m = self.surface_x_m;
             let legs = [0, 1].map(|l| {
                 let s = &state.legs[l];
                 [

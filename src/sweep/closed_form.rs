@@ -98,7 +98,7 @@ impl Runner for ClosedFormRunner {
                     external_normal: Stat::single(r.external.normal),
                     external_tangential: Stat::single(r.external.tangential),
                     joints: JOINTS.map(|j| Stat::single(r.internal[j].magnitude)),
-                    cross_check_error: None,
+                    heel_error_max_fraction: None,
                 }
             })
             .collect();

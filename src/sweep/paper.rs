@@ -12,7 +12,6 @@ use super::table::{SUMMARY_CSV, read_rows};
 use super::walking::{MEASURED, WalkRunner};
 use crate::error::{Error, Result};
 use crate::impulse::JOINTS;
-use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -90,8 +89,57 @@ struct Line {
     error: Option<f64>,
 }
 
-/// (surface label, speed) → line, ordered as the labels' text.
-type Lines = BTreeMap<(String, String), Line>;
+/// Where a run sits in the table: ground (the reference) first, then the driven belt, then the
+/// inertial belts by mass; by speed within each.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Key {
+    surface: SurfaceKind,
+    belt_mass_kg: Option<f64>,
+    speed_m_per_s: f64,
+}
+
+impl Key {
+    fn of(row: &SummaryRow) -> Key {
+        Key {
+            surface: row.surface,
+            belt_mass_kg: row.belt_mass_kg,
+            speed_m_per_s: row.speed_m_per_s,
+        }
+    }
+
+    fn order(&self, other: &Key) -> std::cmp::Ordering {
+        let rank = |k: &Key| SurfaceKind::ALL.iter().position(|&s| s == k.surface);
+        let mass = |k: &Key| k.belt_mass_kg.unwrap_or(0.0);
+        rank(self)
+            .cmp(&rank(other))
+            .then(mass(self).total_cmp(&mass(other)))
+            .then(self.speed_m_per_s.total_cmp(&other.speed_m_per_s))
+    }
+
+    /// The surface's label: `ground`, `belt_kinematic`, `belt_inertial 20 kg`.
+    fn label(&self) -> String {
+        match self.belt_mass_kg {
+            None => self.surface.name().to_string(),
+            Some(mass) => format!("{} {mass} kg", self.surface.name()),
+        }
+    }
+
+    /// The ground run at the same speed.
+    fn ground(&self) -> Key {
+        Key {
+            surface: SurfaceKind::Ground,
+            belt_mass_kg: None,
+            speed_m_per_s: self.speed_m_per_s,
+        }
+    }
+}
+
+/// The table's lines, in [`Key::order`].
+type Lines = Vec<(Key, Line)>;
+
+fn find<'a>(lines: &'a Lines, key: &Key) -> Option<&'a Line> {
+    lines.iter().find(|(k, _)| k == key).map(|(_, l)| l)
+}
 
 impl Line {
     fn of(row: &SummaryRow) -> Line {
@@ -105,13 +153,13 @@ impl Line {
             external: row.external.map(|s| s.mean),
             knee: joint("support_knee"),
             ankle: joint("support_ankle"),
-            error: row.cross_check_error,
+            error: row.heel_error_max_fraction,
         }
     }
 }
 
 /// The `engine` law's lines (and those of runs without laws), and the engine's own
-/// ([`MEASURED`]).
+/// ([`MEASURED`]), each in [`Key::order`].
 fn lines(rows: &[SummaryRow]) -> (Lines, Lines) {
     let (mut law, mut measured) = (Lines::new(), Lines::new());
     for row in rows {
@@ -120,13 +168,70 @@ fn lines(rows: &[SummaryRow]) -> (Lines, Lines) {
             MEASURED => &mut measured,
             _ => continue,
         };
-        let surface = match row.belt_mass_kg {
-            None => row.surface.name().to_string(),
-            Some(mass) => format!("{} {mass} kg", row.surface.name()),
-        };
-        table.insert((surface, row.speed_m_per_s.to_string()), Line::of(row));
+        table.push((Key::of(row), Line::of(row)));
     }
+    law.sort_by(|a, b| a.0.order(&b.0));
+    measured.sort_by(|a, b| a.0.order(&b.0));
     (law, measured)
+}
+
+/// The table's column widths: surface, speed, status, strikes, a law/engine pair of impulses,
+/// a law/engine pair of ratios, max err.
+const WIDTHS: [usize; 7] = [22, 7, 11, 8, 16, 12, 9];
+
+/// One line of the table from its cells: the first four, then three impulse pairs, two ratio
+/// pairs and max err; pairs are (law, engine) and right-aligned in two halves.
+fn table_line(
+    head: [&str; 4],
+    impulses: [[String; 2]; 3],
+    ratios: [[String; 2]; 2],
+    err: &str,
+) -> String {
+    let w = WIDTHS;
+    let pair = |p: &[String; 2], width: usize| {
+        let half = width / 2;
+        format!("{:>half$}{:>half$}", p[0], p[1])
+    };
+    let mut t = format!(
+        "{:<a$}{:>b$}{:>c$}{:>d$}",
+        head[0],
+        head[1],
+        head[2],
+        head[3],
+        a = w[0],
+        b = w[1],
+        c = w[2],
+        d = w[3]
+    );
+    for p in &impulses {
+        t += &pair(p, w[4]);
+    }
+    for p in &ratios {
+        t += &pair(p, w[5]);
+    }
+    t + &format!("{err:>e$}", e = w[6])
+}
+
+/// The header: the pairs' names over their (law, engine) columns. ASCII only, so any terminal
+/// shows it.
+fn table_header() -> String {
+    let w = WIDTHS;
+    let groups = ["heel", "support knee", "support ankle"];
+    let mut top = " ".repeat(w[..4].iter().sum());
+    for g in groups {
+        top += &format!("{g:>width$}", width = w[4]);
+    }
+    for g in ["knee T/G", "ankle T/G"] {
+        top += &format!("{g:>width$}", width = w[5]);
+    }
+    let names = || ["law".to_string(), "engine".to_string()];
+    let bottom = table_line(
+        ["surface", "speed", "status", "strikes"],
+        [names(), names(), names()],
+        [names(), names()],
+        "max err",
+    );
+    format!("{}\n{bottom}\n", top.trim_end())
 }
 
 /// The comparison table of the walks' summary rows.
@@ -135,58 +240,44 @@ fn comparison_table(rows: &[SummaryRow], report: &SweepReport, summary: &Path) -
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "Walking, {PAPER_WALK_S} s per run, every heel strike analysed: closed form (law `engine`, \
-         the one the engine follows) / the engine's own (heel contact impulse; joints from the \
-         segments' momentum changes); impulse magnitudes are means over a run's heel strikes, N·s"
+        "Walking, {PAPER_WALK_S} s per run, every heel strike analysed; impulse magnitudes in N*s, \
+         means over a run's heel strikes; speed in m/s"
     );
-    let _ = writeln!(
-        t,
-        "{:<22}{:>6}{:>10}{:>8}{:>16}{:>16}{:>16}{:>14}{:>14}{:>9}",
-        "surface",
-        "speed",
-        "status",
-        "strikes",
-        "heel law/eng",
-        "s.knee law/eng",
-        "s.ankle law/eng",
-        "knee T/G",
-        "ankle T/G",
-        "max err"
-    );
+    t += &table_header();
+    let show = |x: Option<f64>| x.map_or("-".into(), |x| format!("{x:.3}"));
+    let ratio = |x: Option<&Line>, g: Option<&Line>, f: fn(&Line) -> Option<f64>| match (
+        g.and_then(f),
+        x.and_then(f),
+    ) {
+        (Some(g), Some(x)) if g > 0.0 => format!("{:.2}", x / g),
+        _ => "-".into(),
+    };
     for (key, line) in &law {
-        let ground = ("ground".to_string(), key.1.clone());
-        let pair = |f: fn(&Line) -> Option<f64>| {
-            let show = |x: Option<f64>| x.map_or("–".into(), |x| format!("{x:.3}"));
-            let own = measured.get(key).and_then(f);
-            format!("{}/{}", show(f(line)), show(own))
+        let own = find(&measured, key);
+        let pair = |f: fn(&Line) -> Option<f64>| [show(f(line)), show(own.and_then(f))];
+        let ground = key.ground();
+        let ratios = |f: fn(&Line) -> Option<f64>| {
+            [
+                ratio(Some(line), find(&law, &ground), f),
+                ratio(own, find(&measured, &ground), f),
+            ]
         };
-        let ratio = |f: fn(&Line) -> Option<f64>| {
-            let of = |x: Option<&Line>, g: Option<&Line>| match (g.and_then(f), x.and_then(f)) {
-                (Some(g), Some(x)) if g > 0.0 => format!("{:.2}", x / g),
-                _ => "–".into(),
-            };
-            let law_ratio = of(Some(line), law.get(&ground));
-            format!(
-                "{law_ratio}/{}",
-                of(measured.get(key), measured.get(&ground))
-            )
-        };
+        let err = line
+            .error
+            .map_or("-".into(), |x| format!("{:.1} %", 100.0 * x));
+        let speed = format!("{:.2}", key.speed_m_per_s);
         let _ = writeln!(
             t,
-            "{:<22}{:>6}{:>10}{:>8}{:>16}{:>16}{:>16}{:>14}{:>14}{:>9}",
-            key.0,
-            key.1,
-            line.status,
-            line.strikes,
-            pair(|l| l.external),
-            pair(|l| l.knee),
-            pair(|l| l.ankle),
-            ratio(|l| l.knee),
-            ratio(|l| l.ankle),
-            line.error
-                .map_or("–".into(), |x| format!("{:.1}%", 100.0 * x))
+            "{}",
+            table_line(
+                [&key.label(), &speed, line.status, &line.strikes],
+                [pair(|l| l.external), pair(|l| l.knee), pair(|l| l.ankle)],
+                [ratios(|l| l.knee), ratios(|l| l.ankle)],
+                &err,
+            )
         );
     }
+    t += TABLE_NOTES;
     let _ = writeln!(
         t,
         "{} runs, {} fell, {} failed; per-run, per-law rows in {}",
@@ -197,6 +288,15 @@ fn comparison_table(rows: &[SummaryRow], report: &SweepReport, summary: &Path) -
     );
     t
 }
+
+/// What the walking table's columns are, printed under it.
+const TABLE_NOTES: &str = "\
+law: the closed form under law `engine` (the one the engine follows) at the engine's pre-impact \
+state; engine: the engine's own (heel contact impulse; joints from the segments' momentum changes)
+T/G: treadmill / ground at the same speed (1.00 on the ground)
+max err: the largest over a run's heel strikes of |engine heel impulse - law's| / |law's|, in % \
+(heel_error_max_fraction in summary.csv, a fraction)
+";
 
 #[cfg(test)]
 mod tests {

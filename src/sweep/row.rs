@@ -82,8 +82,9 @@ pub struct SummaryRow {
     pub external_tangential: Option<Stat>,
     /// Internal impulse magnitude per site, [`JOINTS`] order, N·s.
     pub joints: [Option<Stat>; JOINTS.len()],
-    /// Cross-check error, dimensionless.
-    pub cross_check_error: Option<f64>,
+    /// Largest over the run's heel strikes of |engine heel impulse − law's| / |law's|, a
+    /// fraction (0.01 = 1 %; column `heel_error_max_fraction`).
+    pub heel_error_max_fraction: Option<f64>,
 }
 
 /// Whether a column holds text or numbers (empty = missing, `null` in JSON).
@@ -96,7 +97,7 @@ pub enum ColumnKind {
 }
 
 /// The summary's columns in order, with their kind. Units are in the names (`_m_per_s`, `_kg`,
-/// `_s`, `_n_s` = N·s).
+/// `_s`, `_n_s` = N·s, `_fraction` = a ratio, 0.01 = 1 %).
 pub fn columns() -> Vec<(String, ColumnKind)> {
     use ColumnKind::{Number, Text};
     let mut cols: Vec<(String, ColumnKind)> = [
@@ -122,7 +123,7 @@ pub fn columns() -> Vec<(String, ColumnKind)> {
         cols.push((format!("{name}_mean_n_s"), Number));
         cols.push((format!("{name}_std_n_s"), Number));
     }
-    cols.push(("cross_check_error".to_string(), Number));
+    cols.push(("heel_error_max_fraction".to_string(), Number));
     cols
 }
 
@@ -166,7 +167,7 @@ impl SummaryRow {
             external_normal: None,
             external_tangential: None,
             joints: [None; JOINTS.len()],
-            cross_check_error: None,
+            heel_error_max_fraction: None,
         }
     }
 
@@ -196,7 +197,7 @@ impl SummaryRow {
                 external_normal: finite_stat(l.external_normal),
                 external_tangential: finite_stat(l.external_tangential),
                 joints: l.joints.map(finite_stat),
-                cross_check_error: l.cross_check_error.and_then(finite),
+                heel_error_max_fraction: l.heel_error_max_fraction.and_then(finite),
                 ..base.clone()
             })
             .collect()
@@ -234,7 +235,7 @@ impl SummaryRow {
             r.push(cell(s.map(|s| s.mean)));
             r.push(cell(s.map(|s| s.std)));
         }
-        r.push(cell(self.cross_check_error));
+        r.push(cell(self.heel_error_max_fraction));
         r
     }
 
@@ -300,7 +301,7 @@ impl SummaryRow {
             external_normal: stat(13)?,
             external_tangential: stat(15)?,
             joints,
-            cross_check_error: number(17 + 2 * JOINTS.len())?,
+            heel_error_max_fraction: number(17 + 2 * JOINTS.len())?,
         })
     }
 }

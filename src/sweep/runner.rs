@@ -57,10 +57,9 @@ pub struct LawSummary {
     /// `support_ankle`, `support_knee`, `support_hip`, `front_hip`, `front_knee`,
     /// `front_ankle`), N·s.
     pub joints: [Stat; JOINTS.len()],
-    /// Relative difference between the engine's heel impulse and this law's, dimensionless, as
-    /// the runner defines it (the walking runner: the largest over the run's strikes); `None`
-    /// where no engine ran.
-    pub cross_check_error: Option<f64>,
+    /// Largest over the run's heel strikes of |engine heel impulse − this law's| / |this law's|,
+    /// a fraction (0.01 = 1 %); `None` where no engine ran.
+    pub heel_error_max_fraction: Option<f64>,
 }
 
 /// How a run ended.

@@ -75,7 +75,7 @@ fn summarise_engine(strikes: &[StrikeRecord]) -> Option<LawSummary> {
         external_normal: stat(&|s| s.engine_heel_impulse[1])?,
         external_tangential: stat(&|s| s.engine_heel_impulse[0])?,
         joints: JOINTS.map(|j| stat(&|s| s.engine_internal[j]).unwrap_or(Stat::single(f64::NAN))),
-        cross_check_error: None,
+        heel_error_max_fraction: None,
     })
 }
 
@@ -112,7 +112,7 @@ fn summarise_laws(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
                 external_normal: stat(&|r| r.external[1])?,
                 external_tangential: stat(&|r| r.external[0])?,
                 joints: JOINTS.map(|j| stat(&|r| r.internal[j]).unwrap_or(Stat::single(f64::NAN))),
-                cross_check_error: Some(error),
+                heel_error_max_fraction: Some(error),
             })
         })
         .collect()

@@ -120,7 +120,7 @@ impl Runner for StandIn {
                 external_normal: Stat::of(&samples(spec, l, 8)).unwrap(),
                 external_tangential: Stat::of(&samples(spec, l, 9)).unwrap(),
                 joints: std::array::from_fn(|j| Stat::of(&samples(spec, l, j)).unwrap()),
-                cross_check_error: (l == 1).then_some(0.01 * spec.speed_m_per_s),
+                heel_error_max_fraction: (l == 1).then_some(0.01 * spec.speed_m_per_s),
             })
             .collect();
         let status = if self.fall.as_deref() == Some(spec.id.as_str()) {
