@@ -54,10 +54,14 @@ fn walking_runs_land_in_the_summary_with_their_status() {
             records.iter().map(f).sum::<f64>() / records.len() as f64
         };
         let heel = mean(&|r| {
-            let v = &r["engine_heel_impulse"];
+            let v = &r["engine_heel_impulse_n_s"];
             v[0].as_f64().unwrap().hypot(v[1].as_f64().unwrap())
         });
-        let knee = mean(&|r| r["engine_internal"]["support_knee"].as_f64().unwrap());
+        let knee = mean(&|r| {
+            r["engine_internal_magnitude_n_s"]["support_knee"]
+                .as_f64()
+                .unwrap()
+        });
         let row: Vec<&str> = rows
             .iter()
             .map(|r| r.split(',').collect::<Vec<_>>())

@@ -44,7 +44,7 @@ fn zero_gains_are_reported_as_a_fall_with_time_and_cause() {
     let run: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
     assert_eq!(run["status"], "fell");
-    assert!(run["time_s"].as_f64().unwrap() > 0.0);
+    assert!(run["fall_time_s"].as_f64().unwrap() > 0.0);
     assert!(dir.join("strikes.jsonl").exists());
 }
 
@@ -183,7 +183,18 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
             s.mean_speed_m_per_s
         );
         if surface != Surface::Ground {
-            assert!(s.drift_m.abs() <= 0.3, "{name}: drift {:.3} m", s.drift_m);
+            let drift = s.com_displacement_world_m;
+            assert!(drift.abs() <= 0.3, "{name}: drift {drift:.3} m");
+            // Along the driven belt the walker covers its drift plus the belt's travel, speed
+            // times the time up to the last 5 ms COM sample.
+            let walked = s.com_displacement_relative_m - drift;
+            let travel = target * s.simulated_s;
+            assert!(
+                (walked - travel).abs() <= target * 0.005 + 1e-9,
+                "{name}: walked {walked:.4} m along the belt beyond the drift, belt {travel:.4} m"
+            );
+        } else {
+            assert_eq!(s.com_displacement_relative_m, s.com_displacement_world_m);
         }
         within_torque_limits(&options.gait, &s.peak_joint_torque_n_m, name);
     }

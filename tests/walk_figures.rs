@@ -153,9 +153,9 @@ fn fig8_from_walks_is_the_mean_and_spread_of_the_strike_records_and_of_the_summa
                 .map(|r| {
                     let law = &r["laws"][LAW.name()];
                     if *site == "front_heel" {
-                        law["magnitude"].as_f64()
+                        law["external_magnitude_n_s"].as_f64()
                     } else {
-                        law["internal"][site].as_f64()
+                        law["internal_magnitude_n_s"][site].as_f64()
                     }
                     .expect("a number")
                 })
@@ -281,8 +281,8 @@ fn every_impact_is_in_the_force_platform_trace() {
             let Some(&(_, impulse)) = plate.iter().find(|(t, _)| *t + 1 >= end_ns) else {
                 continue;
             };
-            let impact = r["engine_heel_impulse"][1].as_f64().unwrap()
-                + r["engine_support_impulse"][1].as_f64().unwrap();
+            let impact = r["engine_heel_impulse_n_s"][1].as_f64().unwrap()
+                + r["engine_support_impulse_n_s"][1].as_f64().unwrap();
             assert!(
                 impulse >= impact - 1e-9,
                 "{} at {end_ns} ns: sample {impulse} N·s < impact step {impact} N·s",

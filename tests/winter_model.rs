@@ -236,7 +236,7 @@ friction = 0.8
             .expect("valid JSON");
     for key in [
         "segments",
-        "points",
+        "points_m",
         "laws",
         "impulse_measure",
         "ellipsoids",
@@ -254,7 +254,7 @@ friction = 0.8
         "support_ball",
     ] {
         assert!(
-            v["points"].get(point).is_some(),
+            v["points_m"].get(point).is_some(),
             "JSON lacks point `{point}`"
         );
     }
@@ -263,13 +263,18 @@ friction = 0.8
         for key in [
             "external",
             "internal",
-            "heel_velocity_after",
-            "kinetic_energy_before",
-            "kinetic_energy_after",
+            "heel_velocity_after_m_per_s",
+            "kinetic_energy_before_j",
+            "kinetic_energy_after_j",
         ] {
             assert!(l.get(key).is_some(), "law {law} lacks `{key}`");
         }
-        for key in ["normal", "tangential", "vector", "magnitude"] {
+        for key in [
+            "normal_n_s",
+            "tangential_n_s",
+            "vector_n_s",
+            "magnitude_n_s",
+        ] {
             assert!(
                 l["external"].get(key).is_some(),
                 "{law}.external lacks `{key}`"
@@ -277,9 +282,11 @@ friction = 0.8
         }
         for joint in heelstrike::impulse::JOINTS {
             let j = &l["internal"][joint];
-            assert!(j.get("vector").is_some() && j.get("magnitude").is_some());
+            assert!(j.get("vector_n_s").is_some() && j.get("magnitude_n_s").is_some());
         }
     }
-    let residual = v["checks"]["momentum_residual"].as_f64().expect("number");
+    let residual = v["checks"]["momentum_residual_fraction"]
+        .as_f64()
+        .expect("number");
     assert!(residual <= 1e-12);
 }

@@ -61,8 +61,11 @@ pub struct Method {
 #[derive(Debug, Clone, Serialize)]
 pub struct Unilateral {
     pub support_friction: f64,
+    #[serde(rename = "heel_impulse_n_s")]
     pub heel_impulse: Xy,
+    #[serde(rename = "support_impulse_n_s")]
     pub support_impulse: Xy,
+    #[serde(rename = "support_ball_velocity_after_relative_m_per_s")]
     pub support_ball_velocity_after_relative: Xy,
     /// The ball left its surface.
     pub lifts: bool,
@@ -97,6 +100,7 @@ pub struct CrossCheck {
     pub method: Method,
     /// The closed form's support impulse under the `engine` law, N·s, and whether it pulls the
     /// ball down (negative normal part), which a unilateral contact cannot do.
+    #[serde(rename = "closed_form_support_impulse_n_s")]
     pub closed_form_support_impulse: Xy,
     pub closed_form_support_pulls: bool,
     /// μ·|K_nt|/K_nn of the heel's Delassus matrix K: how much of the normal impulse a sliding

@@ -19,6 +19,7 @@ pub struct Row {
     /// (engine − closed form) / |closed form| for scalar rows (for a velocity whose closed-form
     /// value is zero, / the heel's approach speed); |engine − closed form| / |closed form|
     /// (vector difference) for vector rows.
+    #[serde(rename = "relative_error_fraction")]
     pub relative_error: f64,
 }
 

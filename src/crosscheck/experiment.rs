@@ -37,33 +37,44 @@ fn xy(v: Vector2<f64>) -> Xy {
 #[derive(Debug, Clone, Serialize)]
 pub struct EngineMeasurement {
     /// Heel contact impulse of the impact, N·s.
+    #[serde(rename = "heel_impulse_n_s")]
     pub heel_impulse: Xy,
     /// Impulse on the support ball, N·s.
+    #[serde(rename = "support_impulse_n_s")]
     pub support_impulse: Xy,
     /// How `support_impulse` was obtained: `contact` (integrated contact impulse) or
     /// `momentum balance` (pinned support: total body momentum change − heel impulse).
     pub support_impulse_source: String,
     /// With a contact support (both external impulses read from the contacts): total body
     /// momentum change − heel impulse − support impulse, the engine's linear-momentum error, N·s.
+    #[serde(rename = "momentum_residual_n_s")]
     pub momentum_residual: Option<Xy>,
     /// Heel velocity at the start of the impact step, m/s.
+    #[serde(rename = "heel_velocity_before_m_per_s")]
     pub heel_velocity_before: Xy,
     /// Heel velocity just after the impact, m/s.
+    #[serde(rename = "heel_velocity_after_m_per_s")]
     pub heel_velocity_after: Xy,
     /// The same relative to the surface under it, m/s.
+    #[serde(rename = "heel_velocity_after_relative_m_per_s")]
     pub heel_velocity_after_relative: Xy,
     /// Support ball velocity relative to its surface just after the impact, m/s (a positive
     /// normal part: the ball lifted).
+    #[serde(rename = "support_ball_velocity_after_relative_m_per_s")]
     pub support_ball_velocity_after_relative: Xy,
     /// Internal impulse at each joint (the inner segment on the outer one) by impulsive
     /// Newton–Euler from the segments' momentum changes, N·s.
+    #[serde(rename = "internal_n_s")]
     pub internal: BTreeMap<String, Xy>,
     /// Momentum change of every segment (anatomical name), N·s.
+    #[serde(rename = "segment_momentum_change_n_s")]
     pub segment_momentum_change: BTreeMap<String, Xy>,
     /// Belt drive impulse over the window (inertial belt), N·s. The drive is explicit: it acts
     /// from the step after the impact on, never in the impact step.
+    #[serde(rename = "drive_impulse_n_s")]
     pub drive_impulse: f64,
     /// Heel contact impulse in each step (the window and the step after it), N·s.
+    #[serde(rename = "heel_impulse_per_step_n_s")]
     pub heel_impulse_per_step: Vec<Xy>,
     /// Window length: steps, and s.
     pub window_steps: usize,
@@ -135,8 +146,11 @@ impl Sample {
 /// The window values, uncorrected (after `n` steps, minus the start).
 #[derive(Debug, Clone, Serialize)]
 pub struct RawWindow {
+    #[serde(rename = "heel_impulse_n_s")]
     pub heel_impulse: Xy,
+    #[serde(rename = "support_impulse_n_s")]
     pub support_impulse: Xy,
+    #[serde(rename = "heel_velocity_after_m_per_s")]
     pub heel_velocity_after: Xy,
 }
 

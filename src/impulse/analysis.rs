@@ -27,12 +27,16 @@ fn xy(v: Vector2<f64>) -> Xy {
 #[derive(Debug, Clone, Serialize)]
 pub struct External {
     /// Normal component (along +y, on the body), N·s.
+    #[serde(rename = "normal_n_s")]
     pub normal: f64,
     /// Tangential component (along +x, on the body), N·s.
+    #[serde(rename = "tangential_n_s")]
     pub tangential: f64,
     /// The impulse vector on the body, N·s.
+    #[serde(rename = "vector_n_s")]
     pub vector: Xy,
     /// Eq (13), N·s.
+    #[serde(rename = "magnitude_n_s")]
     pub magnitude: f64,
 }
 
@@ -40,8 +44,10 @@ pub struct External {
 #[derive(Debug, Clone, Serialize)]
 pub struct Internal {
     /// N·s, world frame.
+    #[serde(rename = "vector_n_s")]
     pub vector: Xy,
     /// N·s.
+    #[serde(rename = "magnitude_n_s")]
     pub magnitude: f64,
 }
 
@@ -54,11 +60,15 @@ pub struct LawResult {
     /// By joint name (`support_contact` … `front_ankle`), from the S matrix (eq 22).
     pub internal: BTreeMap<String, Internal>,
     /// Heel velocity just after impact, world frame, m/s.
+    #[serde(rename = "heel_velocity_after_m_per_s")]
     pub heel_velocity_after: Xy,
     /// Heel velocity relative to the surface just after impact, m/s.
+    #[serde(rename = "heel_velocity_after_relative_m_per_s")]
     pub heel_velocity_after_relative: Xy,
     /// Kinetic energy of body (and belt) in the frame of the surface's pre-impact velocity, J.
+    #[serde(rename = "kinetic_energy_before_j")]
     pub kinetic_energy_before: f64,
+    #[serde(rename = "kinetic_energy_after_j")]
     pub kinetic_energy_after: f64,
     /// Joint velocity jump, eq (5), chain coordinates (rad/s; m/s for the belt).
     pub velocity_jump: Vec<f64>,
@@ -73,6 +83,7 @@ pub struct SegmentReport {
     pub mass_kg: f64,
     pub inertia_kg_m2: f64,
     /// COM in the world, m.
+    #[serde(rename = "com_m")]
     pub com: Xy,
     /// Segment angle, degrees CCW from upright.
     pub angle_deg: f64,
@@ -82,10 +93,13 @@ pub struct SegmentReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct Checks {
     /// max |M Δq̇ − Jᵀ F̃| / max |Jᵀ F̃| (eq 4 residual).
+    #[serde(rename = "momentum_residual_fraction")]
     pub momentum_residual: f64,
     /// max |F̃_int(S) − F̃_int(Newton–Euler)| / max |F̃_ext|.
+    #[serde(rename = "internal_routes_difference_fraction")]
     pub internal_routes_difference: f64,
     /// max |angular impulse–momentum residual| over segments, N·m·s (zero moment at free joints).
+    #[serde(rename = "joint_moment_residual_n_m_s")]
     pub joint_moment_residual: f64,
 }
 
@@ -103,6 +117,7 @@ pub struct Measures {
 pub struct Ellipsoids {
     pub samples: usize,
     /// `front_heel` (the external impulse) and every joint.
+    #[serde(rename = "sites_n_s_per_m_per_s")]
     pub sites: BTreeMap<String, Vec<Xy>>,
 }
 
@@ -112,6 +127,7 @@ pub struct Analysis {
     pub scenario: ScenarioEcho,
     pub segments: Vec<SegmentReport>,
     /// World positions, m; the support ball at the origin.
+    #[serde(rename = "points_m")]
     pub points: BTreeMap<String, Xy>,
     /// Anatomical name of each joint role (`support_knee` → `knee_l`).
     pub joint_names: BTreeMap<String, String>,
@@ -119,6 +135,7 @@ pub struct Analysis {
     pub q: Vec<f64>,
     pub qd_before: Vec<f64>,
     /// Heel relative-velocity Delassus matrix K = J M⁻¹ Jᵀ, rows (x, y), 1/kg.
+    #[serde(rename = "delassus_per_kg")]
     pub delassus: [[f64; 2]; 2],
     /// By law name.
     pub laws: BTreeMap<String, LawResult>,

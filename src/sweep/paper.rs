@@ -177,7 +177,7 @@ fn lines(rows: &[SummaryRow]) -> (Lines, Lines) {
 
 /// The table's column widths: surface, speed, status, strikes, a law/engine pair of impulses,
 /// a law/engine pair of ratios, max err.
-const WIDTHS: [usize; 7] = [22, 7, 11, 8, 16, 12, 9];
+const WIDTHS: [usize; 7] = [22, 7, 11, 8, 16, 14, 9];
 
 /// One line of the table from its cells: the first four, then three impulse pairs, two ratio
 /// pairs and max err; pairs are (law, engine) and right-aligned in two halves.
