@@ -312,6 +312,52 @@ mod tests {
         }
     }
 
+    /// The walking table: ground (the reference) first, then the driven and inertial belts;
+    /// speeds with two decimals; law and engine columns under each impulse; the footnote
+    /// defines max err; nothing but ASCII.
+    #[test]
+    fn the_walking_table_puts_ground_first_in_ascii() {
+        use crate::sweep::row::RowStatus;
+        use crate::sweep::runner::Stat;
+        let mut rows = Vec::new();
+        for (k, spec) in paper_grid().runs().unwrap().into_iter().enumerate().rev() {
+            for (law, scale) in [("engine", 1.0), (MEASURED, 0.9)] {
+                let mut row = SummaryRow::bare(&spec, RowStatus::Completed, "");
+                row.law = law.to_string();
+                row.strikes = Some(40);
+                let heel = scale * (1.0 + k as f64 / 100.0);
+                row.external = Some(Stat::single(heel));
+                row.heel_error_max_fraction = (law == "engine").then_some(0.013);
+                rows.push(row);
+            }
+        }
+        let report = SweepReport {
+            runs: 16,
+            resumed: 0,
+            ran: 16,
+            failed: vec![],
+            fell: vec![],
+            wall_s: 1.0,
+        };
+        let t = comparison_table(&rows, &report, Path::new("summary.csv"));
+        assert!(t.is_ascii(), "{t}");
+        let body: Vec<&str> = t.lines().skip(3).take(16).collect();
+        assert!(
+            body[0].starts_with("ground ") && body[0].contains(" 0.80 "),
+            "{t}"
+        );
+        assert!(body[1].contains(" 1.00 "), "{t}");
+        assert!(body[4].starts_with("belt_kinematic "), "{t}");
+        assert!(body[8].starts_with("belt_inertial 20 kg "), "{t}");
+        assert!(body[15].starts_with("belt_inertial 200 kg ") && body[15].contains(" 1.40 "));
+        assert!(t.lines().nth(2).unwrap().contains("law  engine"), "{t}");
+        assert!(body[0].ends_with("1.3 %"), "{t}");
+        assert!(
+            t.contains("max err: the largest over a run's heel strikes"),
+            "{t}"
+        );
+    }
+
     /// A folder of the same sweep stays (it is resumed); one of another sweep is renamed aside,
     /// whole, and a second stale folder gets the next free name.
     #[test]
