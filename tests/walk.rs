@@ -185,12 +185,12 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
         if surface != Surface::Ground {
             let drift = s.com_displacement_world_m;
             assert!(drift.abs() <= 0.3, "{name}: drift {drift:.3} m");
-            // Along the driven belt the walker covers its drift plus the belt's travel, speed
-            // times the time up to the last 5 ms COM sample.
+            // Along the driven belt the walker covers its drift plus the belt's travel: speed
+            // times the time up to the last COM sample, one within the run's last 20 ms.
             let walked = s.com_displacement_relative_m - drift;
             let travel = target * s.simulated_s;
             assert!(
-                (walked - travel).abs() <= target * 0.005 + 1e-9,
+                walked <= travel + 1e-9 && walked >= travel - target * 0.02,
                 "{name}: walked {walked:.4} m along the belt beyond the drift, belt {travel:.4} m"
             );
         } else {
