@@ -86,7 +86,7 @@ fn library_returns_the_files_it_wrote() {
     let (ground, treadmill) = scenarios();
     let out = scratch("figures_library");
     let files = figures::closed_form_figures(&ground, &treadmill, &out).expect("figures");
-    assert_eq!(files.len(), 8);
+    assert_eq!(files.len(), 9, "four figures twice, and figures.json");
     for f in &files {
         assert!(
             std::fs::metadata(f).expect("exists").len() > 0,

@@ -74,7 +74,7 @@ fn close(a: f64, b: f64) -> bool {
 fn walk_figures_are_written_as_png_and_svg() {
     let out = scratch("walk_figures_files");
     let files = figures::walk_figures(walks(), weight_n(), &out).expect("figures");
-    assert_eq!(files.len(), 4);
+    assert_eq!(files.len(), 5, "two figures twice, and figures.json");
     for stem in ["fig8_speed_walks", "fig10_force_plate"] {
         let png = std::fs::read(out.join(format!("{stem}.png"))).expect("png");
         assert!(png.len() > 10_000, "{stem}.png is only {} bytes", png.len());

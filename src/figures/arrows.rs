@@ -3,10 +3,11 @@
 //! the paper's law as printed and under the consistent no-slip law `stick`.
 
 use super::font::FAMILY as F;
+use super::numbers::{Numbers, series, surface_key};
 use super::palette;
 use super::render::{DrawResult, Figure};
 use super::sites::{site_label, site_point};
-use super::stick::{draw_arrow, draw_body, draw_surface, equal_aspect};
+use super::stick::{draw_arrow, draw_body, draw_surface, equal_aspect, y_range};
 use crate::impulse::{JOINTS, Law, analyse};
 use crate::posture::PosturePoints;
 use crate::scenario::{Scenario, Surface};
@@ -27,6 +28,10 @@ struct Panel {
     points: PosturePoints,
     /// (site, impulse N·s) for the heel and every joint.
     impulses: Vec<(&'static str, Vector2<f64>)>,
+    /// Heel velocity just after impact, world frame, m/s.
+    heel_after: [f64; 2],
+    /// Kinetic energy before and after, J (the analysis's frame).
+    energy_j: (f64, f64),
 }
 
 /// Fig 7 for a ground and a treadmill scenario.
@@ -59,6 +64,8 @@ impl ArrowFigure {
                     restitution: s.restitution,
                     points: s.posture.points(&s.model),
                     impulses,
+                    heel_after: r.heel_velocity_after,
+                    energy_j: (r.kinetic_energy_before, r.kinetic_energy_after),
                 });
             }
         }
@@ -96,6 +103,32 @@ impl Figure for ArrowFigure {
         "fig7_arrows"
     }
 
+    /// Per panel (`paper.ground…`): each site's impulse magnitude (`front_heel.n_s`, N·s) and
+    /// vector (as a one-point series), the heel velocity after impact (m/s) and the kinetic
+    /// energy before and after (J).
+    fn numbers(&self) -> Numbers {
+        let mut n = Numbers::default();
+        for p in &self.panels {
+            let k = format!("{}.{}", p.law.name(), surface_key(p.surface));
+            for &(site, impulse) in &p.impulses {
+                n.put(format!("{k}.{site}.n_s"), impulse.norm());
+                n.series
+                    .push(series(&k, site, ("N·s", "N·s"), [(impulse.x, impulse.y)]));
+            }
+            n.put(
+                format!("{k}.heel_velocity_after.x_m_per_s"),
+                p.heel_after[0],
+            );
+            n.put(
+                format!("{k}.heel_velocity_after.y_m_per_s"),
+                p.heel_after[1],
+            );
+            n.put(format!("{k}.kinetic_energy_before_j"), p.energy_j.0);
+            n.put(format!("{k}.kinetic_energy_after_j"), p.energy_j.1);
+        }
+        n
+    }
+
     fn size(&self) -> (u32, u32) {
         (1500, 1600)
     }
@@ -124,7 +157,8 @@ impl Figure for ArrowFigure {
         let cells = body.split_evenly((2, 2));
         for (cell, p) in cells.iter().zip(&self.panels) {
             let (w_px, h_px) = (750.0 - 70.0, 750.0 - 110.0);
-            let (xr, yr) = equal_aspect((-0.6, 0.85), (-0.3, 1.55), w_px, h_px);
+            let y = y_range(&p.points, -0.3, 1.55, 0.25);
+            let (xr, yr) = equal_aspect((-0.6, 0.85), y, w_px, h_px);
             let surface = match p.surface {
                 Surface::Ground => format!(
                     "ground: heel ({:.2}, {:.2}) m/s, e = {}",

@@ -4,6 +4,7 @@
 
 use super::chart::{grid, line_key, notes};
 use super::font::FAMILY as F;
+use super::numbers::{Numbers, series};
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::site_label;
@@ -16,9 +17,10 @@ use plotters::coord::combinators::{LogCoord, WithKeyPoints};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-/// Belt mass range (kg) and sample count of the figure.
-pub const MASS_RANGE_KG: (f64, f64) = (5.0, 200.0);
-pub const SAMPLES: usize = 30;
+/// Belt mass range (kg) and sample count of the figure: up to 1000 kg, so that every crossing of
+/// ratio 1 of the default cases is on the axis.
+pub const MASS_RANGE_KG: (f64, f64) = (5.0, 1000.0);
+pub const SAMPLES: usize = 40;
 /// Laws and joints of the figure.
 pub const LAWS: [Law; 3] = [Law::Paper, Law::Stick, Law::Engine];
 pub const JOINTS: [&str; 2] = ["support_knee", "support_ankle"];
@@ -58,6 +60,32 @@ impl Figure for BeltMassFigure {
         "belt_mass_ratio"
     }
 
+    /// Per law and joint (`stick.support_knee…`): the ratio at the lightest and heaviest belt
+    /// (`ratio_at_5kg`, `ratio_at_1000kg`), the driven belt's, the first crossing of 1 (kg) and
+    /// the ground impulse (N·s); the curves as drawn.
+    fn numbers(&self) -> Numbers {
+        let mut n = Numbers::default();
+        let masses = &self.study.masses_kg;
+        for c in &self.study.ratios {
+            let k = format!("{}.{}", c.law.name(), c.joint);
+            n.put(format!("{k}.ratio_at_{:.0}kg", masses[0]), c.ratio[0]);
+            let last = masses.len() - 1;
+            n.put(format!("{k}.ratio_at_{:.0}kg", masses[last]), c.ratio[last]);
+            n.put(format!("{k}.driven"), c.driven);
+            n.put(format!("{k}.ground_n_s"), c.ground_n_s);
+            if let Some(m) = c.first_crossing_kg {
+                n.put(format!("{k}.first_crossing_kg"), m);
+            }
+            n.series.push(series(
+                c.joint,
+                law_label(c.law),
+                ("kg", "treadmill ÷ ground"),
+                masses.iter().copied().zip(c.ratio.iter().copied()),
+            ));
+        }
+        n
+    }
+
     fn size(&self) -> (u32, u32) {
         (1500, 760)
     }
@@ -88,6 +116,18 @@ impl Figure for BeltMassFigure {
             self.draw_joint(cell, joint)?;
         }
         Ok(())
+    }
+}
+
+/// The legend's words on where a curve crosses ratio 1, naming only crossings on the axis.
+fn crossing_label(c: &JointRatio) -> String {
+    let (m0, m1) = MASS_RANGE_KG;
+    match c.first_crossing_kg {
+        Some(m) if (m0..=m1).contains(&m) => format!("ratio 1 at {m:.0} kg"),
+        Some(_) if c.ratio[0] > 1.0 => format!("above 1 up to {m1:.0} kg"),
+        Some(_) => format!("below 1 up to {m1:.0} kg"),
+        None if c.ratio[0] > 1.0 => "above 1 at every mass".into(),
+        None => "below 1 at every mass".into(),
     }
 }
 
@@ -124,7 +164,7 @@ impl BeltMassFigure {
             .build_cartesian_2d(
                 (m0..m1)
                     .log_scale()
-                    .with_key_points(vec![5.0, 10.0, 20.0, 50.0, 100.0, 200.0]),
+                    .with_key_points(vec![5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0]),
                 (lo - pad)..(hi + pad),
             )?;
         grid(
@@ -170,11 +210,9 @@ impl BeltMassFigure {
         chart
             .draw_series(LineSeries::new(points.clone(), colour.stroke_width(3)))?
             .label(format!(
-                "{}: ratio 1 at {}; driven belt {:.3}",
+                "{}: {}; driven belt {:.3}",
                 law_label(c.law),
-                c.first_crossing_kg
-                    .map(|m| format!("{m:.0} kg"))
-                    .unwrap_or_else(|| "never".into()),
+                crossing_label(c),
                 c.driven
             ))
             .legend(line_key(colour));

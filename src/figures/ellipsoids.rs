@@ -4,10 +4,11 @@
 
 use super::chart::{line_key, notes};
 use super::font::FAMILY as F;
+use super::numbers::{Numbers, series};
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::{site_label, site_point, surface_label};
-use super::stick::{draw_body, draw_surface, equal_aspect};
+use super::stick::{draw_body, draw_surface, equal_aspect, y_range};
 use crate::impulse::analysis::Analysis;
 use crate::posture::PosturePoints;
 use crate::scenario::Scenario;
@@ -26,6 +27,8 @@ pub struct EllipsoidFigure {
     sites: Vec<(&'static str, Vec<[f64; 2]>)>,
     restitution: f64,
     surface: crate::scenario::Surface,
+    /// Eigenvalues of the heel Delassus matrix K, 1/kg, smaller first.
+    k_eigenvalues: [f64; 2],
 }
 
 impl EllipsoidFigure {
@@ -40,8 +43,23 @@ impl EllipsoidFigure {
             sites,
             restitution: scenario.restitution,
             surface: scenario.surface,
+            k_eigenvalues: eigenvalues(analysis.delassus),
         }
     }
+}
+
+/// Eigenvalues of a symmetric 2×2 matrix, smaller first.
+fn eigenvalues(k: [[f64; 2]; 2]) -> [f64; 2] {
+    let (mean, half) = (0.5 * (k[0][0] + k[1][1]), 0.5 * (k[0][0] - k[1][1]));
+    let r = half.hypot(k[0][1]);
+    [mean - r, mean + r]
+}
+
+fn radius_min(points: &[[f64; 2]]) -> f64 {
+    points
+        .iter()
+        .map(|p| p[0].hypot(p[1]))
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn radius_max(points: &[[f64; 2]]) -> f64 {
@@ -51,6 +69,31 @@ fn radius_max(points: &[[f64; 2]]) -> f64 {
 impl Figure for EllipsoidFigure {
     fn stem(&self) -> &str {
         "fig6_ellipsoids"
+    }
+
+    /// Per site its largest and smallest radius (`front_heel.max_n_s_per_m_s`, N·s per m/s),
+    /// K's eigenvalues (1/kg) and their ratio (the heel curve has a waist when it exceeds 2),
+    /// the support-to-front size ratios; each outline as drawn (alone, N·s per m/s).
+    fn numbers(&self) -> Numbers {
+        let mut n = Numbers::default();
+        for (site, b) in &self.sites {
+            n.put(format!("{site}.max_n_s_per_m_s"), radius_max(b));
+            n.put(format!("{site}.min_n_s_per_m_s"), radius_min(b));
+            n.series.push(series(
+                site,
+                site_label(site),
+                ("N·s per m/s", "N·s per m/s"),
+                b.iter().map(|p| (p[0], p[1])),
+            ));
+        }
+        let [lo, hi] = self.k_eigenvalues;
+        n.put("heel.k_eigenvalue_small_per_kg", lo);
+        n.put("heel.k_eigenvalue_large_per_kg", hi);
+        n.put("heel.k_eigenvalue_ratio", hi / lo);
+        let (front, support) = (self.size_of("front"), self.size_of("support"));
+        n.put("front_over_support.min", front.0 / support.1);
+        n.put("front_over_support.max", front.1 / support.0);
+        n
     }
 
     fn size(&self) -> (u32, u32) {
@@ -78,11 +121,34 @@ fn outline(boundary: &[[f64; 2]], at: impl Fn(&[f64; 2]) -> (f64, f64)) -> Vec<(
 }
 
 impl EllipsoidFigure {
+    /// Smallest and largest of the largest radii (N·s per m/s) of one leg's sites (`front`,
+    /// `support`).
+    fn size_of(&self, leg: &str) -> (f64, f64) {
+        self.sites
+            .iter()
+            .filter(|(s, _)| s.starts_with(leg))
+            .map(|(_, b)| radius_max(b))
+            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
+                (lo.min(r), hi.max(r))
+            })
+    }
+
+    /// Why the heel outline is peanut-shaped, last line.
+    fn waist_note(&self) -> String {
+        let [lo, hi] = self.k_eigenvalues;
+        format!(
+            "so it has a waist across K's mobile direction when K's eigenvalues differ over 2× \
+             (here {:.1}×).",
+            hi / lo
+        )
+    }
+
     /// The body panel, world metres at equal aspect: every ellipsoid centred on its site at
     /// [`SCALE_M_PER_UNIT`].
     fn draw_on_body<DB: DrawingBackend>(&self, left: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let (w_px, h_px) = (860.0 - 80.0, 880.0 - 120.0);
-        let (xr, yr) = equal_aspect((-0.4, 0.75), (-0.3, 1.55), w_px, h_px);
+        let y = y_range(&self.points, -0.3, 1.55, 0.25);
+        let (xr, yr) = equal_aspect((-0.4, 0.75), y, w_px, h_px);
         let mut chart = ChartBuilder::on(left)
             .caption(
                 format!(
@@ -142,17 +208,8 @@ impl EllipsoidFigure {
         &self,
         right: &DrawingArea<DB, Shift>,
     ) -> DrawResult<DB> {
-        let (note, grid) = right.split_vertically(60);
-        let size_of = |leg: &str| {
-            self.sites
-                .iter()
-                .filter(|(s, _)| s.starts_with(leg))
-                .map(|(_, b)| radius_max(b))
-                .fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
-                    (lo.min(r), hi.max(r))
-                })
-        };
-        let (front, support) = (size_of("front"), size_of("support"));
+        let (note, grid) = right.split_vertically(125);
+        let (front, support) = (self.size_of("front"), self.size_of("support"));
         let smaller = format!(
             "the support leg's ellipsoids are {:.0}–{:.0}× smaller than the front leg's",
             front.0 / support.1,
@@ -167,6 +224,17 @@ impl EllipsoidFigure {
                     (0, 5),
                 ),
                 (&smaller, (0, 28)),
+                (
+                    "Not ellipses: eq 24 gives F(d) = (1 + e) d / (dᵀKd) for unit directions d; \
+                     the radius is",
+                    (0, 51),
+                ),
+                (
+                    "(1 + e) × the effective mass 1/(dᵀKd) along d, the inverse of a quadratic \
+                     form (an ellipse: of its root),",
+                    (0, 74),
+                ),
+                (&self.waist_note(), (0, 97)),
             ],
         )?;
         let cells = grid.split_evenly((4, 2));

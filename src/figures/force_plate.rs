@@ -5,6 +5,7 @@
 
 use super::chart::{grid, line_key, notes};
 use super::font::FAMILY as F;
+use super::numbers::{Numbers, series, surface_key};
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::surface_label;
@@ -242,9 +243,69 @@ fn draw_plate_series<'a, DB: DrawingBackend + 'a>(
     Ok(())
 }
 
+/// The index of the bin `k` ms after the strike in [`PlateSeries::bins_ms`].
+fn bin(k: i32) -> usize {
+    (k - WINDOW_MS.0 - 1) as usize
+}
+
+/// The largest (or, with `sign` −1, the smallest) mean of force component `c` over bins `from`
+/// to `to` ms: (time ms, force BW).
+fn extreme(s: &PlateSeries, c: usize, (from, to): (i32, i32), sign: f64) -> Option<(f64, f64)> {
+    (from..=to)
+        .filter_map(|k| s.mean_bw.get(bin(k)).map(|m| (f64::from(k), m[c])))
+        .max_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)))
+}
+
+/// One run's numbers under `k`: strikes, impacts seen, the impact sample (1st ms), the force
+/// before the strike (−1 ms), the loading peak after the impact (2–40 ms), the force at 50 ms,
+/// the horizontal minimum (1–40 ms), and the cycle mean, all BW (times in ms).
+fn plate_numbers(n: &mut Numbers, k: &str, s: &PlateSeries) {
+    n.put(format!("{k}.strikes"), s.windows.len() as f64);
+    n.put(format!("{k}.impacts_seen"), s.impacts_seen() as f64);
+    let at = |ms: i32, c: usize| s.mean_bw.get(bin(ms)).map_or(f64::NAN, |m| m[c]);
+    n.put(format!("{k}.impact_sample_bw"), at(1, 1));
+    n.put(format!("{k}.before_strike_bw"), at(-1, 1));
+    n.put(format!("{k}.at_50ms_bw"), at(50, 1));
+    if let Some((t, f)) = extreme(s, 1, (2, 40), 1.0) {
+        n.put(format!("{k}.loading_peak_bw"), f);
+        n.put(format!("{k}.loading_peak_ms"), t);
+    }
+    if let Some((t, f)) = extreme(s, 0, (1, 40), -1.0) {
+        n.put(format!("{k}.horizontal_min_bw"), f);
+        n.put(format!("{k}.horizontal_min_ms"), t);
+    }
+    if let Some(m) = s.cycle_mean_bw {
+        n.put(format!("{k}.cycle_mean_bw"), m);
+    }
+    let bins = PlateSeries::bins_ms();
+    for (c, name) in [(1, "vertical"), (0, "horizontal")] {
+        let points = bins
+            .iter()
+            .zip(&s.mean_bw)
+            .map(|(b, m)| (f64::from(*b), m[c]));
+        let mut sr = series(name, k, ("ms", "BW"), points);
+        sr.sd = Some(s.sd_bw.iter().map(|d| d[c]).collect());
+        n.series.push(sr);
+    }
+}
+
 impl Figure for ForcePlateFigure {
     fn stem(&self) -> &str {
         "fig10_force_plate"
+    }
+
+    /// The speed drawn (m/s) and per run (`ground…`) its [`plate_numbers`]; the mean traces.
+    fn numbers(&self) -> Numbers {
+        let mut n = Numbers::default();
+        n.put("speed_m_per_s", self.speed_m_per_s);
+        for s in &self.series {
+            let mut k = surface_key(s.surface);
+            if n.key.contains_key(&format!("{k}.strikes")) {
+                k = format!("{k}_e{:.2}", s.restitution);
+            }
+            plate_numbers(&mut n, &k, s);
+        }
+        n
     }
 
     fn size(&self) -> (u32, u32) {

@@ -8,6 +8,7 @@
 //! - [`speed_walks`]: Fig 8 (walks), impulse per site against speed from the walks' strikes;
 //! - [`force_plate`]: Fig 10, the 1 ms force-platform trace around heel strikes;
 //! - [`walks`]: what the walk figures read from a walking sweep folder;
+//! - [`numbers`]: `figures.json`, the numbers every figure shows, for documents to cite;
 //! - [`render`], [`chart`], [`font`], [`palette`], [`stick`], [`sites`]: what they share.
 
 pub mod arrows;
@@ -16,6 +17,7 @@ pub mod chart;
 pub mod ellipsoids;
 pub mod font;
 pub mod force_plate;
+pub mod numbers;
 pub mod palette;
 pub mod render;
 pub mod sites;
@@ -34,7 +36,8 @@ use std::path::{Path, PathBuf};
 /// Default output folder of the figures.
 pub const DEFAULT_OUT: &str = "output/paper/figures";
 
-/// Writes every closed-form figure (PNG and SVG) into `out_dir`; returns the files written.
+/// Writes every closed-form figure (PNG and SVG) and their numbers (`figures.json`) into
+/// `out_dir`; returns the files written.
 /// Fig 6 uses the ground scenario; the others compare `ground` with `treadmill` (a belt scenario;
 /// its belt is driven for Figs 7 and 8 if the file says so, and inertial in the belt-mass study).
 pub fn closed_form_figures(
@@ -59,12 +62,13 @@ pub fn closed_form_figures(
         &belt_mass::BeltMassFigure::new(ground, treadmill)?,
         out_dir,
     )?);
+    files.push(out_dir.join(numbers::FILE));
     Ok(files)
 }
 
 /// Writes the walk figures (PNG and SVG) of the walking sweep folder `walks` into `out_dir`:
-/// Fig 8 from the walks and Fig 10 (forces in body weights of `weight_n`, N); returns the files
-/// written.
+/// Fig 8 from the walks and Fig 10 (forces in body weights of `weight_n`, N), and their numbers
+/// into `figures.json`; returns the files written.
 pub fn walk_figures(walks: &Path, weight_n: f64, out_dir: &Path) -> Result<Vec<PathBuf>> {
     let runs = walks::load_runs(walks)?;
     let mut files = render(&speed_walks::WalkSpeedFigure::new(&runs), out_dir)?;
@@ -72,5 +76,6 @@ pub fn walk_figures(walks: &Path, weight_n: f64, out_dir: &Path) -> Result<Vec<P
         &force_plate::ForcePlateFigure::new(&runs, weight_n)?,
         out_dir,
     )?);
+    files.push(out_dir.join(numbers::FILE));
     Ok(files)
 }

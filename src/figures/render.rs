@@ -2,6 +2,7 @@
 //! once to PNG (bitmap) and once to SVG.
 
 use super::font;
+use super::numbers::{self, Numbers};
 use crate::error::{Error, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -19,9 +20,12 @@ pub trait Figure {
     fn size(&self) -> (u32, u32);
     /// Draws the whole figure on `root` (already filled white).
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB>;
+    /// The numbers the figure shows, for `figures.json`.
+    fn numbers(&self) -> Numbers;
 }
 
-/// Writes `STEM.png` and `STEM.svg` into `dir` (created if missing); returns both paths.
+/// Writes `STEM.png` and `STEM.svg` into `dir` (created if missing) and the figure's numbers
+/// into `dir/figures.json`; returns the two figure paths.
 pub fn render(figure: &impl Figure, dir: &Path) -> Result<Vec<PathBuf>> {
     font::ensure_registered()?;
     std::fs::create_dir_all(dir).map_err(|source| Error::Write {
@@ -46,6 +50,7 @@ pub fn render(figure: &impl Figure, dir: &Path) -> Result<Vec<PathBuf>> {
         figure.draw(&root).map_err(|e| failed(&svg, &e))?;
         root.present().map_err(|e| failed(&svg, &e))?;
     }
+    numbers::record(dir, figure.stem(), figure.numbers())?;
     Ok(vec![png, svg])
 }
 

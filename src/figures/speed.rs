@@ -3,6 +3,7 @@
 
 use super::chart::{grid, line_key, notes};
 use super::font::FAMILY as F;
+use super::numbers::{Numbers, series};
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::{site_label, surface_label};
@@ -57,6 +58,31 @@ impl SpeedFigure {
 impl Figure for SpeedFigure {
     fn stem(&self) -> &str {
         "fig8_speed_closed_form"
+    }
+
+    /// Per law, surface (`ground`, `treadmill`), speed and site: the impulse magnitude, N·s
+    /// (`stick.ground.1.20.front_heel`); the curves as drawn.
+    fn numbers(&self) -> Numbers {
+        let mut n = Numbers::default();
+        for law in LAWS {
+            for (name, sweep) in [("ground", &self.ground), ("treadmill", &self.treadmill)] {
+                for site in SUPPORT.iter().chain(&FRONT) {
+                    let values = sweep.series(law, site).unwrap_or(&[]);
+                    let v = &sweep.speeds_m_per_s;
+                    for (speed, x) in v.iter().zip(values) {
+                        n.put(format!("{}.{name}.{speed:.2}.{site}", law.name()), *x);
+                    }
+                    let label = format!("{}, {name}", law.name());
+                    n.series.push(series(
+                        site,
+                        &label,
+                        ("m/s", "N·s"),
+                        v.iter().copied().zip(values.iter().copied()),
+                    ));
+                }
+            }
+        }
+        n
     }
 
     fn size(&self) -> (u32, u32) {

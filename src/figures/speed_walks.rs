@@ -5,6 +5,7 @@
 
 use super::chart::{error_bars, grid, line_key, notes};
 use super::font::FAMILY as F;
+use super::numbers::{Numbers, series, surface_key};
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
 use super::sites::{site_label, surface_label};
@@ -30,6 +31,10 @@ pub const PANELS: [[&str; 4]; 2] = [
     ],
     ["front_heel", "front_ankle", "front_knee", "front_hip"],
 ];
+
+/// How far right (m/s) the engine's own heel impulse is drawn beside the law's, so that the two,
+/// which agree to ~1 %, do not hide each other.
+pub const OWN_DX_M_PER_S: f64 = 0.035;
 
 /// One run's point: mean and spread over its heel strikes, N·s.
 #[derive(Debug, Clone)]
@@ -145,9 +150,102 @@ impl WalkSpeedFigure {
 const W: u32 = 1800;
 const H: u32 = 1050;
 
+/// Key of a walk point in `figures.json`: `{surface}.{speed:.2}`, e.g. `ground.1.20`.
+fn point_key(surface: &str, p: &WalkPoint) -> String {
+    format!("{surface}.{:.2}", p.speed_m_per_s)
+}
+
+impl WalkSpeedFigure {
+    /// A series' key in `figures.json`: its surface, and e when one surface has several.
+    fn key(&self, s: &WalkSeries) -> String {
+        let several = self
+            .series
+            .iter()
+            .filter(|o| o.surface == s.surface)
+            .count()
+            > 1;
+        let surface = surface_key(s.surface);
+        if several {
+            format!("{surface}_e{:.2}", s.restitution)
+        } else {
+            surface
+        }
+    }
+
+    /// Every point's mean, s.d., strike count, engine's own heel impulse and ratio to the
+    /// ground's mean at the same speed (N·s; ratios dimensionless; `…_percent` in %).
+    fn point_numbers(&self, n: &mut Numbers) {
+        let ground = self.series.iter().find(|s| s.surface == Surface::Ground);
+        for s in &self.series {
+            let key = self.key(s);
+            for p in &s.points {
+                let k = point_key(&key, p);
+                n.put(format!("{k}.strikes"), p.strikes as f64);
+                n.put(format!("{k}.engine_heel.mean"), p.engine_heel.mean);
+                n.put(format!("{k}.engine_heel.sd"), p.engine_heel.std);
+                if let Some(law) = p.sites.get("front_heel") {
+                    let off = 100.0 * (p.engine_heel.mean / law.mean - 1.0);
+                    n.put(format!("{k}.engine_heel.vs_law_percent"), off);
+                }
+                let g = ground.and_then(|g| g.at(p.speed_m_per_s));
+                for (site, st) in &p.sites {
+                    n.put(format!("{k}.{site}.mean"), st.mean);
+                    n.put(format!("{k}.{site}.sd"), st.std);
+                    if let Some(gs) = g.and_then(|g| g.sites.get(site)) {
+                        n.put(format!("{k}.{site}.ratio_to_ground"), st.mean / gs.mean);
+                    }
+                }
+            }
+        }
+    }
+}
+
 impl Figure for WalkSpeedFigure {
     fn stem(&self) -> &str {
         "fig8_speed_walks"
+    }
+
+    fn numbers(&self) -> Numbers {
+        let mut n = Numbers::default();
+        n.put("duration_s", self.duration_s);
+        self.point_numbers(&mut n);
+        let counts = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.strikes));
+        n.put(
+            "strikes.min",
+            counts.clone().min().map_or(f64::NAN, |c| c as f64),
+        );
+        n.put("strikes.max", counts.max().map_or(f64::NAN, |c| c as f64));
+        for s in &self.series {
+            for site in PANELS.iter().flatten() {
+                let pts: Vec<_> = s
+                    .points
+                    .iter()
+                    .filter_map(|p| p.sites.get(*site).map(|st| (p, st)))
+                    .collect();
+                let mut sr = series(
+                    site,
+                    &self.label(s),
+                    ("m/s", "N·s"),
+                    pts.iter().map(|(p, st)| (p.speed_m_per_s, st.mean)),
+                );
+                sr.sd = Some(pts.iter().map(|(_, st)| st.std).collect());
+                n.series.push(sr);
+            }
+            let mut own = series(
+                "front_heel",
+                &format!("{}, the engine's own", self.label(s)),
+                ("m/s", "N·s"),
+                s.points
+                    .iter()
+                    .map(|p| (p.speed_m_per_s, p.engine_heel.mean)),
+            );
+            own.sd = Some(s.points.iter().map(|p| p.engine_heel.std).collect());
+            n.series.push(own);
+        }
+        n
     }
 
     fn size(&self) -> (u32, u32) {
@@ -209,9 +307,12 @@ impl WalkSpeedFigure {
             &[
                 (&first, (20, 8)),
                 (
-                    "Heel panel, open squares and dashed: the engine's own heel contact impulse \
-                     over the impact step. Points of one speed are spread sideways by 0.01 m/s to \
-                     keep the bars apart.",
+                    &format!(
+                        "Heel panel, open squares and dashed: the engine's own heel contact \
+                         impulse over the impact step, drawn {OWN_DX_M_PER_S} m/s right of the \
+                         law's point. Points of one speed are spread sideways by 0.01 m/s to keep \
+                         the bars apart."
+                    ),
                     (20, 30),
                 ),
             ],
@@ -241,6 +342,8 @@ impl WalkSpeedFigure {
             })
             .filter(|x| x.is_finite())
             .fold(0.0, f64::max);
+        // The heel panel's legend holds the surfaces and both markers.
+        let headroom = if site == "front_heel" { 1.75 } else { 1.3 };
         let leg = if row == 0 {
             "supporting leg"
         } else {
@@ -254,7 +357,7 @@ impl WalkSpeedFigure {
             .margin(10)
             .x_label_area_size(42)
             .y_label_area_size(62)
-            .build_cartesian_2d(x, 0.0..(1.3 * top).max(1e-3))?;
+            .build_cartesian_2d(x, 0.0..(headroom * top).max(1e-3))?;
         grid(&mut chart, "speed v (m/s)", "impulse (N·s)")
             .x_labels(5)
             .x_label_formatter(&|v| palette::tick(*v, 1))
@@ -264,7 +367,10 @@ impl WalkSpeedFigure {
             let dx = 0.01 * (k as f64 - (n - 1.0) / 2.0);
             self.draw_series(&mut chart, s, site, dx)?;
         }
-        if legend {
+        if site == "front_heel" {
+            marker_keys(&mut chart)?;
+        }
+        if legend || site == "front_heel" {
             draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
         Ok(())
@@ -307,7 +413,7 @@ impl WalkSpeedFigure {
             let own: Vec<(f64, Stat)> = s
                 .points
                 .iter()
-                .map(|p| (p.speed_m_per_s + dx, p.engine_heel))
+                .map(|p| (p.speed_m_per_s + dx + OWN_DX_M_PER_S, p.engine_heel))
                 .collect();
             chart.draw_series(DashedLineSeries::new(
                 own.iter().map(|(v, st)| (*v, st.mean)),
@@ -315,11 +421,36 @@ impl WalkSpeedFigure {
                 4,
                 colour.stroke_width(1),
             ))?;
+            error_bars(
+                chart,
+                own.iter().map(|(v, st)| (*v, st.mean, st.std)),
+                0.004,
+                colour,
+            )?;
             chart.draw_series(own.iter().map(|(v, st)| {
                 EmptyElement::at((*v, st.mean))
-                    + Rectangle::new([(-4, -4), (4, 4)], colour.stroke_width(1))
+                    + Rectangle::new([(-5, -5), (5, 5)], WHITE.filled())
+                    + Rectangle::new([(-5, -5), (5, 5)], colour.stroke_width(2))
             }))?;
         }
         Ok(())
     }
+}
+
+/// The heel panel's legend keys of the two markers: the law's filled dots, the engine's own open
+/// squares.
+fn marker_keys<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+) -> DrawResult<DB> {
+    chart
+        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+        .label("● solid: law `engine` (closed form)")
+        .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+    chart
+        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+        .label(format!(
+            "□ dashed: the engine's own, drawn {OWN_DX_M_PER_S} m/s to the right"
+        ))
+        .legend(|(x, y)| Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], BLACK.stroke_width(2)));
+    Ok(())
 }

@@ -17,7 +17,8 @@ fn xy(p: Vector2<f64>) -> (f64, f64) {
 }
 
 /// Draws the seven segments (trunk, thighs, shanks, feet as heel–ball–ankle triangles) and the
-/// joints; support leg and front leg in their own colours.
+/// joints; support leg and front leg in their own colours. The trunk is the model's head–arms–
+/// trunk segment from the hip to its top end (the shoulder; no head is drawn), capped by a bar.
 pub fn draw_body<DB: DrawingBackend>(
     chart: &mut WorldChart<'_, DB>,
     p: &PosturePoints,
@@ -46,6 +47,12 @@ pub fn draw_body<DB: DrawingBackend>(
     chart.draw_series(std::iter::once(PathElement::new(
         vec![xy(p.hip), xy(p.trunk_top)],
         palette::TRUNK.mix(0.55).stroke_width(6),
+    )))?;
+    let along = (p.trunk_top - p.hip).normalize();
+    let cap = Vector2::new(-along.y, along.x) * 0.03;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![xy(p.trunk_top - cap), xy(p.trunk_top + cap)],
+        palette::TRUNK.stroke_width(3),
     )))?;
     let joints = [
         p.hip,
@@ -151,6 +158,17 @@ pub fn draw_arrow<DB: DrawingBackend>(
         colour.filled(),
     )))?;
     Ok(())
+}
+
+/// The world y range (m) a body panel shows: from `bottom` to above the highest point of the
+/// body (the trunk's top) by `margin`, never below `top`.
+pub fn y_range(p: &PosturePoints, bottom: f64, top: f64, margin: f64) -> (f64, f64) {
+    let highest = p
+        .named()
+        .iter()
+        .map(|(_, q)| q.y)
+        .fold(f64::NEG_INFINITY, f64::max);
+    (bottom, top.max(highest + margin))
 }
 
 /// Widens the smaller of two world ranges (m) so that a plot area of `width_px` × `height_px`
