@@ -39,8 +39,9 @@ enum Command {
     /// The paper's ground-versus-treadmill comparison (the default job).
     Paper(PaperOptions),
     /// A batch sweep over speeds, surfaces, belt masses and restitutions, in parallel, one folder
-    /// per run and a summary table (docs/sweeps.md). Until walking exists each run is the
-    /// closed-form analysis of one heel strike (status `closed_form_only`), not a walking run.
+    /// per run and a summary table (docs/sweeps.md). Each run is a walk with `--runner walk`, or
+    /// with `--runner closed-form` (the default, quick) the closed-form analysis of one heel
+    /// strike at that speed and surface (status `closed_form_only`), not a walking run.
     Sweep {
         #[command(flatten)]
         options: SweepOptions,

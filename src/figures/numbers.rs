@@ -106,3 +106,95 @@ pub fn surface_key(surface: crate::scenario::Surface) -> String {
         Surface::BeltInertial { mass_kg } => format!("belt_{mass_kg:.0}kg"),
     }
 }
+
+/// The marker of a citation in a document: `4.18 N·s <!-- figures.json: KEY -->` cites the last
+/// number before the marker on its line (after any earlier marker or table bar), KEY being
+/// `stem.key` of `figures.json`.
+pub const MARKER: &str = "<!-- figures.json:";
+
+/// One citation in a document.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Citation {
+    /// Line number, from 1.
+    pub line: usize,
+    /// The number as printed (`4.18`, `−0.67`).
+    pub printed: String,
+    /// `stem.key`, e.g. `fig8_speed_walks.ground.1.20.front_heel.mean`.
+    pub key: String,
+}
+
+/// Every citation of `text`; a marker without a number before it is returned with `printed`
+/// empty.
+pub fn citations(text: &str) -> Vec<Citation> {
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let mut from = 0;
+        while let Some(at) = line[from..].find(MARKER).map(|i| from + i) {
+            let rest = &line[at + MARKER.len()..];
+            let Some(end) = rest.find("-->") else { break };
+            let before = &line[from..at];
+            let before = &before[before.rfind('|').map_or(0, |i| i + 1)..];
+            out.push(Citation {
+                line: k + 1,
+                printed: last_number(before),
+                key: rest[..end].trim().to_string(),
+            });
+            from = at + MARKER.len() + end + 3;
+        }
+    }
+    out
+}
+
+/// The last number in `text` (digits with an optional decimal point and a leading `−` or `-`
+/// sign); empty if there is none.
+fn last_number(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let Some(last) = chars.iter().rposition(char::is_ascii_digit) else {
+        return String::new();
+    };
+    let mut first = last;
+    while first > 0 && (chars[first - 1].is_ascii_digit() || chars[first - 1] == '.') {
+        first -= 1;
+    }
+    if first > 0 && matches!(chars[first - 1], '−' | '-') {
+        let sign_alone = first < 2 || !chars[first - 2].is_alphanumeric();
+        if sign_alone {
+            first -= 1;
+        }
+    }
+    chars[first..=last].iter().collect()
+}
+
+/// Checks one citation against `all`: the key exists and its value, printed with the citation's
+/// decimals, is the printed number. The error says what the code produces.
+pub fn check(c: &Citation, all: &FiguresJson) -> std::result::Result<(), String> {
+    let (stem, key) = c.key.split_once('.').unwrap_or((&c.key, ""));
+    let value = all
+        .get(stem)
+        .ok_or_else(|| format!("no figure `{stem}` in figures.json"))?
+        .key
+        .get(key)
+        .ok_or_else(|| format!("figure `{stem}` has no number `{key}`"))?;
+    let printed = c.printed.replace('−', "-");
+    if printed.is_empty() {
+        return Err("no number before the citation".into());
+    }
+    let decimals = printed.split_once('.').map_or(0, |(_, d)| d.len());
+    let unsigned_zero = |s: &str| {
+        let digits = s.trim_start_matches(['-', '+']);
+        if digits.chars().all(|ch| ch == '0' || ch == '.') {
+            digits.to_string()
+        } else {
+            s.trim_start_matches('+').to_string()
+        }
+    };
+    let produced = unsigned_zero(&format!("{value:.decimals$}"));
+    if produced == unsigned_zero(&printed) {
+        Ok(())
+    } else {
+        Err(format!(
+            "printed {}, the code produces {produced}",
+            c.printed
+        ))
+    }
+}
