@@ -156,62 +156,69 @@ impl Figure for ArrowFigure {
         ))?;
         let cells = body.split_evenly((2, 2));
         for (cell, p) in cells.iter().zip(&self.panels) {
-            let (w_px, h_px) = (750.0 - 70.0, 750.0 - 110.0);
-            let y = y_range(&p.points, -0.3, 1.55, 0.25);
-            let (xr, yr) = equal_aspect((-0.6, 0.85), y, w_px, h_px);
-            let surface = match p.surface {
-                Surface::Ground => format!(
-                    "ground: heel ({:.2}, {:.2}) m/s, e = {}",
-                    p.heel_velocity.x, p.heel_velocity.y, p.restitution
-                ),
-                _ => format!(
-                    "treadmill: heel ({:.2}, {:.2}) m/s, belt {:.2} m/s, e = {}",
-                    p.heel_velocity.x, p.heel_velocity.y, p.belt_velocity.x, p.restitution
-                ),
-            };
-            let mut chart = ChartBuilder::on(cell)
-                .caption(law_title(p.law), (F, palette::CAPTION))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(55)
-                .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-            chart
-                .configure_mesh()
-                .disable_mesh()
-                .x_desc("x, forward (m)")
-                .y_desc("y, up (m)")
-                .axis_desc_style((F, palette::AXIS))
-                .label_style((F, palette::TICK))
-                .draw()?;
-            chart.draw_series(std::iter::once(Text::new(
-                surface,
-                (xr.0 + 0.03, yr.1 - 0.03),
-                (F, palette::NOTE + 2),
-            )))?;
-            draw_surface(&mut chart, xr, p.surface, p.belt_velocity.x)?;
-            draw_body(&mut chart, &p.points)?;
-            for &(site, impulse) in &p.impulses {
-                let Some(at) = site_point(&p.points, site) else {
-                    continue;
-                };
-                let colour = if site == "front_heel" {
-                    palette::EXTERNAL
-                } else {
-                    palette::INTERNAL
-                };
-                draw_arrow(&mut chart, at, impulse * SCALE_M_PER_N_S, colour, 4)?;
-                let (dx, dy) = label_offset(site);
-                let label = format!("{} {:.3}", site_label(site), impulse.norm());
-                chart.draw_series(std::iter::once(
-                    EmptyElement::at((at.x, at.y))
-                        + Text::new(
-                            label,
-                            (dx, dy),
-                            (F, palette::NOTE).into_font().color(&colour),
-                        ),
-                ))?;
-            }
+            draw_panel(cell, p)?;
         }
         Ok(())
     }
+}
+
+/// One panel of Fig 7: the stick figure on its surface with every site's impulse arrow and
+/// magnitude.
+fn draw_panel<DB: DrawingBackend>(cell: &DrawingArea<DB, Shift>, p: &Panel) -> DrawResult<DB> {
+    let (w_px, h_px) = (750.0 - 70.0, 750.0 - 110.0);
+    let y = y_range(&p.points, -0.3, 1.55, 0.25);
+    let (xr, yr) = equal_aspect((-0.6, 0.85), y, w_px, h_px);
+    let surface = match p.surface {
+        Surface::Ground => format!(
+            "ground: heel ({:.2}, {:.2}) m/s, e = {}",
+            p.heel_velocity.x, p.heel_velocity.y, p.restitution
+        ),
+        _ => format!(
+            "treadmill: heel ({:.2}, {:.2}) m/s, belt {:.2} m/s, e = {}",
+            p.heel_velocity.x, p.heel_velocity.y, p.belt_velocity.x, p.restitution
+        ),
+    };
+    let mut chart = ChartBuilder::on(cell)
+        .caption(law_title(p.law), (F, palette::CAPTION))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x, forward (m)")
+        .y_desc("y, up (m)")
+        .axis_desc_style((F, palette::AXIS))
+        .label_style((F, palette::TICK))
+        .draw()?;
+    chart.draw_series(std::iter::once(Text::new(
+        surface,
+        (xr.0 + 0.03, yr.1 - 0.03),
+        (F, palette::NOTE + 2),
+    )))?;
+    draw_surface(&mut chart, xr, p.surface, p.belt_velocity.x)?;
+    draw_body(&mut chart, &p.points)?;
+    for &(site, impulse) in &p.impulses {
+        let Some(at) = site_point(&p.points, site) else {
+            continue;
+        };
+        let colour = if site == "front_heel" {
+            palette::EXTERNAL
+        } else {
+            palette::INTERNAL
+        };
+        draw_arrow(&mut chart, at, impulse * SCALE_M_PER_N_S, colour, 4)?;
+        let (dx, dy) = label_offset(site);
+        let label = format!("{} {:.3}", site_label(site), impulse.norm());
+        chart.draw_series(std::iter::once(
+            EmptyElement::at((at.x, at.y))
+                + Text::new(
+                    label,
+                    (dx, dy),
+                    (F, palette::NOTE).into_font().color(&colour),
+                ),
+        ))?;
+    }
+    Ok(())
 }
