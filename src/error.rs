@@ -72,12 +72,10 @@ impl Error {
 /// The library's result type.
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// Reads a whole text file, mapping failure to [`Error::Read`].
+/// Reads a whole text input file, or the built-in text of a missing default path
+/// ([`crate::input::read_text`]); failure is [`Error::Read`].
 pub fn read_text(file: &std::path::Path) -> Result<String> {
-    std::fs::read_to_string(file).map_err(|source| Error::Read {
-        file: file.to_path_buf(),
-        source,
-    })
+    crate::input::read_text(file)
 }
 
 /// `Ok` if `value` is finite and > 0, else [`Error::Invalid`] naming the file and the field.

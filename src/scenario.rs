@@ -422,7 +422,7 @@ pub fn resolve(file: &Path, named: &str) -> Option<PathBuf> {
     }
     let beside = file.parent().map(|d| d.join(named));
     match beside {
-        Some(p) if p.exists() => Some(p),
-        _ => named.exists().then(|| named.to_path_buf()),
+        Some(p) if crate::input::exists(&p) => Some(p),
+        _ => crate::input::exists(named).then(|| named.to_path_buf()),
     }
 }

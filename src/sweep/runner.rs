@@ -104,12 +104,21 @@ pub struct RunOutcome {
 }
 
 /// What a runner's description records of an input file: its path, and a CRC-32 of its
-/// contents, so that a sweep resumes only with the same inputs (an edited gait is another sweep).
+/// contents, so that a sweep resumes only with the same inputs (an edited gait is another sweep);
+/// `built-in` before the CRC when the file is absent and its built-in default was used
+/// ([`crate::input`]).
 /// The crate version goes with it in the descriptions ([`CODE_VERSION`]); a code change within a
 /// version is not seen.
 pub fn describe_input(file: &Path) -> String {
-    match std::fs::read(file) {
-        Ok(bytes) => format!("{} (crc32 {:08x})", file.display(), crc32fast::hash(&bytes)),
+    match crate::input::read_bytes(file) {
+        Ok((bytes, crate::input::Source::File)) => {
+            format!("{} (crc32 {:08x})", file.display(), crc32fast::hash(&bytes))
+        }
+        Ok((bytes, crate::input::Source::BuiltIn)) => format!(
+            "{} (built-in, crc32 {:08x})",
+            file.display(),
+            crc32fast::hash(&bytes)
+        ),
         Err(_) => format!("{} (unreadable)", file.display()),
     }
 }
