@@ -50,9 +50,48 @@ pub enum Error {
     /// The engine could not set up or run what was asked.
     #[error("engine: {0}")]
     Engine(String),
+    /// A walk did not complete: the walker fell (its records up to the fall are written).
+    #[error(
+        "the walk did not complete: the walker fell at {time_s:.3} s ({cause}); \
+         its records up to the fall are in {}",
+        out.display()
+    )]
+    Fell {
+        out: PathBuf,
+        time_s: f64,
+        cause: String,
+    },
+    /// Some runs of a batch failed (each was reported; the others are in the summary).
+    #[error("{failed} of {runs} runs failed (listed above; status `failed` in {})", summary.display())]
+    RunsFailed {
+        failed: usize,
+        runs: usize,
+        summary: PathBuf,
+    },
 }
 
+/// Exit code of a command that completed.
+pub const EXIT_OK: u8 = 0;
+/// Exit code of an error in the input or the run.
+pub const EXIT_ERROR: u8 = 1;
+/// Exit code of a usage error on the command line (clap's).
+pub const EXIT_USAGE: u8 = 2;
+/// Exit code of a walk that did not complete because the walker fell (`simulate`).
+pub const EXIT_FELL: u8 = 3;
+/// Exit code of a batch (`sweep`, the main job) in which some runs failed.
+pub const EXIT_RUNS_FAILED: u8 = 4;
+
 impl Error {
+    /// The process exit code for this error: [`EXIT_FELL`], [`EXIT_RUNS_FAILED`], or
+    /// [`EXIT_ERROR`] for everything else.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Fell { .. } => EXIT_FELL,
+            Error::RunsFailed { .. } => EXIT_RUNS_FAILED,
+            _ => EXIT_ERROR,
+        }
+    }
+
     /// Shorthand for [`Error::Invalid`].
     pub fn invalid(
         file: impl Into<PathBuf>,

@@ -11,10 +11,7 @@ use std::path::{Component, Path, PathBuf};
 
 /// The default inputs, by path relative to the repository root, with their text as built.
 pub const BUILT_IN: [(&str, &str); 6] = [
-    (
-        "models/so2008.toml",
-        include_str!("../models/so2008.toml"),
-    ),
+    ("models/so2008.toml", include_str!("../models/so2008.toml")),
     (
         "gaits/paper_ground.toml",
         include_str!("../gaits/paper_ground.toml"),
@@ -126,7 +123,11 @@ mod tests {
         ] {
             assert_eq!(built_in(Path::new(path)), Some(so2008), "{path}");
         }
-        for path in ["so2008.toml", "/models/so2008.toml", "../models/so2008.toml"] {
+        for path in [
+            "so2008.toml",
+            "/models/so2008.toml",
+            "../models/so2008.toml",
+        ] {
             assert_eq!(built_in(Path::new(path)), None, "{path}");
         }
     }
@@ -138,10 +139,16 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let missing = dir.join("nope.toml");
         let err = read_text(&missing).unwrap_err().to_string();
-        assert!(err.contains("nope.toml") && err.contains("cannot read"), "{err}");
+        assert!(
+            err.contains("nope.toml") && err.contains("cannot read"),
+            "{err}"
+        );
         let present = dir.join("present.toml");
         std::fs::write(&present, "x = 1\n").unwrap();
-        assert_eq!(read_bytes(&present).unwrap(), (b"x = 1\n".to_vec(), Source::File));
+        assert_eq!(
+            read_bytes(&present).unwrap(),
+            (b"x = 1\n".to_vec(), Source::File)
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -12,6 +12,8 @@ use crate::impulse::analyse;
 use crate::model::Model;
 use crate::report::paper_comparison;
 use crate::scenario::Scenario;
+use crate::sweep::SweepReport;
+use crate::sweep::manifest::Superseded;
 use crate::sweep::paper::walking_comparison;
 use std::path::PathBuf;
 
@@ -33,6 +35,11 @@ pub struct PaperOptions {
     /// Output folder.
     #[arg(long, default_value = "output/paper")]
     pub out: PathBuf,
+    /// Move walks left in `<out>/walking` by another version, gait or model aside to
+    /// `walking.superseded-<k>` and keep them (default: replace them once the new walks have
+    /// finished).
+    #[arg(long)]
+    pub keep_superseded: bool,
 }
 
 impl Default for PaperOptions {
@@ -42,14 +49,26 @@ impl Default for PaperOptions {
     }
 }
 
-/// Runs the main job: prints both comparison tables and writes the files listed above.
+/// Runs the main job: prints both comparison tables and writes the files listed above;
+/// [`Error::RunsFailed`] (exit code 4) at the end if any walk failed (a fall is a result).
 pub fn run(o: &PaperOptions) -> Result<()> {
+    super::check_out_folder("out", &o.out)?;
     let ground = Scenario::load(&o.ground)?;
     let treadmill = Scenario::load(&o.treadmill)?;
     closed_form(o, &ground, &treadmill)?;
-    walks(o)?;
+    let report = walks(o)?;
     eprintln!("wrote {}", o.out.display());
-    Ok(())
+    if report.failed.is_empty() {
+        return Ok(());
+    }
+    for (id, message) in &report.failed {
+        eprintln!("  failed {id}: {message}");
+    }
+    Err(Error::RunsFailed {
+        failed: report.failed.len(),
+        runs: report.runs,
+        summary: o.out.join("walking").join(crate::sweep::table::SUMMARY_CSV),
+    })
 }
 
 /// The closed-form comparison: its table, both analyses and the closed-form figures.
@@ -70,13 +89,19 @@ fn closed_form(o: &PaperOptions, ground: &Scenario, treadmill: &Scenario) -> Res
     Ok(())
 }
 
-/// The walks: the sweep, its comparison table and the walk figures.
-fn walks(o: &PaperOptions) -> Result<()> {
+/// The walks: the sweep, its comparison table and the walk figures; the sweep's report.
+fn walks(o: &PaperOptions) -> Result<SweepReport> {
     let walking_dir = o.out.join("walking");
-    let table = walking_comparison(&o.gait, &o.model, &walking_dir, available_jobs())?;
+    let policy = if o.keep_superseded {
+        Superseded::Keep
+    } else {
+        Superseded::Replace
+    };
+    let (table, report) =
+        walking_comparison(&o.gait, &o.model, &walking_dir, available_jobs(), policy)?;
     print!("\n{table}");
     write_text(&o.out.join("walking_comparison.txt"), &table)?;
     let weight = figures::walks::body_weight_n(&Model::load(&o.model)?);
     figures::walk_figures(&walking_dir, weight, &o.out.join("figures"))?;
-    Ok(())
+    Ok(report)
 }

@@ -2,11 +2,14 @@
 //! command-line values ([`SweepOptions`]) to a [`crate::sweep::run_sweep`] and its report.
 
 use super::available_jobs;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::scenario::SurfaceKind;
 use crate::sim::setup::StepSettings;
+use crate::sweep::manifest::{Manifest, Superseded, remove_replaced, set_aside};
 use crate::sweep::walking::WalkRunner;
-use crate::sweep::{ClosedFormRunner, Progress, Shard, SweepGrid, SweepReport, run_sweep};
+use crate::sweep::{
+    ClosedFormRunner, Progress, RunSpec, Runner, Shard, SweepGrid, SweepReport, run_sweep,
+};
 use std::path::{Path, PathBuf};
 
 /// Belt masses swept when `belt_inertial` is and none are given, kg.
@@ -77,6 +80,13 @@ pub struct SweepOptions {
     /// Body model for `--runner walk`.
     #[arg(long, default_value = "models/so2008.toml")]
     pub model: PathBuf,
+    /// `--runner walk`: do not write each run's MCAP log (`run.mcap`).
+    #[arg(long)]
+    pub no_mcap: bool,
+    /// Move a folder of the same grid left by another version or other inputs aside to
+    /// `<out>.superseded-<k>` and keep it (default: replace it once the new runs have finished).
+    #[arg(long)]
+    pub keep_superseded: bool,
 }
 
 impl Default for SweepOptions {
@@ -113,12 +123,14 @@ impl SweepOptions {
     }
 }
 
-/// Runs the sweep (walks with `step` for `--runner walk`) and reports on stderr.
+/// Runs the sweep (walks with `step` for `--runner walk`) and reports on stderr;
+/// [`Error::RunsFailed`] (exit code 4) at the end if any run failed (a fallen walk is a result).
 pub fn run(o: &SweepOptions, step: StepSettings) -> Result<()> {
     let grid = o.grid()?;
     let shard = o.shard.as_deref().map(Shard::parse).transpose()?;
     let jobs = o.jobs.unwrap_or_else(available_jobs);
     grid.validate()?;
+    super::check_out_folder("out", &o.out)?;
     let report = match o.runner {
         RunnerKind::ClosedForm => {
             let runner = ClosedFormRunner::load(&o.scenario)?
@@ -127,15 +139,61 @@ pub fn run(o: &SweepOptions, step: StepSettings) -> Result<()> {
                 "sweep: closed-form analysis of one heel strike per run (status \
                  closed_form_only); `--runner walk` simulates walking"
             );
-            run_sweep(&grid, &runner, &o.out, jobs, shard, Progress::Auto)?
+            sweep_into(o, &grid, &runner, jobs, shard)?
         }
         RunnerKind::Walk => {
-            let runner = WalkRunner::new(&o.gait, &o.model).with_step(step);
-            run_sweep(&grid, &runner, &o.out, jobs, shard, Progress::Auto)?
+            let runner = WalkRunner::new(&o.gait, &o.model)
+                .with_step(step)
+                .with_mcap(!o.no_mcap);
+            sweep_into(o, &grid, &runner, jobs, shard)?
         }
     };
     print_report(&report, &o.out);
-    Ok(())
+    if report.failed.is_empty() {
+        return Ok(());
+    }
+    Err(Error::RunsFailed {
+        failed: report.failed.len(),
+        runs: report.runs,
+        summary: o.out.join(crate::sweep::table::SUMMARY_CSV),
+    })
+}
+
+/// Checks the runner's inputs, sets aside a folder of the same grid and shard from the same
+/// kind of runner with other inputs or another version (replaced, or kept with
+/// `--keep-superseded`), runs the sweep, then deletes what it replaced.
+fn sweep_into<R: Runner>(
+    o: &SweepOptions,
+    grid: &SweepGrid,
+    runner: &R,
+    jobs: usize,
+    shard: Option<Shard>,
+) -> Result<SweepReport> {
+    let specs: Vec<RunSpec> = grid
+        .runs()?
+        .into_iter()
+        .filter(|s| shard.is_none_or(|sh| sh.contains(s.index)))
+        .collect();
+    runner.check(&specs)?;
+    let description = runner.describe();
+    let kind = |d: &str| d.split(' ').next().unwrap_or_default().to_string();
+    let superseded = |m: Option<&Manifest>| {
+        m.is_some_and(|m| {
+            &m.grid == grid
+                && m.shard == shard
+                && m.runner != description
+                && kind(&m.runner) == kind(&description)
+        })
+    };
+    let policy = if o.keep_superseded {
+        Superseded::Keep
+    } else {
+        Superseded::Replace
+    };
+    set_aside(&o.out, superseded, policy)?;
+    let report = run_sweep(grid, runner, &o.out, jobs, shard, Progress::Auto)?;
+    remove_replaced(&o.out)?;
+    Ok(report)
 }
 
 /// The sweep's closing lines on stderr: counts, the summary's path, each failure.

@@ -1,9 +1,10 @@
 //! `heelstrike simulate`: its command-line arguments (the step options as one flattened
 //! [`StepArgs`]) and the command.
 
+use super::Status;
 use super::setup::{StepSettings, WalkArgs, surface_named, walk_options};
 use super::walk::{walk, walk_report};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -120,8 +121,10 @@ pub struct SimulateArgs {
     pub no_mcap: bool,
 }
 
-/// `heelstrike simulate`: one walk into `out`, and its report on stdout.
+/// `heelstrike simulate`: one walk into `out`, and its report on stdout; [`Error::Fell`] (exit
+/// code 3) when the walker fell.
 pub fn simulate(a: &SimulateArgs) -> Result<()> {
+    crate::jobs::check_out_folder("out", &a.out)?;
     let options = walk_options(&WalkArgs {
         gait: &a.gait,
         model: &a.model,
@@ -138,5 +141,12 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
     let outcome = walk(&options, Some(&a.out))?;
     print!("{}", walk_report(&outcome));
     eprintln!("wrote {}", a.out.display());
-    Ok(())
+    match &outcome.summary.status {
+        Status::Completed => Ok(()),
+        Status::Fell { time_s, cause } => Err(Error::Fell {
+            out: a.out.clone(),
+            time_s: *time_s,
+            cause: cause.clone(),
+        }),
+    }
 }

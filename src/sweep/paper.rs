@@ -3,18 +3,18 @@
 //! ground ratios at the support knee and ankle.
 
 use super::grid::{SurfaceKind, SweepGrid};
-use super::manifest::{MANIFEST, Manifest};
+use super::manifest::{Manifest, Superseded, remove_replaced, set_aside};
 use super::progress::Progress;
 use super::row::SummaryRow;
 use super::run::{SweepReport, run_sweep};
 use super::runner::Runner;
 use super::table::{SUMMARY_CSV, read_rows};
 use super::walking::{MEASURED, WalkRunner};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::impulse::JOINTS;
 use std::collections::BTreeMap;
 use std::fmt::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Speeds of the main job's walks, m/s (the default gait walks 0.8–1.4 m/s).
 pub const PAPER_SPEEDS_M_PER_S: [f64; 4] = [0.8, 1.0, 1.2, 1.4];
@@ -24,37 +24,19 @@ pub const PAPER_BELT_MASSES_KG: [f64; 2] = [20.0, 200.0];
 pub const PAPER_WALK_S: f64 = 20.0;
 
 /// The main job's walks always go to the same folder: one left by another version, gait or model
-/// is renamed to `<out>.superseded-<k>` (nothing is deleted) and the walks start afresh; a
-/// folder of this same sweep is resumed.
-fn set_aside_other_sweep(out: &Path, runner: &str, grid: &SweepGrid) -> Result<()> {
-    if !out.join(MANIFEST).exists() {
-        return Ok(());
-    }
+/// (or any other sweep) is replaced, or moved aside and kept ([`Superseded`]); a folder of this
+/// same sweep is resumed.
+fn set_aside_other_sweep(
+    out: &Path,
+    runner: &str,
+    grid: &SweepGrid,
+    policy: Superseded,
+) -> Result<Option<PathBuf>> {
     // An unreadable manifest is another sweep too.
-    if let Ok(m) = Manifest::load(out)
-        && m.runner == runner
-        && &m.grid == grid
-        && m.shard.is_none()
-    {
-        return Ok(());
-    }
-    let name = out
-        .file_name()
-        .map_or_else(|| "walking".into(), |n| n.to_string_lossy().into_owned());
-    let aside = (1..)
-        .map(|k| out.with_file_name(format!("{name}.superseded-{k}")))
-        .find(|p| !p.exists())
-        .expect("a free name");
-    std::fs::rename(out, &aside).map_err(|source| Error::Write {
-        file: aside.clone(),
-        source,
-    })?;
-    eprintln!(
-        "{} held walks of another version, gait or model; moved to {}",
-        out.display(),
-        aside.display()
-    );
-    Ok(())
+    let other = |m: Option<&Manifest>| {
+        !m.is_some_and(|m| m.runner == runner && &m.grid == grid && m.shard.is_none())
+    };
+    set_aside(out, other, policy)
 }
 
 /// The main job's walking grid: [`PAPER_SPEEDS_M_PER_S`] on the ground, the driven belt and
@@ -69,15 +51,24 @@ pub fn paper_grid() -> SweepGrid {
     }
 }
 
-/// Runs the walks into `out` (a sweep folder; resumable) and returns the comparison table.
-pub fn walking_comparison(gait: &Path, model: &Path, out: &Path, jobs: usize) -> Result<String> {
+/// Runs the walks into `out` (a sweep folder; resumable; walks of other inputs replaced or kept
+/// as `policy` says) and returns the comparison table and the sweep's report.
+pub fn walking_comparison(
+    gait: &Path,
+    model: &Path,
+    out: &Path,
+    jobs: usize,
+    policy: Superseded,
+) -> Result<(String, SweepReport)> {
     let grid = paper_grid();
     let runner = WalkRunner::new(gait, model);
-    set_aside_other_sweep(out, &runner.describe(), &grid)?;
+    runner.check(&grid.runs()?)?;
+    set_aside_other_sweep(out, &runner.describe(), &grid, policy)?;
     let report = run_sweep(&grid, &runner, out, jobs, None, Progress::Auto)?;
+    remove_replaced(out)?;
     let summary = out.join(SUMMARY_CSV);
     let rows = read_rows(&summary)?;
-    Ok(comparison_table(&rows, &report, &summary))
+    Ok((comparison_table(&rows, &report, &summary), report))
 }
 
 /// One line of the comparison: a run's values under one law, N·s.
@@ -212,10 +203,12 @@ mod tests {
         }
     }
 
-    /// A folder of the same sweep stays (it is resumed); one of another sweep is renamed aside,
-    /// whole, and a second stale folder gets the next free name.
+    /// A folder of the same sweep stays (it is resumed); one of another sweep is moved aside,
+    /// whole: kept as `walking.superseded-<k>` (the next free name for a second), or, replaced,
+    /// as `walking.replaced-<k>`, which [`remove_replaced`] deletes.
     #[test]
-    fn another_sweeps_folder_is_set_aside_not_deleted() {
+    fn another_sweeps_folder_is_set_aside_then_kept_or_deleted() {
+        use super::super::manifest::MANIFEST;
         let root = std::env::temp_dir().join(format!("heelstrike-aside-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
         let out = root.join("walking");
@@ -230,22 +223,38 @@ mod tests {
             std::fs::write(out.join(MANIFEST), m.text()).unwrap();
             std::fs::write(out.join("kept.txt"), runner).unwrap();
         };
+        let keep = Superseded::Keep;
         write("this");
-        set_aside_other_sweep(&out, "this", &grid()).unwrap();
+        assert_eq!(
+            set_aside_other_sweep(&out, "this", &grid(), keep).unwrap(),
+            None
+        );
         assert!(
             out.join("kept.txt").exists(),
             "the same sweep is resumed in place"
         );
         for k in 1..=2 {
             write("older");
-            set_aside_other_sweep(&out, "this", &grid()).unwrap();
-            assert!(!out.exists());
             let aside = root.join(format!("walking.superseded-{k}"));
+            let moved = set_aside_other_sweep(&out, "this", &grid(), keep).unwrap();
+            assert_eq!(moved.as_ref(), Some(&aside));
+            assert!(!out.exists());
             assert_eq!(
                 std::fs::read_to_string(aside.join("kept.txt")).unwrap(),
                 "older"
             );
         }
+        write("older");
+        let moved = set_aside_other_sweep(&out, "this", &grid(), Superseded::Replace).unwrap();
+        let replaced = root.join("walking.replaced-1");
+        assert_eq!(moved.as_ref(), Some(&replaced));
+        assert!(
+            replaced.join("kept.txt").exists(),
+            "kept until the new runs finish"
+        );
+        remove_replaced(&out).unwrap();
+        assert!(!replaced.exists(), "replaced runs are deleted");
+        assert!(root.join("walking.superseded-2").exists(), "kept ones stay");
         let _ = std::fs::remove_dir_all(&root);
     }
 }

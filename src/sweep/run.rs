@@ -210,8 +210,9 @@ impl State {
 /// `.partial` folders are run again. The folder's `sweep.json` must match (same runner
 /// description, grid and shard), else [`Error::Argument`] for `out`.
 ///
-/// A run that fails or panics is recorded as failed and the sweep goes on; `Err` is returned
-/// only for bad arguments or when the sweep's own files cannot be written (runs in flight then
+/// The runner's inputs are checked first ([`Runner::check`]). A run that fails or panics is
+/// recorded as failed and the sweep goes on; `Err` is returned only for bad arguments or inputs,
+/// or when the sweep's own files cannot be written (runs in flight then
 /// finish and are recorded; no new ones start).
 pub fn run_sweep<R: Runner + ?Sized>(
     grid: &SweepGrid,
@@ -234,6 +235,7 @@ pub fn run_sweep<R: Runner + ?Sized>(
         .into_iter()
         .filter(|s| shard.is_none_or(|sh| sh.contains(s.index)))
         .collect();
+    runner.check(&mine)?;
     claim_folder(grid, runner, out_dir, shard, &mine)?;
     let (records, mut walls, todo) = resume(out_dir, &mine);
     let resumed = mine.len() - todo.len();

@@ -143,4 +143,11 @@ pub trait Runner: Sync {
 
     /// Runs `spec`, writing its files into `dir`.
     fn run(&self, spec: &RunSpec, dir: &Path) -> Result<RunOutcome>;
+
+    /// Loads and checks the runner's inputs for `runs` before any starts (so bad input files
+    /// are one error, not every run failed). The default checks nothing.
+    fn check(&self, runs: &[RunSpec]) -> Result<()> {
+        let _ = runs;
+        Ok(())
+    }
 }

@@ -19,6 +19,9 @@ pub struct WalkRunner {
     pub model: PathBuf,
     pub friction: f64,
     pub step: StepSettings,
+    /// Write each run's `run.mcap` (not part of [`Runner::describe`]: the log changes no
+    /// result, so a sweep resumed with or without `--no-mcap` is the same sweep).
+    pub mcap: bool,
 }
 
 impl WalkRunner {
@@ -29,7 +32,27 @@ impl WalkRunner {
             model: model.to_path_buf(),
             friction: 0.8,
             step: StepSettings::DEFAULT,
+            mcap: true,
         }
+    }
+
+    /// The same runner writing (`true`) or not writing each run's `run.mcap`.
+    pub fn with_mcap(mut self, mcap: bool) -> WalkRunner {
+        self.mcap = mcap;
+        self
+    }
+
+    /// The walk options of `spec` (loading and checking the gait, the model and the start
+    /// posture).
+    fn options(&self, spec: &RunSpec) -> Result<crate::sim::WalkOptions> {
+        walk_options(&WalkArgs {
+            speed_m_per_s: Some(spec.speed_m_per_s),
+            restitution: Some(spec.restitution),
+            friction: self.friction,
+            step: self.step,
+            mcap: self.mcap,
+            ..WalkArgs::new(&self.gait, &self.model, spec.surface, spec.duration_s)
+        })
     }
 
     /// The same runner with other step settings (e.g. [`StepSettings::FAST`]).
@@ -169,15 +192,23 @@ impl Runner for WalkRunner {
         )
     }
 
+    /// Loads the walk options of the first run on each surface kind (the gait, the model and
+    /// the start posture are read and checked there; the grid's numbers are checked by
+    /// [`super::SweepGrid::validate`]).
+    fn check(&self, runs: &[RunSpec]) -> Result<()> {
+        let mut seen = Vec::new();
+        for spec in runs {
+            let kind = spec.surface_kind();
+            if !seen.contains(&kind) {
+                seen.push(kind);
+                self.options(spec)?;
+            }
+        }
+        Ok(())
+    }
+
     fn run(&self, spec: &RunSpec, dir: &Path) -> Result<RunOutcome> {
-        let options = walk_options(&WalkArgs {
-            speed_m_per_s: Some(spec.speed_m_per_s),
-            restitution: Some(spec.restitution),
-            friction: self.friction,
-            step: self.step,
-            mcap: true,
-            ..WalkArgs::new(&self.gait, &self.model, spec.surface, spec.duration_s)
-        })?;
+        let options = self.options(spec)?;
         let outcome = walk(&options, Some(dir))?;
         let status = match outcome.summary.status {
             Status::Completed => RunStatus::Completed,
