@@ -34,10 +34,11 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
 #[test]
 fn figures_command_writes_every_png_and_svg() {
     let out = scratch("figures_command");
+    // From a folder without output/paper/walking (the built-in scenarios): no walk figures.
+    std::fs::create_dir_all(&out).unwrap();
     let status = Command::new(env!("CARGO_BIN_EXE_heelstrike"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["figures", "--walks"])
-        .arg(out.join("no-walks-here"))
+        .current_dir(&out)
+        .args(["figures"])
         .arg("--out")
         .arg(&out)
         .status()
