@@ -8,6 +8,7 @@ use heelstrike::figures::numbers::{self, Citation, FiguresJson, check, citations
 use heelstrike::figures::{closed_form_figures, walk_figures, walks::body_weight_n};
 use heelstrike::model::Model;
 use heelstrike::scenario::Scenario;
+use heelstrike::sweep::manifest::Superseded;
 use heelstrike::sweep::paper::walking_comparison;
 use std::path::{Path, PathBuf};
 
@@ -32,7 +33,8 @@ fn regenerate(out: &Path) -> FiguresJson {
     );
     let walking = out.join("walking");
     let jobs = std::thread::available_parallelism().map_or(2, |n| n.get());
-    walking_comparison(gait, model, &walking, jobs).expect("the main job's walks");
+    walking_comparison(gait, model, &walking, jobs, Superseded::Replace)
+        .expect("the main job's walks");
     let weight = body_weight_n(&Model::load(model).expect("model"));
     walk_figures(&walking, weight, &figures).expect("walk figures");
     numbers::read(&figures).expect("figures.json")
