@@ -10,6 +10,7 @@ pub mod error;
 pub mod figures;
 pub mod gait;
 pub mod impulse;
+pub mod input;
 pub mod jobs;
 pub mod log;
 pub mod model;

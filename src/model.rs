@@ -10,6 +10,7 @@
 //! the foot's sole is horizontal, `ankle_height_m` below the ankle, toes towards +x.
 
 use crate::error::{Error, Result, read_text, require_non_negative, require_positive};
+use crate::input::{BODY_MASS_KG, HEIGHT_M, parse_error, require_in};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -51,10 +52,13 @@ pub struct Foot {
 #[serde(deny_unknown_fields)]
 pub struct JointLimits {
     /// Hip [extension limit, flexion limit], degrees.
+    #[serde(deserialize_with = "crate::input::pair")]
     pub hip_deg: [f64; 2],
     /// Knee [hyperextension limit, flexion limit], degrees.
+    #[serde(deserialize_with = "crate::input::pair")]
     pub knee_deg: [f64; 2],
     /// Ankle [plantarflexion limit, dorsiflexion limit], degrees.
+    #[serde(deserialize_with = "crate::input::pair")]
     pub ankle_deg: [f64; 2],
 }
 
@@ -110,10 +114,8 @@ impl Model {
 
     /// Parses and validates model TOML; `file` is only used in error messages.
     pub fn from_toml(text: &str, file: &Path) -> Result<Model> {
-        let model: Model = toml::from_str(text).map_err(|e| Error::Parse {
-            file: file.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let model: Model = toml::from_str(text)
+            .map_err(|e| parse_error(file, text, "a body model", e.to_string()))?;
         model.validate(file)?;
         Ok(model)
     }
@@ -133,6 +135,7 @@ impl Model {
             Ok(())
         };
         positive("height_m", self.height_m)?;
+        require_in(file, "height_m", self.height_m, &HEIGHT_M, "m (a height in metres)")?;
         for (name, s) in [
             ("trunk", &self.trunk),
             ("thigh", &self.thigh),
@@ -161,6 +164,7 @@ impl Model {
             ));
         }
         require_non_negative(file, "foot.heel_behind_ankle_m", f.heel_behind_ankle_m)?;
+        self.validate_plausible(file)?;
         let l = &self.joint_limits;
         for (name, [lo, hi]) in [
             ("joint_limits.hip_deg", l.hip_deg),
@@ -173,6 +177,55 @@ impl Model {
                     name,
                     format!("[{lo}, {hi}]"),
                     "must be [lower, upper] with lower < upper, within ±180°",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Human proportions: the body mass in [`BODY_MASS_KG`], no segment longer than the body
+    /// is tall, and no inertia above m·L² (a segment's mass lies along its length, so
+    /// I_com ≤ m·L²; a uniform rod has m·L²/12).
+    fn validate_plausible(&self, file: &Path) -> Result<()> {
+        let mass = self.total_mass();
+        if !(mass.is_finite() && BODY_MASS_KG.contains(&mass)) {
+            return Err(Error::invalid(
+                file,
+                "mass_kg (sum of the segments)",
+                mass,
+                format!(
+                    "a body mass must lie in [{}, {}] kg",
+                    BODY_MASS_KG.start(),
+                    BODY_MASS_KG.end()
+                ),
+            ));
+        }
+        let f = &self.foot;
+        let segments = [
+            ("trunk", self.trunk.length_m, self.trunk.mass_kg, self.trunk.inertia_kg_m2),
+            ("thigh", self.thigh.length_m, self.thigh.mass_kg, self.thigh.inertia_kg_m2),
+            ("shank", self.shank.length_m, self.shank.mass_kg, self.shank.inertia_kg_m2),
+            ("foot", f.length_m.max(f.heel_behind_ankle_m), f.mass_kg, f.inertia_kg_m2),
+        ];
+        for (name, length, mass, inertia) in segments {
+            if length > self.height_m {
+                return Err(Error::invalid(
+                    file,
+                    format!("{name}.length_m"),
+                    length,
+                    format!("longer than the body is tall (height_m = {})", self.height_m),
+                ));
+            }
+            if inertia > mass * length * length {
+                return Err(Error::invalid(
+                    file,
+                    format!("{name}.inertia_kg_m2"),
+                    inertia,
+                    format!(
+                        "above mass × length² = {:.4} kg·m²: no segment of this mass and \
+                         length has it",
+                        mass * length * length
+                    ),
                 ));
             }
         }
@@ -261,6 +314,18 @@ pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
     };
     arg("height", height_m)?;
     arg("mass", mass_kg)?;
+    let plausible = |name: &str, v: f64, range: &std::ops::RangeInclusive<f64>, unit: &str| {
+        if range.contains(&v) {
+            return Ok(());
+        }
+        Err(Error::Argument {
+            argument: name.into(),
+            value: v.to_string(),
+            reason: crate::input::within(range, unit),
+        })
+    };
+    plausible("height", height_m, &HEIGHT_M, "m (a height in metres, not cm)")?;
+    plausible("mass", mass_kg, &BODY_MASS_KG, "kg")?;
     // Six decimals: µm, mg and 1e-6 kg·m² are far below what the table resolves.
     let round = |x: f64| (x * 1e6).round() / 1e6;
     let segment = |length_fraction: f64, mass_fraction: f64, com: f64, gyration: f64| {

@@ -360,3 +360,21 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     }
     0.5 * (a + b)
 }
+
+/// The first joint of `posture` outside the model's anatomical range, as
+/// (`posture.<field>`, angle in degrees, [lower, upper] in degrees); `None` when all are inside.
+pub fn outside_joint_range(model: &Model, posture: &Posture) -> Option<(String, f64, [f64; 2])> {
+    let limits = model.joint_limits;
+    let checks = [
+        (PostureAngle::FrontHip, posture.front_hip, limits.hip_deg),
+        (PostureAngle::SupportHip, posture.support_hip, limits.hip_deg),
+        (PostureAngle::FrontKnee, posture.front_knee, limits.knee_deg),
+        (PostureAngle::SupportKnee, posture.support_knee, limits.knee_deg),
+        (PostureAngle::FrontAnkle, posture.front_ankle, limits.ankle_deg),
+        (PostureAngle::SupportAnkle, posture.support_ankle, limits.ankle_deg),
+    ];
+    checks.into_iter().find_map(|(which, angle, [lo, hi])| {
+        let deg = angle.to_degrees();
+        (!(lo..=hi).contains(&deg)).then(|| (format!("posture.{}", which.field()), deg, [lo, hi]))
+    })
+}

@@ -1,13 +1,27 @@
 //! Plain-text tables for the terminal.
 
 use crate::impulse::analysis::Analysis;
-use crate::impulse::{JOINTS, Law, analyse};
+use crate::impulse::{JOINTS, Law, Regime, analyse};
 use crate::scenario::{Scenario, Surface};
 use std::fmt::Write;
 
 /// The `impulse` command's table: external impulse per law, internal impulse per joint per law,
 /// impulse measures and self-checks.
 pub fn analysis_table(a: &Analysis) -> String {
+    let laws: Vec<&String> = Law::ALL
+        .iter()
+        .map(|l| l.name().to_string())
+        .filter_map(|n| a.laws.get_key_value(&n).map(|(k, _)| k))
+        .collect();
+    let mut out = analysis_header(a);
+    out += &external_rows(a, &laws);
+    out += &internal_rows(a, &laws);
+    out += &measure_and_checks(a);
+    out
+}
+
+/// The scenario in two lines: file, model, surface, e, μ, velocities, the solved angle.
+fn analysis_header(a: &Analysis) -> String {
     let mut out = String::new();
     let s = &a.scenario;
     let _ = writeln!(
@@ -34,14 +48,25 @@ pub fn analysis_table(a: &Analysis) -> String {
             .map(|f| format!("; solved {f} = {:.2}°", s.posture_deg[f]))
             .unwrap_or_default()
     );
-    let laws: Vec<&String> = Law::ALL
-        .iter()
-        .map(|l| l.name().to_string())
-        .filter_map(|n| a.laws.get_key_value(&n).map(|(k, _)| k))
-        .collect();
-    let _ = write!(out, "\n{:<28}", "external impulse (N·s)");
-    for l in &laws {
-        let _ = write!(out, "{l:>12}");
+    out
+}
+
+/// The regime of a law as the table shows it (one word, no wider than a column).
+fn regime_label(regime: Regime) -> &'static str {
+    match regime {
+        Regime::NotApplicable => "n/a",
+        Regime::Stick => "stick",
+        Regime::Slide => "slide",
+        Regime::IllPosed => "ill-posed",
+    }
+}
+
+/// The external heel impulse, the regime, the heel velocity after impact and the kinetic
+/// energies, one column per law.
+fn external_rows(a: &Analysis, laws: &[&String]) -> String {
+    let mut out = format!("\n{:<28}", "external impulse (N·s)");
+    for l in laws {
+        let _ = write!(out, " {l:>11}");
     }
     let _ = writeln!(out);
     type Pick = fn(&crate::impulse::analysis::LawResult) -> String;
@@ -51,7 +76,7 @@ pub fn analysis_table(a: &Analysis) -> String {
             format!("{:.4}", r.external.tangential)
         }),
         ("magnitude |F|", |r| format!("{:.4}", r.external.magnitude)),
-        ("regime", |r| format!("{:?}", r.regime).to_lowercase()),
+        ("regime", |r| regime_label(r.regime).to_string()),
         ("heel v_x after rel (m/s)", |r| {
             format!("{:.4}", r.heel_velocity_after_relative[0])
         }),
@@ -65,19 +90,26 @@ pub fn analysis_table(a: &Analysis) -> String {
     ];
     for (label, pick) in rows {
         let _ = write!(out, "{label:<28}");
-        for l in &laws {
-            let _ = write!(out, "{:>12}", pick(&a.laws[*l]));
+        for l in laws {
+            // A space before every cell, so no two cells ever run together.
+            let _ = write!(out, " {:>11}", pick(&a.laws[*l]));
         }
         let _ = writeln!(out);
     }
+    out
+}
+
+/// The internal impulse at each joint, one column per law, and its vector under the first law.
+fn internal_rows(a: &Analysis, laws: &[&String]) -> String {
+    let mut out = String::new();
     let _ = writeln!(
         out,
         "\ninternal impulse |F| (N·s)    [x, y] under the first law"
     );
     for j in JOINTS {
         let _ = write!(out, "{:<28}", format!("{j} ({})", a.joint_names[j]));
-        for l in &laws {
-            let _ = write!(out, "{:>12.4}", a.laws[*l].internal[j].magnitude);
+        for l in laws {
+            let _ = write!(out, " {:>11.4}", a.laws[*l].internal[j].magnitude);
         }
         if let Some(first) = laws.first() {
             let v = a.laws[*first].internal[j].vector;
@@ -85,6 +117,12 @@ pub fn analysis_table(a: &Analysis) -> String {
         }
         let _ = writeln!(out);
     }
+    out
+}
+
+/// The impulse measures (eq 25) and the self-checks.
+fn measure_and_checks(a: &Analysis) -> String {
+    let mut out = String::new();
     let _ = writeln!(out, "\nimpulse measure w (eq 25)");
     for j in JOINTS {
         let _ = writeln!(out, "  {:<26}{:>10.4}", j, a.impulse_measure.joints[j]);
@@ -110,6 +148,9 @@ pub const PAPER_BELT_MASSES_KG: [f64; 4] = [5.0, 20.0, 50.0, 200.0];
 /// joint, under the paper's law and the consistent `stick` and `engine` laws, with the
 /// treadmill/ground ratios at the support knee and ankle.
 pub fn paper_comparison(ground: &Scenario, treadmill: &Scenario) -> String {
+    // The table's laws are computed whatever laws the scenario files list.
+    let needed = [Law::Paper, Law::Stick, Law::Engine];
+    let (ground, treadmill) = (&ground.with_laws(&needed), &treadmill.with_laws(&needed));
     let mut cases: Vec<(String, Analysis)> = vec![
         ("ground".into(), analyse(ground)),
         ("driven belt".into(), analyse(treadmill)),
@@ -132,7 +173,7 @@ pub fn paper_comparison(ground: &Scenario, treadmill: &Scenario) -> String {
         treadmill.belt_velocity.as_slice(),
         treadmill.restitution
     );
-    for law in [Law::Paper, Law::Stick, Law::Engine] {
+    for law in needed {
         let _ = writeln!(out, "\nlaw `{}`: impulse magnitude, N·s", law.name());
         let _ = write!(out, "{:<18}", "site");
         for (name, _) in &cases {

@@ -2,9 +2,13 @@
 //! just before impact.
 
 use crate::error::{Error, Result, read_text};
+use crate::input::{
+    BELT_MASS_KG, FRICTION, RESTITUTION, VELOCITY_M_PER_S, parse_error, require_in,
+    require_velocity,
+};
 use crate::impulse::Law;
 use crate::model::Model;
-use crate::posture::{Posture, PostureAngle, Side, close_posture};
+use crate::posture::{Posture, PostureAngle, Side, close_posture, outside_joint_range};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -171,8 +175,9 @@ struct PostureFile {
 #[serde(deny_unknown_fields)]
 struct ImpactFile {
     surface: String,
+    #[serde(deserialize_with = "crate::input::pair")]
     heel_velocity_m_per_s: [f64; 2],
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::input::pair")]
     belt_velocity_m_per_s: [f64; 2],
     belt_mass_kg: Option<f64>,
     restitution: f64,
@@ -202,201 +207,93 @@ impl Scenario {
     /// scenario file, then relative to the repository root (the current directory).
     pub fn load(file: &Path) -> Result<Scenario> {
         let text = read_text(file)?;
-        let raw: ScenarioFile = toml::from_str(&text).map_err(|e| Error::Parse {
-            file: file.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        let model_path = resolve(file, &raw.model).ok_or_else(|| {
-            Error::invalid(
-                file,
-                "model",
-                format!("\"{}\"", raw.model),
-                "no such file relative to this file or to the current directory",
-            )
-        })?;
-        let model = Model::load(&model_path)?;
-
-        let mut posture = Posture {
-            trunk_lean: 0.0,
-            front_hip: 0.0,
-            front_knee: 0.0,
-            front_ankle: 0.0,
-            support_hip: 0.0,
-            support_knee: 0.0,
-            support_ankle: 0.0,
-        };
-        let p = &raw.posture;
-        let specs = [
-            &p.trunk_lean_deg,
-            &p.front_hip_deg,
-            &p.front_knee_deg,
-            &p.front_ankle_deg,
-            &p.support_hip_deg,
-            &p.support_knee_deg,
-            &p.support_ankle_deg,
-        ];
-        let mut solved = None;
-        for (which, spec) in PostureAngle::ALL.into_iter().zip(specs) {
-            let field = format!("posture.{}", which.field());
-            match spec {
-                AngleSpec::Degrees(deg) => {
-                    if !deg.is_finite() || deg.abs() > 180.0 {
-                        return Err(Error::invalid(
-                            file,
-                            field,
-                            deg,
-                            "must be a finite angle within ±180°",
-                        ));
-                    }
-                    *posture.angle_mut(which) = deg.to_radians();
-                }
-                AngleSpec::Word(word) if word == "solve" => {
-                    if let Some(first) = solved {
-                        return Err(Error::invalid(
-                            file,
-                            field,
-                            "\"solve\"",
-                            format!(
-                                "only one angle may be \"solve\"; posture.{} is already",
-                                PostureAngle::field(first)
-                            ),
-                        ));
-                    }
-                    solved = Some(which);
-                }
-                AngleSpec::Word(word) => {
-                    return Err(Error::invalid(
-                        file,
-                        field,
-                        format!("\"{word}\""),
-                        "must be a number of degrees or \"solve\"",
-                    ));
-                }
-            }
-        }
+        let raw: ScenarioFile = toml::from_str(&text)
+            .map_err(|e| parse_error(file, &text, "a scenario", e.to_string()))?;
+        let model = load_model(file, &raw.model)?;
+        let (posture, solved) = posture_from_file(file, &raw.posture)?;
         let posture = close_posture(&model, posture, solved).map_err(|problem| Error::Posture {
             file: file.to_path_buf(),
             reason: problem.to_string(),
         })?;
-
+        check_joint_ranges(file, &model, &posture)?;
         let imp = &raw.impact;
-        let kind = SurfaceKind::from_name(&imp.surface).ok_or_else(|| {
-            Error::invalid(
-                file,
-                "impact.surface",
-                format!("\"{}\"", imp.surface),
-                "must be \"ground\", \"belt_kinematic\" or \"belt_inertial\"",
-            )
-        })?;
-        let surface = kind.surface(imp.belt_mass_kg).ok_or_else(|| {
-            Error::invalid(
-                file,
-                "impact.belt_mass_kg",
-                "(missing)",
-                "required for surface = \"belt_inertial\"",
-            )
-        })?;
-        let laws = imp
-            .laws
-            .iter()
-            .map(|name| {
-                Law::from_name(name).ok_or_else(|| {
-                    Error::invalid(
-                        file,
-                        "impact.laws",
-                        format!("\"{name}\""),
-                        "unknown law; known: paper, normal, stick, coulomb, engine",
-                    )
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
         let scenario = Scenario {
             file: file.to_path_buf(),
             model,
             front: raw.front,
             posture,
             solved,
-            surface,
+            surface: surface_from_file(file, imp)?,
             heel_velocity: Vector2::from(imp.heel_velocity_m_per_s),
             belt_velocity: Vector2::from(imp.belt_velocity_m_per_s),
             restitution: imp.restitution,
             friction: imp.friction,
-            laws,
+            laws: laws_from_file(file, &imp.laws)?,
         };
         scenario.validate()?;
         Ok(scenario)
     }
 
-    /// Checks the impact values; errors name the field and the value.
+    /// This scenario with `needed` laws appended where missing (for reports that need them).
+    pub fn with_laws(&self, needed: &[Law]) -> Scenario {
+        let mut s = self.clone();
+        for law in needed {
+            if !s.laws.contains(law) {
+                s.laws.push(*law);
+            }
+        }
+        s
+    }
+
+    /// Checks the impact values against the ranges of [`crate::input`]; errors name the field
+    /// and the value.
     pub fn validate(&self) -> Result<()> {
         let file = &self.file;
-        let vector = |field: &str, v: Vector2<f64>| -> Result<()> {
-            if !v.iter().all(|x| x.is_finite()) {
-                return Err(Error::invalid(
-                    file,
-                    field,
-                    format!("[{}, {}]", v.x, v.y),
-                    "must be finite",
-                ));
-            }
-            Ok(())
-        };
-        vector("impact.heel_velocity_m_per_s", self.heel_velocity)?;
-        vector("impact.belt_velocity_m_per_s", self.belt_velocity)?;
-        if self.belt_velocity.y != 0.0 {
+        let (heel, belt) = (self.heel_velocity, self.belt_velocity);
+        let shown = |v: Vector2<f64>| format!("[{}, {}]", v.x, v.y);
+        let heel_field = "impact.heel_velocity_m_per_s";
+        let belt_field = "impact.belt_velocity_m_per_s";
+        require_velocity(file, heel_field, [heel.x, heel.y], VELOCITY_M_PER_S)?;
+        require_velocity(file, belt_field, [belt.x, belt.y], VELOCITY_M_PER_S)?;
+        if belt.y != 0.0 {
             return Err(Error::invalid(
                 file,
-                "impact.belt_velocity_m_per_s",
-                format!("[{}, {}]", self.belt_velocity.x, self.belt_velocity.y),
+                belt_field,
+                shown(belt),
                 "a belt moves along x only: the y component must be 0",
             ));
         }
-        if self.surface == Surface::Ground && self.belt_velocity.x != 0.0 {
+        if self.surface == Surface::Ground && belt.x != 0.0 {
             return Err(Error::invalid(
                 file,
-                "impact.belt_velocity_m_per_s",
-                format!("[{}, {}]", self.belt_velocity.x, self.belt_velocity.y),
+                belt_field,
+                shown(belt),
                 "the ground does not move: use surface = \"belt_kinematic\" for a moving belt",
             ));
         }
-        let approach = self.heel_velocity.y - self.belt_velocity.y;
+        let approach = heel.y - belt.y;
         if approach >= 0.0 {
             return Err(Error::invalid(
                 file,
-                "impact.heel_velocity_m_per_s",
-                format!("[{}, {}]", self.heel_velocity.x, self.heel_velocity.y),
+                heel_field,
+                shown(heel),
                 format!(
                     "the heel must approach the surface: its normal velocity relative to the \
                      surface is {approach} m/s, not < 0"
                 ),
             ));
         }
-        if let Surface::BeltInertial { mass_kg } = self.surface
-            && (!mass_kg.is_finite() || mass_kg <= 0.0)
-        {
-            return Err(Error::invalid(
-                file,
-                "impact.belt_mass_kg",
-                mass_kg,
-                "must be a finite mass > 0 kg (use belt_kinematic for an infinite one)",
-            ));
+        self.validate_contact()
+    }
+
+    /// The belt mass, restitution, friction and laws.
+    fn validate_contact(&self) -> Result<()> {
+        let file = &self.file;
+        if let Surface::BeltInertial { mass_kg } = self.surface {
+            require_in(file, "impact.belt_mass_kg", mass_kg, &BELT_MASS_KG, "kg (use belt_kinematic for an infinite one)")?;
         }
-        if !self.restitution.is_finite() || !(0.0..=1.0).contains(&self.restitution) {
-            return Err(Error::invalid(
-                file,
-                "impact.restitution",
-                self.restitution,
-                "must lie in [0, 1]",
-            ));
-        }
-        if !self.friction.is_finite() || self.friction < 0.0 {
-            return Err(Error::invalid(
-                file,
-                "impact.friction",
-                self.friction,
-                "must be a finite number >= 0",
-            ));
-        }
+        require_in(file, "impact.restitution", self.restitution, &RESTITUTION, "")?;
+        require_in(file, "impact.friction", self.friction, &FRICTION, "")?;
         if self.laws.is_empty() {
             return Err(Error::invalid(
                 file,
@@ -412,6 +309,151 @@ impl Scenario {
     pub fn relative_heel_velocity(&self) -> Vector2<f64> {
         self.heel_velocity - self.belt_velocity
     }
+}
+
+/// The model named by the scenario `file` (field `model`), loaded and validated.
+fn load_model(file: &Path, named: &str) -> Result<Model> {
+    if named.trim().is_empty() {
+        return Err(Error::invalid(
+            file,
+            "model",
+            "\"\"",
+            "must name a model file (models/*.toml)",
+        ));
+    }
+    let model_path = resolve(file, named).filter(|p| p.is_file()).ok_or_else(|| {
+        Error::invalid(
+            file,
+            "model",
+            format!("\"{named}\""),
+            "no such file relative to this file or to the current directory",
+        )
+    })?;
+    Model::load(&model_path)
+}
+
+/// The posture angles of the file, rad (0 for the one to solve), and which one is solved.
+fn posture_from_file(file: &Path, p: &PostureFile) -> Result<(Posture, Option<PostureAngle>)> {
+    let mut posture = Posture {
+        trunk_lean: 0.0,
+        front_hip: 0.0,
+        front_knee: 0.0,
+        front_ankle: 0.0,
+        support_hip: 0.0,
+        support_knee: 0.0,
+        support_ankle: 0.0,
+    };
+    let specs = [
+        &p.trunk_lean_deg,
+        &p.front_hip_deg,
+        &p.front_knee_deg,
+        &p.front_ankle_deg,
+        &p.support_hip_deg,
+        &p.support_knee_deg,
+        &p.support_ankle_deg,
+    ];
+    let mut solved = None;
+    for (which, spec) in PostureAngle::ALL.into_iter().zip(specs) {
+        let field = format!("posture.{}", which.field());
+        match spec {
+            AngleSpec::Degrees(deg) => {
+                if !deg.is_finite() || deg.abs() > 180.0 {
+                    return Err(Error::invalid(
+                        file,
+                        field,
+                        deg,
+                        "must be a finite angle within ±180°",
+                    ));
+                }
+                *posture.angle_mut(which) = deg.to_radians();
+            }
+            AngleSpec::Word(word) if word == "solve" => {
+                if let Some(first) = solved {
+                    return Err(Error::invalid(
+                        file,
+                        field,
+                        "\"solve\"",
+                        format!(
+                            "only one angle may be \"solve\"; posture.{} is already",
+                            PostureAngle::field(first)
+                        ),
+                    ));
+                }
+                solved = Some(which);
+            }
+            AngleSpec::Word(word) => {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    format!("\"{word}\""),
+                    "must be a number of degrees or \"solve\"",
+                ));
+            }
+        }
+    }
+    Ok((posture, solved))
+}
+
+/// Every joint of the closed posture inside the model's anatomical range (the same check the
+/// engine makes, so `impulse` and `crosscheck` accept the same postures).
+fn check_joint_ranges(file: &Path, model: &Model, posture: &Posture) -> Result<()> {
+    match outside_joint_range(model, posture) {
+        None => Ok(()),
+        Some((field, deg, [lo, hi])) => Err(Error::invalid(
+            file,
+            field,
+            format!("{deg:.2}°"),
+            format!(
+                "outside the model's joint range [{lo}°, {hi}°] (model {})",
+                model.name
+            ),
+        )),
+    }
+}
+
+/// The surface of the `[impact]` table.
+fn surface_from_file(file: &Path, imp: &ImpactFile) -> Result<Surface> {
+    let kind = SurfaceKind::from_name(&imp.surface).ok_or_else(|| {
+        Error::invalid(
+            file,
+            "impact.surface",
+            format!("\"{}\"", imp.surface),
+            "must be \"ground\", \"belt_kinematic\" or \"belt_inertial\"",
+        )
+    })?;
+    kind.surface(imp.belt_mass_kg).ok_or_else(|| {
+        Error::invalid(
+            file,
+            "impact.belt_mass_kg",
+            "(missing)",
+            "required for surface = \"belt_inertial\"",
+        )
+    })
+}
+
+/// The laws named in `impact.laws`: known and each named once.
+fn laws_from_file(file: &Path, names: &[String]) -> Result<Vec<Law>> {
+    let mut laws = Vec::new();
+    for name in names {
+        let law = Law::from_name(name).ok_or_else(|| {
+            Error::invalid(
+                file,
+                "impact.laws",
+                format!("\"{name}\""),
+                "unknown law; known: paper, normal, stick, coulomb, engine",
+            )
+        })?;
+        if laws.contains(&law) {
+            return Err(Error::invalid(
+                file,
+                "impact.laws",
+                format!("\"{name}\""),
+                "named twice",
+            ));
+        }
+        laws.push(law);
+    }
+    Ok(laws)
 }
 
 /// Resolves a path named inside `file`: relative to the file's folder, else to the current directory.

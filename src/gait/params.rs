@@ -47,12 +47,15 @@ pub struct Gait {
     /// Hip flexion target over the cycle (the swing hip tracks it in the world frame), degrees.
     /// Unused (and may be empty) when `states` is given.
     #[serde(default)]
+    #[serde(deserialize_with = "crate::input::pairs")]
     pub hip_deg: Curve,
     /// Knee flexion target over the cycle, degrees.
     #[serde(default)]
+    #[serde(deserialize_with = "crate::input::pairs")]
     pub knee_deg: Curve,
     /// Ankle dorsiflexion target over the cycle, degrees.
     #[serde(default)]
+    #[serde(deserialize_with = "crate::input::pairs")]
     pub ankle_deg: Curve,
     /// SIMBICON constant-target states; when given they replace the curves.
     #[serde(default)]
@@ -148,16 +151,18 @@ fn one() -> f64 {
 #[serde(deny_unknown_fields)]
 pub struct StateCurves {
     /// Stance knee flexion target, degrees.
+    #[serde(deserialize_with = "crate::input::pairs")]
     pub stance_knee_deg: Curve,
     /// Stance ankle dorsiflexion target, degrees.
+    #[serde(deserialize_with = "crate::input::pairs")]
     pub stance_ankle_deg: Curve,
     /// Swing ankle dorsiflexion target, degrees (without it, the states' `swing_ankle_deg`); over
     /// the time since the lift-off, which is the strike without a push-off phase.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::input::optional_pairs")]
     pub swing_ankle_deg: Option<Curve>,
     /// Swing knee flexion target, degrees (without it, the states' `swing_knee_deg`); over the
     /// time since the lift-off, as `swing_ankle_deg`.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::input::optional_pairs")]
     pub swing_knee_deg: Option<Curve>,
 }
 
@@ -247,10 +252,8 @@ impl Gait {
     /// Reads and validates a gait file.
     pub fn load(file: &Path) -> Result<Gait> {
         let text = read_text(file)?;
-        let gait: Gait = toml::from_str(&text).map_err(|e| Error::Parse {
-            file: file.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let gait: Gait = toml::from_str(&text)
+            .map_err(|e| crate::input::parse_error(file, &text, "a gait", e.to_string()))?;
         gait.validate(file)?;
         Ok(gait)
     }

@@ -76,20 +76,26 @@ pub enum Support {
 pub struct CrosscheckOptions {
     /// Scenario file (gaits/*.toml).
     pub scenario: PathBuf,
-    /// Time steps, s (comma-separated).
-    #[arg(long, value_delimiter = ',', default_values_t = [1e-3, 5e-4, 2.5e-4, 1e-4])]
+    /// Time steps, s, each in [1e-6, 0.01] (comma-separated).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "1e-3,5e-4,2.5e-4,1e-4",
+        allow_negative_numbers = true,
+        value_parser = crate::input::dt_arg
+    )]
     pub dt: Vec<f64>,
     /// How the support ball is held.
     #[arg(long, value_enum, default_value_t = Support::Pin)]
     pub support: Support,
-    /// Impact window, steps from the impact step on.
-    #[arg(long, default_value_t = 2)]
+    /// Impact window, steps from the impact step on, 1 to 100.
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=100))]
     pub window_steps: usize,
-    /// Solver substeps per step.
-    #[arg(long)]
+    /// Solver substeps per step, 1 to 64 [default: the engine's, 4].
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     pub substeps: Option<usize>,
-    /// Relax (unbiased) sweeps per substep.
-    #[arg(long)]
+    /// Relax (unbiased) sweeps per substep, 1 to 64 [default: the engine's, 8].
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     pub relax: Option<usize>,
     /// Also write the cross-check as JSON to this file.
     #[arg(long)]
@@ -122,11 +128,11 @@ pub fn crosscheck(o: &CrosscheckOptions) -> Result<()> {
 /// `heelstrike winter-model`: a body model from Winter's anthropometric table.
 #[derive(Debug, Clone, clap::Args)]
 pub struct WinterModelOptions {
-    /// Standing height, m.
-    #[arg(long)]
+    /// Standing height, m, in [0.5, 2.75].
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::input::height_arg)]
     pub height: f64,
-    /// Body mass, kg.
-    #[arg(long)]
+    /// Body mass, kg, in [10, 300].
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::input::body_mass_arg)]
     pub mass: f64,
     /// Output file (default: stdout).
     #[arg(long)]

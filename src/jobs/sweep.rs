@@ -24,12 +24,13 @@ pub enum RunnerKind {
 /// Options of `heelstrike sweep` (the step preset comes apart, as a [`StepSettings`]).
 #[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct SweepOptions {
-    /// Speeds, m/s (walking speed on the ground, belt speed on a treadmill).
+    /// Speeds, m/s, each in [0.05, 10] (walking speed on the ground, belt speed on a treadmill).
     #[arg(
         long,
         value_delimiter = ',',
         allow_negative_numbers = true,
-        default_values_t = [0.8, 1.0, 1.2, 1.4, 1.6]
+        default_value = "0.8,1.0,1.2,1.4,1.6",
+        value_parser = crate::input::speed_arg
     )]
     pub speeds: Vec<f64>,
     /// Surfaces: ground, belt_kinematic, belt_inertial.
@@ -39,21 +40,32 @@ pub struct SweepOptions {
         default_value = "ground,belt_kinematic,belt_inertial"
     )]
     pub surfaces: Vec<String>,
-    /// Belt masses for belt_inertial, kg [default: 5,20,50,200 when belt_inertial is swept].
+    /// Belt masses for belt_inertial, kg, each in [0.01, 1e5] [default: 5,20,50,200 when belt_inertial is swept].
     #[arg(
         long = "belt-mass",
         value_delimiter = ',',
-        allow_negative_numbers = true
+        allow_negative_numbers = true,
+        value_parser = crate::input::belt_mass_arg
     )]
     pub belt_mass: Option<Vec<f64>>,
-    /// Heel restitution coefficients [default: the paper's, 0.8 ground, 0.68 treadmill].
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    /// Heel restitution coefficients, each in [0, 1] [default: the paper's, 0.8 ground, 0.68 treadmill].
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        value_parser = crate::input::restitution_arg
+    )]
     pub restitution: Option<Vec<f64>>,
-    /// Simulated time per run, s.
-    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+    /// Simulated time per run, s, in [0.001, 3600].
+    #[arg(
+        long,
+        default_value_t = 60.0,
+        allow_negative_numbers = true,
+        value_parser = crate::input::duration_arg
+    )]
     pub duration: f64,
-    /// Runs at a time [default: the number of cores].
-    #[arg(long)]
+    /// Runs at a time, 1 to 1024 [default: the number of cores].
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub jobs: Option<usize>,
     /// Run only shard K of N of the grid (runs with index % N = K − 1), e.g. 3/8.
     #[arg(long)]

@@ -19,14 +19,15 @@ pub enum Damping {
 /// The step options of a walk: a preset and its overrides.
 #[derive(Debug, Clone, Args)]
 pub struct StepArgs {
-    /// Time step around heel strikes, s [default: 5e-4].
-    #[arg(long)]
+    /// Time step around heel strikes, s, in [1e-6, 5e-3] [default: 5e-4].
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::input::dt_arg)]
     pub dt: Option<f64>,
-    /// Solver substeps per step around heel strikes [default: 4; --fastest: 2].
-    #[arg(long)]
+    /// Solver substeps per step around heel strikes, 1 to 64 [default: 4; --fastest: 2].
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     pub substeps: Option<usize>,
-    /// Relax (unbiased) sweeps per substep around heel strikes [default: 8; --fastest: 4].
-    #[arg(long)]
+    /// Relax (unbiased) sweeps per substep around heel strikes, 1 to 64 [default: 8;
+    /// --fastest: 4].
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     pub relax: Option<usize>,
     /// Steps away from heel strikes: `M,S,R` = M × dt with S substeps of R relax sweeps, or
     /// `none` [default: 2,4,4; --fast: 3,2,1, and 2,2,1 over the first second unless
@@ -89,25 +90,26 @@ pub struct SimulateArgs {
     /// ground, belt_kinematic or belt_inertial.
     #[arg(long, default_value = "ground")]
     pub surface: String,
-    /// Walking speed relative to the surface (the belt runs at −speed), m/s [default: the gait's].
-    #[arg(long)]
+    /// Walking speed relative to the surface (the belt runs at −speed), m/s, in [0.05, 10]
+    /// [default: the gait's].
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::input::speed_arg)]
     pub speed: Option<f64>,
-    /// Simulated time, s.
-    #[arg(long, default_value_t = 10.0)]
+    /// Simulated time, s, in [0.001, 3600].
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = crate::input::duration_arg)]
     pub duration: f64,
-    /// Belt mass for belt_inertial, kg.
-    #[arg(long, default_value_t = 20.0)]
+    /// Belt mass for belt_inertial, kg, in [0.01, 1e5].
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true, value_parser = crate::input::belt_mass_arg)]
     pub belt_mass: f64,
-    /// Heel restitution [default: 0.8 ground, 0.68 treadmill].
-    #[arg(long)]
+    /// Heel restitution, in [0, 1] [default: 0.8 ground, 0.68 treadmill].
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::input::restitution_arg)]
     pub restitution: Option<f64>,
-    /// Coulomb friction of the foot contacts.
-    #[arg(long, default_value_t = 0.8)]
+    /// Coulomb friction of the foot contacts, in [0, 10].
+    #[arg(long, default_value_t = 0.8, allow_negative_numbers = true, value_parser = crate::input::friction_arg)]
     pub friction: f64,
     #[command(flatten)]
     pub step: StepArgs,
-    /// Steps over which the engine's heel impulse is integrated at a strike.
-    #[arg(long, default_value_t = 1)]
+    /// Steps over which the engine's heel impulse is integrated at a strike, 1 to 100.
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=100))]
     pub window_steps: usize,
     /// Output folder (run.json, strikes.jsonl).
     #[arg(long, default_value = "output/simulate")]

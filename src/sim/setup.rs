@@ -280,14 +280,16 @@ impl<'a> WalkArgs<'a> {
     }
 }
 
-/// Loads and checks everything a walk needs.
-pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
-    let gait = Gait::load(a.gait)?;
-    let model = Model::load(a.model)?;
-    let speed = a.speed_m_per_s.unwrap_or(gait.speed_m_per_s);
-    positive("speed", speed)?;
-    positive("duration", a.duration_s)?;
-    positive("dt", a.step.dt_s)?;
+/// Checks the numbers of a walk against the ranges of [`crate::input`]; returns the
+/// restitution (the given one or the surface's default).
+fn check_walk_args(a: &WalkArgs, speed: f64) -> Result<f64> {
+    use crate::input::{
+        DT_S, DURATION_S, FRICTION, RESTITUTION, SOLVER_ITERATIONS, SPEED_M_PER_S, WINDOW_STEPS,
+        require_arg_in, require_count_in,
+    };
+    require_arg_in("speed", speed, &SPEED_M_PER_S, "m/s")?;
+    require_arg_in("duration", a.duration_s, &DURATION_S, "s")?;
+    require_arg_in("dt", a.step.dt_s, &DT_S, "s")?;
     if a.step.dt_s > 0.005 {
         return Err(Error::Argument {
             argument: "dt".into(),
@@ -297,30 +299,28 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
         });
     }
     let restitution = a.restitution.unwrap_or(default_restitution(a.surface));
-    if !(0.0..=1.0).contains(&restitution) {
-        return Err(Error::Argument {
-            argument: "restitution".into(),
-            value: restitution.to_string(),
-            reason: "must lie in [0, 1]".into(),
-        });
+    require_arg_in("restitution", restitution, &RESTITUTION, "")?;
+    require_arg_in("friction", a.friction, &FRICTION, "")?;
+    require_count_in("substeps", a.step.substeps, &SOLVER_ITERATIONS)?;
+    require_count_in("relax", a.step.relax_iterations, &SOLVER_ITERATIONS)?;
+    require_count_in("window-steps", a.window_steps, &WINDOW_STEPS)?;
+    if let Some(c) = a.step.coarse {
+        require_count_in("coarse (M)", c.multiple as usize, &(1..=100))?;
+        require_count_in("coarse (S)", c.substeps, &SOLVER_ITERATIONS)?;
+        require_count_in("coarse (R)", c.relax_iterations, &SOLVER_ITERATIONS)?;
     }
-    if !a.friction.is_finite() || a.friction < 0.0 {
-        return Err(Error::Argument {
-            argument: "friction".into(),
-            value: a.friction.to_string(),
-            reason: "must be a finite number >= 0".into(),
-        });
+    if let Surface::BeltInertial { mass_kg } = a.surface {
+        require_arg_in("belt-mass", mass_kg, &crate::input::BELT_MASS_KG, "kg")?;
     }
-    if a.step.substeps == 0 || a.step.relax_iterations == 0 || a.window_steps == 0 {
-        return Err(Error::Argument {
-            argument: "substeps/relax/window".into(),
-            value: format!(
-                "{}/{}/{}",
-                a.step.substeps, a.step.relax_iterations, a.window_steps
-            ),
-            reason: "must be at least 1".into(),
-        });
-    }
+    Ok(restitution)
+}
+
+/// Loads and checks everything a walk needs.
+pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
+    let gait = Gait::load(a.gait)?;
+    let model = Model::load(a.model)?;
+    let speed = a.speed_m_per_s.unwrap_or(gait.speed_m_per_s);
+    let restitution = check_walk_args(a, speed)?;
     let start = Scenario::load(Path::new(START_POSTURE))?;
     // The start file is closed on its own body; close its angles again on this one.
     let start_posture =

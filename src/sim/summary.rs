@@ -283,8 +283,11 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
     if let Some(r) = &s.realism {
         for (joint, a) in &r.joints {
             out += &format!(
-                "  {joint}: RMS {:.1}° r {:.2} vs Winter ({} cycles)\n",
-                a.rms, a.correlation, r.cycles
+                "  {joint}: RMS {:.1}° r {:.2} vs Winter ({} cycle{})\n",
+                a.rms,
+                a.correlation,
+                r.cycles,
+                if r.cycles == 1 { "" } else { "s" }
             );
         }
     }

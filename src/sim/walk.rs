@@ -285,7 +285,6 @@ impl WalkData {
         };
         let dt = o.step.dt_s;
         let every = |period_s: f64| ((period_s / dt).round() as u64).max(1);
-        let steps = (o.duration_s / dt).round() as usize;
         Ok(WalkData {
             state: body_state(&world),
             world,
@@ -308,7 +307,8 @@ impl WalkData {
             coarse_step: None,
             com_track: Vec::new(),
             samples: Vec::new(),
-            right_grf: Vec::with_capacity(steps),
+            // Grown as the walk goes: nothing reserved in proportion to the duration asked.
+            right_grf: Vec::new(),
             peak_torque: PeakTorque::default(),
             limit_excursion: LimitExcursion::default(),
             fine_ticks: 0,

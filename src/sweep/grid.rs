@@ -105,11 +105,15 @@ fn check_list(name: &str, values: &[f64], ok: impl Fn(f64) -> bool, range: &str)
 impl SweepGrid {
     /// Checks every argument; errors are [`Error::Argument`] naming the argument and the value.
     pub fn validate(&self) -> Result<()> {
+        use crate::input::{BELT_MASS_KG, DURATION_S, RESTITUTION, SPEED_M_PER_S};
+        let range = |r: &std::ops::RangeInclusive<f64>, unit: &str| {
+            format!("in [{}, {}]{unit}", r.start(), r.end())
+        };
         check_list(
             "speeds",
             &self.speeds_m_per_s,
-            |v| v > 0.0,
-            "finite and > 0 m/s",
+            |v| SPEED_M_PER_S.contains(&v),
+            &range(&SPEED_M_PER_S, " m/s"),
         )?;
         if self.surfaces.is_empty() {
             return Err(argument("surfaces", "(empty)", "list at least one surface"));
@@ -127,8 +131,11 @@ impl SweepGrid {
             check_list(
                 "belt-mass",
                 &self.belt_masses_kg,
-                |v| v > 0.0,
-                "finite and > 0 kg (belt_kinematic is the infinite mass)",
+                |v| BELT_MASS_KG.contains(&v),
+                &format!(
+                    "{} (belt_kinematic is the infinite mass)",
+                    range(&BELT_MASS_KG, " kg")
+                ),
             )?;
         } else if !self.belt_masses_kg.is_empty() {
             return Err(argument(
@@ -138,15 +145,14 @@ impl SweepGrid {
             ));
         }
         if let Some(es) = &self.restitutions {
-            check_list("restitution", es, |v| (0.0..=1.0).contains(&v), "in [0, 1]")?;
+            check_list(
+                "restitution",
+                es,
+                |v| RESTITUTION.contains(&v),
+                &range(&RESTITUTION, ""),
+            )?;
         }
-        if !self.duration_s.is_finite() || self.duration_s <= 0.0 {
-            return Err(argument(
-                "duration",
-                self.duration_s,
-                "must be finite and > 0 s",
-            ));
-        }
+        crate::input::require_arg_in("duration", self.duration_s, &DURATION_S, "s")?;
         Ok(())
     }
 
