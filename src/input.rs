@@ -111,7 +111,11 @@ pub fn optional_pairs<'de, D: Deserializer<'de>>(
     d: D,
 ) -> std::result::Result<Option<Vec<[f64; 2]>>, D::Error> {
     match Option::<Vec<Vec<f64>>>::deserialize(d)? {
-        Some(v) => v.iter().map(|p| to_pair::<D::Error>(p)).collect::<std::result::Result<_, _>>().map(Some),
+        Some(v) => v
+            .iter()
+            .map(|p| to_pair::<D::Error>(p))
+            .collect::<std::result::Result<_, _>>()
+            .map(Some),
         None => Ok(None),
     }
 }
@@ -240,6 +244,10 @@ pub fn require_count_in(argument: &str, v: usize, range: &RangeInclusive<u64>) -
     Err(Error::Argument {
         argument: argument.into(),
         value: v.to_string(),
-        reason: format!("must be a whole number in [{}, {}]", range.start(), range.end()),
+        reason: format!(
+            "must be a whole number in [{}, {}]",
+            range.start(),
+            range.end()
+        ),
     })
 }

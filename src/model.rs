@@ -135,7 +135,13 @@ impl Model {
             Ok(())
         };
         positive("height_m", self.height_m)?;
-        require_in(file, "height_m", self.height_m, &HEIGHT_M, "m (a height in metres)")?;
+        require_in(
+            file,
+            "height_m",
+            self.height_m,
+            &HEIGHT_M,
+            "m (a height in metres)",
+        )?;
         for (name, s) in [
             ("trunk", &self.trunk),
             ("thigh", &self.thigh),
@@ -202,10 +208,30 @@ impl Model {
         }
         let f = &self.foot;
         let segments = [
-            ("trunk", self.trunk.length_m, self.trunk.mass_kg, self.trunk.inertia_kg_m2),
-            ("thigh", self.thigh.length_m, self.thigh.mass_kg, self.thigh.inertia_kg_m2),
-            ("shank", self.shank.length_m, self.shank.mass_kg, self.shank.inertia_kg_m2),
-            ("foot", f.length_m.max(f.heel_behind_ankle_m), f.mass_kg, f.inertia_kg_m2),
+            (
+                "trunk",
+                self.trunk.length_m,
+                self.trunk.mass_kg,
+                self.trunk.inertia_kg_m2,
+            ),
+            (
+                "thigh",
+                self.thigh.length_m,
+                self.thigh.mass_kg,
+                self.thigh.inertia_kg_m2,
+            ),
+            (
+                "shank",
+                self.shank.length_m,
+                self.shank.mass_kg,
+                self.shank.inertia_kg_m2,
+            ),
+            (
+                "foot",
+                f.length_m.max(f.heel_behind_ankle_m),
+                f.mass_kg,
+                f.inertia_kg_m2,
+            ),
         ];
         for (name, length, mass, inertia) in segments {
             if length > self.height_m {
@@ -213,7 +239,10 @@ impl Model {
                     file,
                     format!("{name}.length_m"),
                     length,
-                    format!("longer than the body is tall (height_m = {})", self.height_m),
+                    format!(
+                        "longer than the body is tall (height_m = {})",
+                        self.height_m
+                    ),
                 ));
             }
             if inertia > mass * length * length {
@@ -324,7 +353,12 @@ pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
             reason: crate::input::within(range, unit),
         })
     };
-    plausible("height", height_m, &HEIGHT_M, "m (a height in metres, not cm)")?;
+    plausible(
+        "height",
+        height_m,
+        &HEIGHT_M,
+        "m (a height in metres, not cm)",
+    )?;
     plausible("mass", mass_kg, &BODY_MASS_KG, "kg")?;
     // Six decimals: µm, mg and 1e-6 kg·m² are far below what the table resolves.
     let round = |x: f64| (x * 1e6).round() / 1e6;

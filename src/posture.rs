@@ -367,11 +367,27 @@ pub fn outside_joint_range(model: &Model, posture: &Posture) -> Option<(String, 
     let limits = model.joint_limits;
     let checks = [
         (PostureAngle::FrontHip, posture.front_hip, limits.hip_deg),
-        (PostureAngle::SupportHip, posture.support_hip, limits.hip_deg),
+        (
+            PostureAngle::SupportHip,
+            posture.support_hip,
+            limits.hip_deg,
+        ),
         (PostureAngle::FrontKnee, posture.front_knee, limits.knee_deg),
-        (PostureAngle::SupportKnee, posture.support_knee, limits.knee_deg),
-        (PostureAngle::FrontAnkle, posture.front_ankle, limits.ankle_deg),
-        (PostureAngle::SupportAnkle, posture.support_ankle, limits.ankle_deg),
+        (
+            PostureAngle::SupportKnee,
+            posture.support_knee,
+            limits.knee_deg,
+        ),
+        (
+            PostureAngle::FrontAnkle,
+            posture.front_ankle,
+            limits.ankle_deg,
+        ),
+        (
+            PostureAngle::SupportAnkle,
+            posture.support_ankle,
+            limits.ankle_deg,
+        ),
     ];
     checks.into_iter().find_map(|(which, angle, [lo, hi])| {
         let deg = angle.to_degrees();

@@ -2,11 +2,11 @@
 //! just before impact.
 
 use crate::error::{Error, Result, read_text};
+use crate::impulse::Law;
 use crate::input::{
     BELT_MASS_KG, FRICTION, RESTITUTION, VELOCITY_M_PER_S, parse_error, require_in,
     require_velocity,
 };
-use crate::impulse::Law;
 use crate::model::Model;
 use crate::posture::{Posture, PostureAngle, Side, close_posture, outside_joint_range};
 use nalgebra::Vector2;
@@ -290,9 +290,21 @@ impl Scenario {
     fn validate_contact(&self) -> Result<()> {
         let file = &self.file;
         if let Surface::BeltInertial { mass_kg } = self.surface {
-            require_in(file, "impact.belt_mass_kg", mass_kg, &BELT_MASS_KG, "kg (use belt_kinematic for an infinite one)")?;
+            require_in(
+                file,
+                "impact.belt_mass_kg",
+                mass_kg,
+                &BELT_MASS_KG,
+                "kg (use belt_kinematic for an infinite one)",
+            )?;
         }
-        require_in(file, "impact.restitution", self.restitution, &RESTITUTION, "")?;
+        require_in(
+            file,
+            "impact.restitution",
+            self.restitution,
+            &RESTITUTION,
+            "",
+        )?;
         require_in(file, "impact.friction", self.friction, &FRICTION, "")?;
         if self.laws.is_empty() {
             return Err(Error::invalid(
@@ -321,14 +333,16 @@ fn load_model(file: &Path, named: &str) -> Result<Model> {
             "must name a model file (models/*.toml)",
         ));
     }
-    let model_path = resolve(file, named).filter(|p| p.is_file()).ok_or_else(|| {
-        Error::invalid(
-            file,
-            "model",
-            format!("\"{named}\""),
-            "no such file relative to this file or to the current directory",
-        )
-    })?;
+    let model_path = resolve(file, named)
+        .filter(|p| p.is_file())
+        .ok_or_else(|| {
+            Error::invalid(
+                file,
+                "model",
+                format!("\"{named}\""),
+                "no such file relative to this file or to the current directory",
+            )
+        })?;
     Model::load(&model_path)
 }
 

@@ -445,59 +445,232 @@ struct Case {
 /// message naming what is wrong.
 const CASES: &[Case] = &[
     // Negative numbers after a flag are values, and the range check says what is wrong.
-    Case { args: &["simulate", "--surface", "belt_inertial", "--belt-mass", "-20"], names: &["--belt-mass", "-20", "[0.01, 100000] kg"] },
-    Case { args: &["simulate", "--speed", "-1"], names: &["--speed", "-1", "m/s"] },
-    Case { args: &["simulate", "--speed", "0"], names: &["--speed", "'0'"] },
-    Case { args: &["simulate", "--speed", "1e9"], names: &["--speed", "1e9"] },
-    Case { args: &["simulate", "--duration", "1e12"], names: &["--duration", "1e12", "3600"] },
-    Case { args: &["simulate", "--duration", "nan"], names: &["--duration", "nan"] },
-    Case { args: &["simulate", "--duration", "-5"], names: &["--duration", "-5"] },
-    Case { args: &["simulate", "--dt", "0"], names: &["--dt", "'0'"] },
-    Case { args: &["simulate", "--dt", "inf"], names: &["--dt", "inf"] },
-    Case { args: &["simulate", "--substeps", "0"], names: &["--substeps", "'0'"] },
-    Case { args: &["simulate", "--relax", "1000000"], names: &["--relax", "1000000"] },
-    Case { args: &["simulate", "--window-steps", "-3"], names: &["--window-steps", "-3"] },
-    Case { args: &["simulate", "--restitution", "1.5"], names: &["--restitution", "1.5", "[0, 1]"] },
-    Case { args: &["simulate", "--restitution", "-0.1"], names: &["--restitution", "-0.1"] },
-    Case { args: &["simulate", "--friction", "-0.2"], names: &["--friction", "-0.2"] },
-    Case { args: &["simulate", "--coarse", "0,1,1"], names: &["coarse", "0,1,1"] },
-    Case { args: &["simulate", "--gait", ""], names: &["--gait"] },
-    Case { args: &["simulate", "--gait", "gaits/paper_ground.toml"], names: &["gaits/paper_ground.toml", "a scenario", "not a gait"] },
-    Case { args: &["simulate", "--model", "gaits/walk.toml"], names: &["gaits/walk.toml", "a gait", "not a body model"] },
-    Case { args: &["simulate", "--gait", "gaits"], names: &["gaits", "cannot read"] },
-    Case { args: &["simulate", "--out", ""], names: &["--out"] },
-    Case { args: &["impulse", ""], names: &["SCENARIO"] },
-    Case { args: &["impulse", "gaits/walk.toml"], names: &["gaits/walk.toml", "a gait", "not a scenario"] },
-    Case { args: &["impulse", "models/so2008.toml"], names: &["models/so2008.toml", "a body model", "not a scenario"] },
-    Case { args: &["impulse", "gaits"], names: &["gaits", "cannot read"] },
-    Case { args: &["impulse", "{S}", "--json", ""], names: &["--json"] },
-    Case { args: &["crosscheck", "{S}", "--dt", "-1"], names: &["--dt", "-1"] },
-    Case { args: &["crosscheck", "{S}", "--dt", "1e-3,0"], names: &["--dt", "'0'"] },
-    Case { args: &["crosscheck", "{S}", "--window-steps", "1000000000"], names: &["--window-steps", "1000000000"] },
-    Case { args: &["crosscheck", "{S}", "--substeps", "0"], names: &["--substeps", "'0'"] },
-    Case { args: &["crosscheck", "{S}", "--relax", "-1"], names: &["--relax", "-1"] },
-    Case { args: &["winter-model", "--height", "175", "--mass", "70"], names: &["--height", "175", "metres"] },
-    Case { args: &["winter-model", "--height", "-1.75", "--mass", "70"], names: &["--height", "-1.75"] },
-    Case { args: &["winter-model", "--height", "1.75", "--mass", "1e300"], names: &["--mass", "1e300", "[10, 300] kg"] },
-    Case { args: &["winter-model", "--height", "1.75", "--mass", "nan"], names: &["--mass", "nan"] },
-    Case { args: &["winter-model", "--height", "1.75", "--mass", "70", "--out", ""], names: &["--out"] },
-    Case { args: &["sweep", "--jobs", "0", "--out", "{D}"], names: &["--jobs", "'0'"] },
-    Case { args: &["sweep", "--jobs", "-4", "--out", "{D}"], names: &["--jobs", "-4"] },
-    Case { args: &["sweep", "--shard", "0/0", "--out", "{D}"], names: &["shard", "0/0"] },
-    Case { args: &["sweep", "--shard", "3/2", "--out", "{D}"], names: &["shard", "3/2"] },
-    Case { args: &["sweep", "--speeds", "1.2,-1", "--out", "{D}"], names: &["--speeds", "-1"] },
-    Case { args: &["sweep", "--speeds", "1e9", "--out", "{D}"], names: &["--speeds", "1e9"] },
-    Case { args: &["sweep", "--belt-mass", "-20", "--out", "{D}"], names: &["--belt-mass", "-20"] },
-    Case { args: &["sweep", "--restitution", "2", "--out", "{D}"], names: &["--restitution", "'2'"] },
-    Case { args: &["sweep", "--duration", "1e12", "--out", "{D}"], names: &["--duration", "1e12"] },
-    Case { args: &["sweep", "--surfaces", "ice", "--out", "{D}"], names: &["surfaces", "ice"] },
-    Case { args: &["sweep", "--scenario", "gaits/walk.toml", "--out", "{D}"], names: &["gaits/walk.toml", "not a scenario"] },
-    Case { args: &["merge", "gaits", "--out", "{D}"], names: &["gaits"] },
-    Case { args: &["figures", "--ground", "gaits/walk.toml", "--out", "{D}"], names: &["gaits/walk.toml", "not a scenario"] },
-    Case { args: &["figures", "--treadmill", "", "--out", "{D}"], names: &["--treadmill"] },
-    Case { args: &["paper", "--ground", "models/so2008.toml", "--out", "{D}"], names: &["models/so2008.toml", "not a scenario"] },
-    Case { args: &["paper", "--treadmill", "{E}", "--out", "{D}"], names: &["the file is empty"] },
-    Case { args: &["paper", "--ground", "{X}", "--out", "{D}"], names: &["heel_velocity_m_per_s", "exactly 2 numbers, found 3"] },
+    Case {
+        args: &[
+            "simulate",
+            "--surface",
+            "belt_inertial",
+            "--belt-mass",
+            "-20",
+        ],
+        names: &["--belt-mass", "-20", "[0.01, 100000] kg"],
+    },
+    Case {
+        args: &["simulate", "--speed", "-1"],
+        names: &["--speed", "-1", "m/s"],
+    },
+    Case {
+        args: &["simulate", "--speed", "0"],
+        names: &["--speed", "'0'"],
+    },
+    Case {
+        args: &["simulate", "--speed", "1e9"],
+        names: &["--speed", "1e9"],
+    },
+    Case {
+        args: &["simulate", "--duration", "1e12"],
+        names: &["--duration", "1e12", "3600"],
+    },
+    Case {
+        args: &["simulate", "--duration", "nan"],
+        names: &["--duration", "nan"],
+    },
+    Case {
+        args: &["simulate", "--duration", "-5"],
+        names: &["--duration", "-5"],
+    },
+    Case {
+        args: &["simulate", "--dt", "0"],
+        names: &["--dt", "'0'"],
+    },
+    Case {
+        args: &["simulate", "--dt", "inf"],
+        names: &["--dt", "inf"],
+    },
+    Case {
+        args: &["simulate", "--substeps", "0"],
+        names: &["--substeps", "'0'"],
+    },
+    Case {
+        args: &["simulate", "--relax", "1000000"],
+        names: &["--relax", "1000000"],
+    },
+    Case {
+        args: &["simulate", "--window-steps", "-3"],
+        names: &["--window-steps", "-3"],
+    },
+    Case {
+        args: &["simulate", "--restitution", "1.5"],
+        names: &["--restitution", "1.5", "[0, 1]"],
+    },
+    Case {
+        args: &["simulate", "--restitution", "-0.1"],
+        names: &["--restitution", "-0.1"],
+    },
+    Case {
+        args: &["simulate", "--friction", "-0.2"],
+        names: &["--friction", "-0.2"],
+    },
+    Case {
+        args: &["simulate", "--coarse", "0,1,1"],
+        names: &["coarse", "0,1,1"],
+    },
+    Case {
+        args: &["simulate", "--gait", ""],
+        names: &["--gait"],
+    },
+    Case {
+        args: &["simulate", "--gait", "gaits/paper_ground.toml"],
+        names: &["gaits/paper_ground.toml", "a scenario", "not a gait"],
+    },
+    Case {
+        args: &["simulate", "--model", "gaits/walk.toml"],
+        names: &["gaits/walk.toml", "a gait", "not a body model"],
+    },
+    Case {
+        args: &["simulate", "--gait", "gaits"],
+        names: &["gaits", "cannot read"],
+    },
+    Case {
+        args: &["simulate", "--out", ""],
+        names: &["--out"],
+    },
+    Case {
+        args: &["impulse", ""],
+        names: &["SCENARIO"],
+    },
+    Case {
+        args: &["impulse", "gaits/walk.toml"],
+        names: &["gaits/walk.toml", "a gait", "not a scenario"],
+    },
+    Case {
+        args: &["impulse", "models/so2008.toml"],
+        names: &["models/so2008.toml", "a body model", "not a scenario"],
+    },
+    Case {
+        args: &["impulse", "gaits"],
+        names: &["gaits", "cannot read"],
+    },
+    Case {
+        args: &["impulse", "{S}", "--json", ""],
+        names: &["--json"],
+    },
+    Case {
+        args: &["crosscheck", "{S}", "--dt", "-1"],
+        names: &["--dt", "-1"],
+    },
+    Case {
+        args: &["crosscheck", "{S}", "--dt", "1e-3,0"],
+        names: &["--dt", "'0'"],
+    },
+    Case {
+        args: &["crosscheck", "{S}", "--window-steps", "1000000000"],
+        names: &["--window-steps", "1000000000"],
+    },
+    Case {
+        args: &["crosscheck", "{S}", "--substeps", "0"],
+        names: &["--substeps", "'0'"],
+    },
+    Case {
+        args: &["crosscheck", "{S}", "--relax", "-1"],
+        names: &["--relax", "-1"],
+    },
+    Case {
+        args: &["winter-model", "--height", "175", "--mass", "70"],
+        names: &["--height", "175", "metres"],
+    },
+    Case {
+        args: &["winter-model", "--height", "-1.75", "--mass", "70"],
+        names: &["--height", "-1.75"],
+    },
+    Case {
+        args: &["winter-model", "--height", "1.75", "--mass", "1e300"],
+        names: &["--mass", "1e300", "[10, 300] kg"],
+    },
+    Case {
+        args: &["winter-model", "--height", "1.75", "--mass", "nan"],
+        names: &["--mass", "nan"],
+    },
+    Case {
+        args: &[
+            "winter-model",
+            "--height",
+            "1.75",
+            "--mass",
+            "70",
+            "--out",
+            "",
+        ],
+        names: &["--out"],
+    },
+    Case {
+        args: &["sweep", "--jobs", "0", "--out", "{D}"],
+        names: &["--jobs", "'0'"],
+    },
+    Case {
+        args: &["sweep", "--jobs", "-4", "--out", "{D}"],
+        names: &["--jobs", "-4"],
+    },
+    Case {
+        args: &["sweep", "--shard", "0/0", "--out", "{D}"],
+        names: &["shard", "0/0"],
+    },
+    Case {
+        args: &["sweep", "--shard", "3/2", "--out", "{D}"],
+        names: &["shard", "3/2"],
+    },
+    Case {
+        args: &["sweep", "--speeds", "1.2,-1", "--out", "{D}"],
+        names: &["--speeds", "-1"],
+    },
+    Case {
+        args: &["sweep", "--speeds", "1e9", "--out", "{D}"],
+        names: &["--speeds", "1e9"],
+    },
+    Case {
+        args: &["sweep", "--belt-mass", "-20", "--out", "{D}"],
+        names: &["--belt-mass", "-20"],
+    },
+    Case {
+        args: &["sweep", "--restitution", "2", "--out", "{D}"],
+        names: &["--restitution", "'2'"],
+    },
+    Case {
+        args: &["sweep", "--duration", "1e12", "--out", "{D}"],
+        names: &["--duration", "1e12"],
+    },
+    Case {
+        args: &["sweep", "--surfaces", "ice", "--out", "{D}"],
+        names: &["surfaces", "ice"],
+    },
+    Case {
+        args: &["sweep", "--scenario", "gaits/walk.toml", "--out", "{D}"],
+        names: &["gaits/walk.toml", "not a scenario"],
+    },
+    Case {
+        args: &["merge", "gaits", "--out", "{D}"],
+        names: &["gaits"],
+    },
+    Case {
+        args: &["figures", "--ground", "gaits/walk.toml", "--out", "{D}"],
+        names: &["gaits/walk.toml", "not a scenario"],
+    },
+    Case {
+        args: &["figures", "--treadmill", "", "--out", "{D}"],
+        names: &["--treadmill"],
+    },
+    Case {
+        args: &["paper", "--ground", "models/so2008.toml", "--out", "{D}"],
+        names: &["models/so2008.toml", "not a scenario"],
+    },
+    Case {
+        args: &["paper", "--treadmill", "{E}", "--out", "{D}"],
+        names: &["the file is empty"],
+    },
+    Case {
+        args: &["paper", "--ground", "{X}", "--out", "{D}"],
+        names: &["heel_velocity_m_per_s", "exactly 2 numbers, found 3"],
+    },
 ];
 
 #[test]
@@ -533,7 +706,11 @@ fn every_command_rejects_bad_input_by_name() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{args:?} was accepted:\n{stderr}");
         assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
-        let shown = if case.args.contains(&"{E}") { &empty } else { "" };
+        let shown = if case.args.contains(&"{E}") {
+            &empty
+        } else {
+            ""
+        };
         assert_mentions(&stderr, &[shown]);
         assert_mentions(&stderr, case.names);
     }
@@ -543,14 +720,46 @@ fn every_command_rejects_bad_input_by_name() {
 fn scenario_numbers_out_of_range_are_named() {
     let heel = "heel_velocity_m_per_s = [1.2, -0.15]";
     let cases: [(&str, &str, &[&str]); 8] = [
-        (heel, "heel_velocity_m_per_s = [1e300, -1e300]", &["impact.heel_velocity_m_per_s", "1e300", "±20 m/s"]),
-        (heel, "heel_velocity_m_per_s = [1.2]", &["heel_velocity_m_per_s", "exactly 2 numbers, found 1"]),
-        (heel, "heel_velocity_m_per_s = [1.2, nan]", &["impact.heel_velocity_m_per_s", "NaN"]),
-        ("friction = 0.8", "friction = 1e9", &["`impact.friction` = 1000000000", "[0, 10]"]),
-        (r#"laws = ["paper", "normal", "stick", "coulomb", "engine"]"#, r#"laws = ["paper", "paper"]"#, &["impact.laws", "\"paper\"", "twice"]),
-        ("restitution = 0.8", "restitution = \"high\"", &["restitution", "invalid type"]),
-        ("front_knee_deg = 3.97", "front_knee_deg = -60.0", &["`posture.front_knee_deg` = -60.00°", "joint range"]),
-        ("model = \"", "model = \"\" #", &["`model`", "must name a model file"]),
+        (
+            heel,
+            "heel_velocity_m_per_s = [1e300, -1e300]",
+            &["impact.heel_velocity_m_per_s", "1e300", "±20 m/s"],
+        ),
+        (
+            heel,
+            "heel_velocity_m_per_s = [1.2]",
+            &["heel_velocity_m_per_s", "exactly 2 numbers, found 1"],
+        ),
+        (
+            heel,
+            "heel_velocity_m_per_s = [1.2, nan]",
+            &["impact.heel_velocity_m_per_s", "NaN"],
+        ),
+        (
+            "friction = 0.8",
+            "friction = 1e9",
+            &["`impact.friction` = 1000000000", "[0, 10]"],
+        ),
+        (
+            r#"laws = ["paper", "normal", "stick", "coulomb", "engine"]"#,
+            r#"laws = ["paper", "paper"]"#,
+            &["impact.laws", "\"paper\"", "twice"],
+        ),
+        (
+            "restitution = 0.8",
+            "restitution = \"high\"",
+            &["restitution", "invalid type"],
+        ),
+        (
+            "front_knee_deg = 3.97",
+            "front_knee_deg = -60.0",
+            &["`posture.front_knee_deg` = -60.00°", "joint range"],
+        ),
+        (
+            "model = \"",
+            "model = \"\" #",
+            &["`model`", "must name a model file"],
+        ),
     ];
     for (from, to, parts) in cases {
         let m = scenario_error(&[(from, to)]);
@@ -560,18 +769,45 @@ fn scenario_numbers_out_of_range_are_named() {
         (r#"surface = "ground""#, r#"surface = "belt_inertial""#),
         ("friction = 0.8", "friction = 0.8\nbelt_mass_kg = 1e300"),
     ];
-    assert_mentions(&scenario_error(&belt), &["`impact.belt_mass_kg` = 1e300", "kg"]);
+    assert_mentions(
+        &scenario_error(&belt),
+        &["`impact.belt_mass_kg` = 1e300", "kg"],
+    );
 }
 
 #[test]
 fn implausible_bodies_are_named() {
     let cases: [(&str, &str, &[&str]); 6] = [
-        ("height_m = 1.81", "height_m = 181", &["`height_m` = 181", "metres"]),
-        ("mass_kg = 8.201", "mass_kg = 1e300", &["mass_kg", "[10, 300] kg"]),
-        ("length_m = 0.443", "length_m = 3.0", &["`thigh.length_m` = 3", "longer than the body"]),
-        ("inertia_kg_m2 = 0.1000", "inertia_kg_m2 = 500.0", &["`trunk.inertia_kg_m2` = 500", "mass × length²"]),
-        ("hip_deg = [", "hip_deg = [0.0, ", &["hip_deg", "exactly 2 numbers, found 3"]),
-        ("hip_deg = [-30.0", "hip_deg = [nan", &["`joint_limits.hip_deg` = [NaN, 120]"]),
+        (
+            "height_m = 1.81",
+            "height_m = 181",
+            &["`height_m` = 181", "metres"],
+        ),
+        (
+            "mass_kg = 8.201",
+            "mass_kg = 1e300",
+            &["mass_kg", "[10, 300] kg"],
+        ),
+        (
+            "length_m = 0.443",
+            "length_m = 3.0",
+            &["`thigh.length_m` = 3", "longer than the body"],
+        ),
+        (
+            "inertia_kg_m2 = 0.1000",
+            "inertia_kg_m2 = 500.0",
+            &["`trunk.inertia_kg_m2` = 500", "mass × length²"],
+        ),
+        (
+            "hip_deg = [",
+            "hip_deg = [0.0, ",
+            &["hip_deg", "exactly 2 numbers, found 3"],
+        ),
+        (
+            "hip_deg = [-30.0",
+            "hip_deg = [nan",
+            &["`joint_limits.hip_deg` = [NaN, 120]"],
+        ),
     ];
     for (from, to, parts) in cases {
         assert_mentions(&model_error(from, to), parts);
@@ -586,5 +822,8 @@ fn a_scenario_without_the_paper_laws_still_makes_the_paper_table() {
     )]);
     let s = Scenario::load(&file).expect("a one-law scenario is valid");
     let table = heelstrike::report::paper_comparison(&s, &s);
-    assert!(table.contains("law `paper`") && table.contains("law `engine`"), "{table}");
+    assert!(
+        table.contains("law `paper`") && table.contains("law `engine`"),
+        "{table}"
+    );
 }

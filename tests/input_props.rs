@@ -17,7 +17,11 @@ fn repo(path: &str) -> PathBuf {
 fn number() -> impl Strategy<Value = String> {
     prop_oneof![
         (-3.0f64..3.0).prop_map(|v| format!("{v:?}")),
-        any::<f64>().prop_map(|v| if v.is_finite() { format!("{v:e}") } else { "nan".into() }),
+        any::<f64>().prop_map(|v| if v.is_finite() {
+            format!("{v:e}")
+        } else {
+            "nan".into()
+        }),
         prop::sample::select(vec![
             "0.0", "-0.0", "nan", "inf", "-inf", "1e300", "-1e300", "1e-300", "1e9", "175.0",
         ])
@@ -53,7 +57,10 @@ fn write(name: &str, text: &str) -> PathBuf {
 
 /// An error message must name the file and the field (its last dotted part, or the TOML key).
 fn assert_names(message: &str, file: &Path, key: &str) {
-    assert!(message.contains(&file.display().to_string()), "no file: {message}");
+    assert!(
+        message.contains(&file.display().to_string()),
+        "no file: {message}"
+    );
     assert!(message.contains(key), "no field `{key}`: {message}");
 }
 

@@ -290,13 +290,19 @@ fn binary_rejects_bad_arguments() {
     let out = std::env::temp_dir().join(format!("heelstrike-sweep-args-{}", std::process::id()));
     let cases: [(&[&str], &str); 7] = [
         (&["--speeds", "1.2,1.2"], "argument `speeds` = 1.2,1.2"),
-        (&["--speeds", "-1"], "invalid value '-1' for '--speeds <SPEEDS>'"),
+        (
+            &["--speeds", "-1"],
+            "invalid value '-1' for '--speeds <SPEEDS>'",
+        ),
         (&["--surfaces", "sand"], "argument `surfaces` = sand"),
         (
             &["--surfaces", "ground", "--belt-mass", "20"],
             "argument `belt-mass` = 20",
         ),
-        (&["--restitution", "2"], "invalid value '2' for '--restitution <RESTITUTION>'"),
+        (
+            &["--restitution", "2"],
+            "invalid value '2' for '--restitution <RESTITUTION>'",
+        ),
         (&["--shard", "9/8"], "argument `shard` = 9/8"),
         (&["--jobs", "0"], "invalid value '0' for '--jobs <JOBS>'"),
     ];
