@@ -15,8 +15,9 @@ pub const BODY_MASS_KG: RangeInclusive<f64> = 10.0..=300.0;
 pub const VELOCITY_M_PER_S: f64 = 20.0;
 /// Walking speed, m/s (walking is below ~2.5 m/s; the walker is tried up to this).
 pub const SPEED_M_PER_S: RangeInclusive<f64> = 0.05..=10.0;
-/// Inertial belt mass, kg (treadmill belts and rollers weigh 5–200 kg).
-pub const BELT_MASS_KG: RangeInclusive<f64> = 0.01..=1.0e5;
+/// Inertial belt mass, kg (treadmill belts and rollers weigh 5–200 kg; the belt-mass study
+/// runs to 1e6 kg to show the driven-belt limit).
+pub const BELT_MASS_KG: RangeInclusive<f64> = 0.01..=1.0e9;
 /// Coulomb friction coefficient (rubber on dry concrete ≈ 1).
 pub const FRICTION: RangeInclusive<f64> = 0.0..=10.0;
 /// Coefficient of restitution.

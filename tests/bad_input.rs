@@ -453,7 +453,7 @@ const CASES: &[Case] = &[
             "--belt-mass",
             "-20",
         ],
-        names: &["--belt-mass", "-20", "[0.01, 100000] kg"],
+        names: &["--belt-mass", "-20", "[0.01, 1000000000] kg"],
     },
     Case {
         args: &["simulate", "--speed", "-1"],

@@ -40,7 +40,7 @@ pub struct SweepOptions {
         default_value = "ground,belt_kinematic,belt_inertial"
     )]
     pub surfaces: Vec<String>,
-    /// Belt masses for belt_inertial, kg, each in [0.01, 1e5] [default: 5,20,50,200 when belt_inertial is swept].
+    /// Belt masses for belt_inertial, kg, each in [0.01, 1e9] [default: 5,20,50,200 when belt_inertial is swept].
     #[arg(
         long = "belt-mass",
         value_delimiter = ',',

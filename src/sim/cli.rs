@@ -97,7 +97,7 @@ pub struct SimulateArgs {
     /// Simulated time, s, in [0.001, 3600].
     #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = crate::input::duration_arg)]
     pub duration: f64,
-    /// Belt mass for belt_inertial, kg, in [0.01, 1e5].
+    /// Belt mass for belt_inertial, kg, in [0.01, 1e9].
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true, value_parser = crate::input::belt_mass_arg)]
     pub belt_mass: f64,
     /// Heel restitution, in [0, 1] [default: 0.8 ground, 0.68 treadmill].
