@@ -112,9 +112,9 @@ impl Error {
 pub type Result<T> = std::result::Result<T, Error>;
 
 /// Reads a whole text input file, or the built-in text of a missing default path
-/// ([`crate::input::read_text`]); failure is [`Error::Read`].
+/// ([`crate::builtin::read_text`]); failure is [`Error::Read`].
 pub fn read_text(file: &std::path::Path) -> Result<String> {
-    crate::input::read_text(file)
+    crate::builtin::read_text(file)
 }
 
 /// `Ok` if `value` is finite and > 0, else [`Error::Invalid`] naming the file and the field.

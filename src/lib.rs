@@ -7,7 +7,8 @@
 //! - inputs: [`model`] (the body: segments, contact points, joint ranges; Winter's generator),
 //!   [`posture`] (clinical angles → segment angles and world points), [`scenario`] (one heel
 //!   strike: posture, surface, velocities, e, μ, laws), [`gait`] (the walking controller's
-//!   parameters and the controller), [`error`] (the one error type);
+//!   parameters and the controller), [`input`] (the one checking layer: every number's range),
+//!   [`builtin`] (the default inputs built into the binary), [`error`] (the one error type);
 //! - the closed form, free of engine types: [`tree`] (a planar kinematic tree as data) and
 //!   [`impulse`] (the paper's §2–4: pinned chain, system matrices, laws, internal impulses,
 //!   measures, the analysis of one strike);
@@ -31,6 +32,7 @@
 //! form of every law at the pre-impact state, [`impulse::evaluate_law`], beside the engine's
 //! impulses), which is appended to `strikes.jsonl` at once.
 
+pub mod builtin;
 pub mod crosscheck;
 pub mod engine;
 pub mod error;

@@ -286,7 +286,6 @@ impl WalkData {
         };
         let dt = o.step.dt_s;
         let every = |period_s: f64| ((period_s / dt).round() as u64).max(1);
-        let steps = (o.duration_s / dt).round() as usize;
         Ok(WalkData {
             state: body_state(&world),
             world,
@@ -311,7 +310,8 @@ impl WalkData {
             surface_x_m: 0.0,
             surface_travel_m: 0.0,
             samples: Vec::new(),
-            right_grf: Vec::with_capacity(steps),
+            // Grown as the walk goes: nothing reserved in proportion to the duration asked.
+            right_grf: Vec::new(),
             peak_torque: PeakTorque::default(),
             limit_excursion: LimitExcursion::default(),
             fine_ticks: 0,

@@ -109,11 +109,11 @@ pub struct RunOutcome {
 /// The crate version goes with it in the descriptions ([`CODE_VERSION`]); a code change within a
 /// version is not seen.
 pub fn describe_input(file: &Path) -> String {
-    match crate::input::read_bytes(file) {
-        Ok((bytes, crate::input::Source::File)) => {
+    match crate::builtin::read_bytes(file) {
+        Ok((bytes, crate::builtin::Source::File)) => {
             format!("{} (crc32 {:08x})", file.display(), crc32fast::hash(&bytes))
         }
-        Ok((bytes, crate::input::Source::BuiltIn)) => format!(
+        Ok((bytes, crate::builtin::Source::BuiltIn)) => format!(
             "{} (built-in, crc32 {:08x})",
             file.display(),
             crc32fast::hash(&bytes)
