@@ -94,6 +94,18 @@ pub enum SegmentKind {
     Foot,
 }
 
+impl SegmentKind {
+    /// Anatomical name without a side: `trunk`, `thigh`, `shank`, `foot`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SegmentKind::Trunk => "trunk",
+            SegmentKind::Thigh => "thigh",
+            SegmentKind::Shank => "shank",
+            SegmentKind::Foot => "foot",
+        }
+    }
+}
+
 /// Inertial parameters of one segment in its own frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inertial {

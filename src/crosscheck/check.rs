@@ -5,7 +5,7 @@ use super::experiment::{EngineMeasurement, Xy, measure};
 use crate::engine::{EngineSettings, SupportHold};
 use crate::error::{Error, Result};
 use crate::impulse::analysis::LawResult;
-use crate::impulse::{Law, Regime, analyse};
+use crate::impulse::{Law, Regime, Site, analyse};
 use crate::scenario::{Scenario, Surface};
 use nalgebra::Vector2;
 use serde::Serialize;
@@ -135,7 +135,7 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
     let analysis = analyse(&closed_scenario);
     let laws = analysis.laws;
     let sweep_ratio = friction_sweep_ratio(&analysis.delassus, scenario.friction);
-    let sliding = laws["engine"].regime == Regime::Slide && scenario.friction > 0.0;
+    let sliding = laws[Law::Engine.name()].regime == Regime::Slide && scenario.friction > 0.0;
     let diagnose = |error: Error| match error {
         Error::Engine(message)
             if sliding && sweep_ratio >= 1.0 && message.starts_with("no impact") =>
@@ -145,7 +145,7 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         other => other,
     };
     let v_rel = scenario.relative_heel_velocity();
-    let support_cf = laws["engine"].internal["support_contact"].vector;
+    let support_cf = laws[Law::Engine.name()].internal[Site::SupportContact.name()].vector;
     let settings = EngineSettings {
         gravity_m_per_s2: Vector2::zeros(),
         ..options.settings
@@ -273,8 +273,8 @@ fn law_notes(
     relax_iterations: usize,
 ) -> Vec<String> {
     let mut notes = Vec::new();
-    let paper = &laws["paper"].external;
-    let eng = &laws["engine"].external;
+    let paper = &laws[Law::Paper.name()].external;
+    let eng = &laws[Law::Engine.name()].external;
     notes.push(format!(
         "paper law (eq 10 normal, eq 12 tangential with (1+e), solved separately): ({:.4}, {:.4}) \
          N·s against the engine law's ({:.4}, {:.4}): the engine resolves a coupled inelastic \
@@ -285,7 +285,8 @@ fn law_notes(
     ));
     notes.push(format!(
         "engine law regime at μ = {}: {:?}",
-        scenario.friction, laws["engine"].regime
+        scenario.friction,
+        laws[Law::Engine.name()].regime
     ));
     if sliding {
         notes.push(format!(

@@ -1,8 +1,8 @@
 //! Engine against closed form: one row per quantity.
 
 use super::experiment::EngineMeasurement;
-use crate::impulse::JOINTS;
 use crate::impulse::analysis::LawResult;
+use crate::impulse::{JOINTS, Law};
 use nalgebra::Vector2;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -73,7 +73,7 @@ pub fn rows(
     frictionless: bool,
 ) -> Vec<Row> {
     let mut out = Vec::new();
-    let reference = &laws["engine"];
+    let reference = &laws[Law::Engine.name()];
     let heel = v(engine.heel_impulse);
     out.push(scalar(
         "heel F_n (engine law)",

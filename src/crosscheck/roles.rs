@@ -3,23 +3,20 @@
 //! → front foot; the trunk and both thighs meet at the hip).
 
 use crate::engine::SegmentId;
-use crate::impulse::JOINTS;
 use crate::impulse::internal::{Accumulation, outboard_impulses};
+use crate::impulse::{JOINTS, Role};
+use crate::model::SegmentKind;
 use crate::posture::Side;
 use nalgebra::Vector2;
 
 /// The seven segments in the chain order of the closed form, for a striking leg `front`.
 pub fn chain(front: Side) -> [SegmentId; 7] {
-    let support = front.other();
-    [
-        SegmentId::Foot(support),
-        SegmentId::Shank(support),
-        SegmentId::Thigh(support),
-        SegmentId::Trunk,
-        SegmentId::Thigh(front),
-        SegmentId::Shank(front),
-        SegmentId::Foot(front),
-    ]
+    Role::ALL.map(|role| match (role.kind(), role.side(front)) {
+        (SegmentKind::Foot, Some(side)) => SegmentId::Foot(side),
+        (SegmentKind::Shank, Some(side)) => SegmentId::Shank(side),
+        (SegmentKind::Thigh, Some(side)) => SegmentId::Thigh(side),
+        _ => SegmentId::Trunk,
+    })
 }
 
 /// The segments outboard of a site (the segment it carries and everything beyond it). Site `i`

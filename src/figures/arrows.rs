@@ -6,7 +6,7 @@ use super::font::FAMILY as F;
 use super::numbers::{Numbers, series, surface_key};
 use super::palette;
 use super::render::{DrawResult, Figure};
-use super::sites::{site_label, site_point};
+use super::sites::{HEEL, site_label, site_point};
 use super::stick::{draw_arrow, draw_body, draw_surface, equal_aspect, y_range};
 use crate::impulse::{JOINTS, Law, analyse};
 use crate::posture::PosturePoints;
@@ -52,7 +52,7 @@ impl ArrowFigure {
                 s.laws = vec![law];
                 let a = analyse(&s);
                 let r = &a.laws[law.name()];
-                let mut impulses = vec![("front_heel", Vector2::from(r.external.vector))];
+                let mut impulses = vec![(HEEL, Vector2::from(r.external.vector))];
                 for j in JOINTS {
                     impulses.push((j, Vector2::from(r.internal[j].vector)));
                 }
@@ -86,7 +86,7 @@ fn law_title(law: Law) -> &'static str {
 /// Pixel offset of a site's label from its point, chosen so labels do not overlap.
 fn label_offset(site: &str) -> (i32, i32) {
     match site {
-        "front_heel" => (70, 22),
+        HEEL => (70, 22),
         "front_ankle" => (16, -8),
         "front_knee" => (14, -6),
         "front_hip" => (14, -22),
@@ -203,7 +203,7 @@ fn draw_panel<DB: DrawingBackend>(cell: &DrawingArea<DB, Shift>, p: &Panel) -> D
         let Some(at) = site_point(&p.points, site) else {
             continue;
         };
-        let colour = if site == "front_heel" {
+        let colour = if site == HEEL {
             palette::EXTERNAL
         } else {
             palette::INTERNAL

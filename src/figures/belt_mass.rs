@@ -23,7 +23,10 @@ pub const MASS_RANGE_KG: (f64, f64) = (5.0, 1000.0);
 pub const SAMPLES: usize = 40;
 /// Laws and joints of the figure.
 pub const LAWS: [Law; 3] = [Law::Paper, Law::Stick, Law::Engine];
-pub const JOINTS: [&str; 2] = ["support_knee", "support_ankle"];
+pub const JOINTS: [&str; 2] = [
+    crate::impulse::Site::SupportKnee.name(),
+    crate::impulse::Site::SupportAnkle.name(),
+];
 
 /// The belt-mass figure.
 pub struct BeltMassFigure {

@@ -1,34 +1,47 @@
 //! Where each impulse site sits on the body, and its name in figure labels.
 
+use crate::impulse::Site;
 use crate::posture::PosturePoints;
 use nalgebra::Vector2;
 
+/// The external site's name (`front_heel`).
+pub const HEEL: &str = Site::FrontHeel.name();
+
+/// The sites of the two leg panels of the speed figures, supporting leg (top row) then front leg
+/// (bottom row), from the foot up.
+pub const PANELS: [[&str; 4]; 2] = [
+    [
+        Site::SupportContact.name(),
+        Site::SupportAnkle.name(),
+        Site::SupportKnee.name(),
+        Site::SupportHip.name(),
+    ],
+    [
+        HEEL,
+        Site::FrontAnkle.name(),
+        Site::FrontKnee.name(),
+        Site::FrontHip.name(),
+    ],
+];
+
 /// The world point (m) at which a site's impulse acts; `None` for an unknown site name.
 pub fn site_point(p: &PosturePoints, site: &str) -> Option<Vector2<f64>> {
-    Some(match site {
-        "front_heel" => p.front_heel,
-        "support_contact" => p.support_ball,
-        "support_ankle" => p.support_ankle,
-        "support_knee" => p.support_knee,
-        "support_hip" | "front_hip" => p.hip,
-        "front_knee" => p.front_knee,
-        "front_ankle" => p.front_ankle,
-        _ => return None,
+    Some(match Site::named(site)? {
+        Site::FrontHeel => p.front_heel,
+        Site::SupportContact => p.support_ball,
+        Site::SupportAnkle => p.support_ankle,
+        Site::SupportKnee => p.support_knee,
+        Site::SupportHip | Site::FrontHip => p.hip,
+        Site::FrontKnee => p.front_knee,
+        Site::FrontAnkle => p.front_ankle,
     })
 }
 
 /// The label of a site in figures.
 pub fn site_label(site: &str) -> &str {
-    match site {
-        "front_heel" => "front heel (external)",
-        "support_contact" => "support ball (contact)",
-        "support_ankle" => "support ankle",
-        "support_knee" => "support knee",
-        "support_hip" => "support hip",
-        "front_hip" => "front hip",
-        "front_knee" => "front knee",
-        "front_ankle" => "front ankle",
-        other => other,
+    match Site::named(site) {
+        Some(known) => known.label(),
+        None => site,
     }
 }
 

@@ -24,13 +24,8 @@ pub fn speeds() -> Vec<f64> {
 pub const LAWS: [Law; 2] = [Law::Paper, Law::Stick];
 
 /// Sites of each leg's panel (the front leg's includes the external heel impulse).
-const SUPPORT: [&str; 4] = [
-    "support_contact",
-    "support_ankle",
-    "support_knee",
-    "support_hip",
-];
-const FRONT: [&str; 4] = ["front_heel", "front_ankle", "front_knee", "front_hip"];
+const SUPPORT: [&str; 4] = super::sites::PANELS[0];
+const FRONT: [&str; 4] = super::sites::PANELS[1];
 
 /// Fig 8 for a ground and a treadmill scenario.
 pub struct SpeedFigure {

@@ -8,7 +8,7 @@ use super::font::FAMILY as F;
 use super::numbers::{Numbers, series, surface_key};
 use super::palette;
 use super::render::{DrawResult, Figure, draw_legend};
-use super::sites::{site_label, surface_label};
+use super::sites::{HEEL, site_label, surface_label};
 use super::walks::WalkRun;
 use crate::impulse::{JOINTS, Law};
 use crate::scenario::Surface;
@@ -22,15 +22,7 @@ use std::collections::BTreeMap;
 pub const LAW: Law = Law::Engine;
 
 /// Panels, supporting leg (top row) then front leg (bottom row), from the foot up.
-pub const PANELS: [[&str; 4]; 2] = [
-    [
-        "support_contact",
-        "support_ankle",
-        "support_knee",
-        "support_hip",
-    ],
-    ["front_heel", "front_ankle", "front_knee", "front_hip"],
-];
+pub const PANELS: [[&str; 4]; 2] = super::sites::PANELS;
 
 /// How far right (m/s) the engine's own heel impulse is drawn beside the law's, so that the two,
 /// which agree to ~1 %, do not hide each other.
@@ -78,7 +70,7 @@ pub fn walk_speed_data(runs: &[WalkRun], law: Law) -> Vec<WalkSeries> {
         let Some(external) = stat(&|k| rows[k].1.magnitude) else {
             continue;
         };
-        let mut sites = BTreeMap::from([("front_heel".to_string(), external)]);
+        let mut sites = BTreeMap::from([(HEEL.to_string(), external)]);
         for joint in JOINTS {
             if let Some(s) = stat(&|k| rows[k].1.internal.get(joint).copied().unwrap_or(f64::NAN)) {
                 sites.insert(joint.to_string(), s);
@@ -131,15 +123,18 @@ impl WalkSpeedFigure {
         }
     }
 
-    /// The label of a series: its surface, and e when one surface has several.
-    fn label(&self, s: &WalkSeries) -> String {
-        let several = self
-            .series
+    /// Whether `s`'s surface has several series (one per e).
+    fn several_on_surface(&self, s: &WalkSeries) -> bool {
+        self.series
             .iter()
             .filter(|o| o.surface == s.surface)
             .count()
-            > 1;
-        if several {
+            > 1
+    }
+
+    /// The label of a series: its surface, and e when one surface has several.
+    fn label(&self, s: &WalkSeries) -> String {
+        if self.several_on_surface(s) {
             format!("{}, e = {}", surface_label(s.surface), s.restitution)
         } else {
             surface_label(s.surface)
@@ -158,14 +153,8 @@ fn point_key(surface: &str, p: &WalkPoint) -> String {
 impl WalkSpeedFigure {
     /// A series' key in `figures.json`: its surface, and e when one surface has several.
     fn key(&self, s: &WalkSeries) -> String {
-        let several = self
-            .series
-            .iter()
-            .filter(|o| o.surface == s.surface)
-            .count()
-            > 1;
         let surface = surface_key(s.surface);
-        if several {
+        if self.several_on_surface(s) {
             format!("{surface}_e{:.2}", s.restitution)
         } else {
             surface
@@ -183,7 +172,7 @@ impl WalkSpeedFigure {
                 n.put(format!("{k}.strikes"), p.strikes as f64);
                 n.put(format!("{k}.engine_heel.mean"), p.engine_heel.mean);
                 n.put(format!("{k}.engine_heel.sd"), p.engine_heel.std);
-                if let Some(law) = p.sites.get("front_heel") {
+                if let Some(law) = p.sites.get(HEEL) {
                     let off = 100.0 * (p.engine_heel.mean / law.mean - 1.0);
                     n.put(format!("{k}.engine_heel.vs_law_percent"), off);
                 }
@@ -235,7 +224,7 @@ impl Figure for WalkSpeedFigure {
                 n.series.push(sr);
             }
             let mut own = series(
-                "front_heel",
+                HEEL,
                 &format!("{}, the engine's own", self.label(s)),
                 ("m/s", "N·s"),
                 s.points
@@ -333,7 +322,7 @@ impl WalkSpeedFigure {
             .iter()
             .flat_map(|s| &s.points)
             .flat_map(|p| {
-                let own = (site == "front_heel").then_some(p.engine_heel.mean + p.engine_heel.std);
+                let own = (site == HEEL).then_some(p.engine_heel.mean + p.engine_heel.std);
                 p.sites
                     .get(site)
                     .map(|st| st.mean + st.std)
@@ -343,7 +332,7 @@ impl WalkSpeedFigure {
             .filter(|x| x.is_finite())
             .fold(0.0, f64::max);
         // The heel panel's legend holds the surfaces and both markers.
-        let headroom = if site == "front_heel" { 1.75 } else { 1.3 };
+        let headroom = if site == HEEL { 1.75 } else { 1.3 };
         let leg = if row == 0 {
             "supporting leg"
         } else {
@@ -367,10 +356,10 @@ impl WalkSpeedFigure {
             let dx = 0.01 * (k as f64 - (n - 1.0) / 2.0);
             self.draw_series(&mut chart, s, site, dx)?;
         }
-        if site == "front_heel" {
+        if site == HEEL {
             marker_keys(&mut chart)?;
         }
-        if legend || site == "front_heel" {
+        if legend || site == HEEL {
             draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
         Ok(())
@@ -409,7 +398,7 @@ impl WalkSpeedFigure {
             pts.iter()
                 .map(|(v, st)| Circle::new((*v, st.mean), 4, colour.filled())),
         )?;
-        if site == "front_heel" {
+        if site == HEEL {
             let own: Vec<(f64, Stat)> = s
                 .points
                 .iter()

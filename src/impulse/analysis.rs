@@ -6,6 +6,7 @@ use super::chain::{JOINTS, Role};
 use super::internal::{moment_residuals, newton_euler_internal};
 use super::laws::{ExternalImpulse, Law, Regime, external_impulse};
 use super::measure::{heel_ellipsoid, joint_measure, stack_measure};
+use super::site::Site;
 use super::system::ImpactSystem;
 use crate::posture::{PostureAngle, Side};
 use crate::scenario::{Scenario, Surface};
@@ -317,7 +318,7 @@ impl Ellipsoids {
             );
         }
         sites.insert(
-            "front_heel".to_string(),
+            Site::FrontHeel.name().to_string(),
             heel_points.iter().map(|p| xy(*p)).collect(),
         );
         Ellipsoids {
@@ -329,19 +330,6 @@ impl Ellipsoids {
 
 /// Each segment of the chain by role, with its anatomical name for `front` striking.
 fn segment_reports(system: &ImpactSystem, front: Side) -> Vec<SegmentReport> {
-    let support = front.other();
-    let anatomical = |role: Role| -> String {
-        let (kind, side) = match role {
-            Role::SupportFoot => ("foot", support),
-            Role::SupportShank => ("shank", support),
-            Role::SupportThigh => ("thigh", support),
-            Role::Trunk => return "trunk".into(),
-            Role::FrontThigh => ("thigh", front),
-            Role::FrontShank => ("shank", front),
-            Role::FrontFoot => ("foot", front),
-        };
-        format!("{kind}{}", side.suffix())
-    };
     let chain = &system.chain;
     let tree = &chain.tree;
     let k = &chain.kinematics;
@@ -352,7 +340,7 @@ fn segment_reports(system: &ImpactSystem, front: Side) -> Vec<SegmentReport> {
             let b = &tree.bodies[i];
             SegmentReport {
                 name: role.name().into(),
-                anatomical: anatomical(role),
+                anatomical: role.anatomical(front),
                 mass_kg: b.mass,
                 inertia_kg_m2: b.inertia,
                 com: xy(tree.point_world(k, i, b.com)),
@@ -365,19 +353,19 @@ fn segment_reports(system: &ImpactSystem, front: Side) -> Vec<SegmentReport> {
 /// The anatomical name of each joint role for `front` striking (`support_knee` → `knee_l`).
 fn joint_names(front: Side) -> BTreeMap<String, String> {
     let support = front.other();
-    JOINTS
-        .iter()
-        .map(|&j| {
-            let name = match j {
-                "support_contact" => format!("ball{}", support.suffix()),
-                "support_ankle" => format!("ankle{}", support.suffix()),
-                "support_knee" => format!("knee{}", support.suffix()),
-                "support_hip" => format!("hip{}", support.suffix()),
-                "front_hip" => format!("hip{}", front.suffix()),
-                "front_knee" => format!("knee{}", front.suffix()),
-                _ => format!("ankle{}", front.suffix()),
+    Site::JOINTS
+        .into_iter()
+        .map(|site| {
+            let (joint, side) = match site {
+                Site::SupportContact => ("ball", support),
+                Site::SupportAnkle => ("ankle", support),
+                Site::SupportKnee => ("knee", support),
+                Site::SupportHip => ("hip", support),
+                Site::FrontHip => ("hip", front),
+                Site::FrontKnee => ("knee", front),
+                Site::FrontAnkle | Site::FrontHeel => ("ankle", front),
             };
-            (j.to_string(), name)
+            (site.name().to_string(), format!("{joint}{}", side.suffix()))
         })
         .collect()
 }

@@ -9,7 +9,7 @@
 //! Joint coordinates: relative angles, rad, CCW +; the belt coordinate in m.
 
 use crate::model::{Model, SegmentKind};
-use crate::posture::Posture;
+use crate::posture::{Posture, Side};
 use crate::scenario::Surface;
 use crate::tree::{JointKind, Kinematics, Tree, TreeBody};
 use nalgebra::{DVector, Vector2};
@@ -50,6 +50,22 @@ impl Role {
         }
     }
 
+    /// The body side of the segment when `front` strikes (`None` for the trunk): the one
+    /// role → segment mapping.
+    pub fn side(self, front: Side) -> Option<Side> {
+        match self {
+            Role::SupportFoot | Role::SupportShank | Role::SupportThigh => Some(front.other()),
+            Role::Trunk => None,
+            Role::FrontThigh | Role::FrontShank | Role::FrontFoot => Some(front),
+        }
+    }
+
+    /// Anatomical name of the segment when `front` strikes: `trunk`, `thigh_r`, … `foot_l`.
+    pub fn anatomical(self, front: Side) -> String {
+        let side = self.side(front).map_or("", Side::suffix);
+        format!("{}{side}", self.kind().name())
+    }
+
     /// Report name of the segment.
     pub fn name(self) -> &'static str {
         match self {
@@ -69,16 +85,8 @@ impl Role {
     }
 }
 
-/// The seven internal-impulse sites, in chain order (the inboard joint of each [`Role`]).
-pub const JOINTS: [&str; 7] = [
-    "support_contact",
-    "support_ankle",
-    "support_knee",
-    "support_hip",
-    "front_hip",
-    "front_knee",
-    "front_ankle",
-];
+/// The seven internal-impulse sites' names, in chain order (the inboard joint of each [`Role`]).
+pub const JOINTS: [&str; 7] = super::site::JOINT_NAMES;
 
 /// The support-pinned chain of one posture on one surface.
 #[derive(Debug, Clone)]

@@ -12,9 +12,11 @@ pub mod chain;
 pub mod internal;
 pub mod laws;
 pub mod measure;
+pub mod site;
 pub mod system;
 
 pub use analysis::{Analysis, analyse, evaluate_law};
 pub use chain::{JOINTS, PinnedChain, Role};
 pub use laws::{Law, Regime};
+pub use site::Site;
 pub use system::ImpactSystem;

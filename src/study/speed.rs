@@ -12,16 +12,7 @@ use nalgebra::Vector2;
 
 /// The sites of a sweep: the external impulse at the front heel, then every joint in `JOINTS`
 /// order.
-pub const SITES: [&str; 8] = [
-    "front_heel",
-    "support_contact",
-    "support_ankle",
-    "support_knee",
-    "support_hip",
-    "front_hip",
-    "front_knee",
-    "front_ankle",
-];
+pub const SITES: [&str; 8] = crate::impulse::site::SITE_NAMES;
 
 /// The scenario moved to walking speed `speed` (m/s) by the paper's convention; the posture, e,
 /// friction and the normal heel velocity are kept.

@@ -11,7 +11,7 @@ use super::runner::Runner;
 use super::table::{SUMMARY_CSV, read_rows};
 use super::walking::{MEASURED, WalkRunner};
 use crate::error::Result;
-use crate::impulse::JOINTS;
+use crate::impulse::Site;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -134,16 +134,16 @@ fn find<'a>(lines: &'a Lines, key: &Key) -> Option<&'a Line> {
 
 impl Line {
     fn of(row: &SummaryRow) -> Line {
-        let joint = |name: &str| {
-            let j = JOINTS.iter().position(|&n| n == name).expect("a site");
+        let joint = |site: Site| {
+            let j = site.joint_index().expect("a joint");
             row.joints[j].map(|s| s.mean)
         };
         Line {
             status: row.status.name(),
             strikes: row.strikes.map(|n| n.to_string()).unwrap_or_default(),
             external: row.external.map(|s| s.mean),
-            knee: joint("support_knee"),
-            ankle: joint("support_ankle"),
+            knee: joint(Site::SupportKnee),
+            ankle: joint(Site::SupportAnkle),
             error: row.heel_error_max_fraction,
         }
     }
