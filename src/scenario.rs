@@ -334,7 +334,7 @@ fn load_model(file: &Path, named: &str) -> Result<Model> {
         ));
     }
     let model_path = resolve(file, named)
-        .filter(|p| p.is_file())
+        .filter(|p| p.is_file() || crate::builtin::built_in(p).is_some())
         .ok_or_else(|| {
             Error::invalid(
                 file,
