@@ -93,7 +93,10 @@ pub fn read_text(file: &Path) -> Result<String> {
     let (bytes, _) = read_bytes(file)?;
     String::from_utf8(bytes).map_err(|e| Error::Read {
         file: file.to_path_buf(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+        source: std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not a text file ({e})"),
+        ),
     })
 }
 

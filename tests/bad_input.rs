@@ -649,7 +649,12 @@ const CASES: &[Case] = &[
     },
     Case {
         args: &["merge", "gaits", "--out", "{D}"],
-        names: &["gaits"],
+        names: &["gaits", "not a sweep folder"],
+    },
+    // A binary file where a scenario is expected.
+    Case {
+        args: &["impulse", "assets/fonts/DejaVuSans.ttf"],
+        names: &["assets/fonts/DejaVuSans.ttf", "not a text file"],
     },
     Case {
         args: &["figures", "--ground", "gaits/walk.toml", "--out", "{D}"],

@@ -32,6 +32,12 @@ impl Manifest {
     /// Reads `dir/sweep.json`.
     pub fn load(dir: &Path) -> Result<Manifest> {
         let file = dir.join(MANIFEST);
+        if !file.is_file() {
+            return Err(Error::Parse {
+                file: dir.to_path_buf(),
+                message: format!("not a sweep folder (no {MANIFEST})"),
+            });
+        }
         let text = read_text(&file)?;
         serde_json::from_str(&text).map_err(|e| Error::Parse {
             file,
