@@ -7,8 +7,7 @@ use heelstrike::jobs::sweep::{self, SweepOptions};
 use heelstrike::jobs::{
     CrosscheckOptions, FiguresOptions, ImpulseOptions, MergeOptions, WinterModelOptions,
 };
-use heelstrike::sim::setup::StepSettings;
-use heelstrike::sim::{SimulateArgs, simulate};
+use heelstrike::sim::{SimulateArgs, StepArgs, simulate};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -45,12 +44,9 @@ enum Command {
     Sweep {
         #[command(flatten)]
         options: SweepOptions,
-        /// `--runner walk` with `simulate --fast`'s step preset.
-        #[arg(long)]
-        fast: bool,
-        /// `--runner walk` with `simulate --fastest`'s step preset.
-        #[arg(long, conflicts_with = "fast")]
-        fastest: bool,
+        /// The step options of `--runner walk`, as `simulate`'s.
+        #[command(flatten)]
+        step: StepArgs,
     },
     /// Joins the summaries of sweep folders (shards of one grid) into one.
     Merge(MergeOptions),
@@ -78,11 +74,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::WinterModel(o) => heelstrike::jobs::winter_model(&o),
         Command::Figures(o) => heelstrike::jobs::figures(&o),
         Command::Paper(o) => paper::run(&o),
-        Command::Sweep {
-            options,
-            fast,
-            fastest,
-        } => sweep::run(&options, StepSettings::preset(fast, fastest)),
+        Command::Sweep { options, step } => sweep::run(&options, step.settings()?),
         Command::Merge(o) => heelstrike::jobs::merge(&o),
     }
 }

@@ -3,8 +3,8 @@
 //! → front foot; the trunk and both thighs meet at the hip).
 
 use crate::engine::SegmentId;
+use crate::impulse::Role;
 use crate::impulse::internal::{Accumulation, outboard_impulses};
-use crate::impulse::{JOINTS, Role};
 use crate::model::SegmentKind;
 use crate::posture::Side;
 use nalgebra::Vector2;
@@ -19,18 +19,7 @@ pub fn chain(front: Side) -> [SegmentId; 7] {
     })
 }
 
-/// The segments outboard of a site (the segment it carries and everything beyond it). Site `i`
-/// of [`JOINTS`] is the inboard joint of chain segment `i`, so the outboard set is the chain from
-/// `i` on.
-pub fn outboard_segments(joint: &str, front: Side) -> Vec<SegmentId> {
-    let index = JOINTS
-        .iter()
-        .position(|j| *j == joint)
-        .expect("a known internal-impulse site");
-    chain(front)[index..].to_vec()
-}
-
-/// Internal impulse at every site ([`JOINTS`] order) on the outer segment, N·s, by impulsive
+/// Internal impulse at every site (`JOINTS` order) on the outer segment, N·s, by impulsive
 /// Newton–Euler ([`outboard_impulses`]) on the segments' momentum changes (`change`,
 /// [`SegmentId::ALL`] order, less any smooth impulse such as weight) with the external impulse on
 /// the striking foot.

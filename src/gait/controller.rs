@@ -7,7 +7,7 @@
 //! ankle = θ_foot − θ_shank (= ankle dorsiflexion). A torque τ acts on the child segment and −τ on
 //! the parent, about the joint.
 
-use super::params::{Gait, Pd, sample};
+use super::params::{Gait, Pd, PushOffTargets, StateTargets, sample};
 
 /// Right = 0, left = 1.
 pub const LEGS: [usize; 2] = [0, 1];
@@ -263,16 +263,8 @@ impl Controller {
     /// torso through the stance hip.
     pub fn torques(&self, s: &BodyState) -> JointTorques {
         let g = &self.gait;
-        let st = &g.states;
         let lim = &g.torque_limits;
-        let since = s.time - self.last_strike;
-        // The swing states run from the lift-off (the strike, without double support).
-        let swing_since = self.swing_time(s.time);
-        let t = match st.terminal {
-            Some(terminal) if swing_since >= st.early_s + st.late_s => terminal,
-            _ if self.late(s.time) => st.late,
-            _ => st.early,
-        };
+        let targets = self.targets(s);
         let trunk_target = -self.lean(s);
         let torso =
             g.gains.torso.kp * (trunk_target - s.trunk_angle) - g.gains.torso.kd * s.trunk_rate;
@@ -282,29 +274,6 @@ impl Controller {
             None => 1,
         };
         let stance = 1 - swing;
-        let v_d = self.desired_speed(s);
-        let d = s.com_x - s.legs[stance].ankle_x;
-        let pd = |gains: Pd, target: f64, angle: f64, rate: f64, max: f64| {
-            (gains.kp * (target - angle) - gains.kd * rate).clamp(-max, max)
-        };
-        // The stance curves run on the clock of the last strike (the stance leg's heel strike),
-        // the swing curve on the swing's clock (the same without double support).
-        let curves = st.curves.as_ref();
-        let (stance_knee_deg, stance_ankle_deg) = match curves {
-            Some(c) => (
-                sample(&c.stance_knee_deg, since),
-                sample(&c.stance_ankle_deg, since),
-            ),
-            None => (t.stance_knee_deg, t.stance_ankle_deg),
-        };
-        let swing_ankle_deg = match curves.and_then(|c| c.swing_ankle_deg.as_ref()) {
-            Some(c) => sample(c, swing_since),
-            None => t.swing_ankle_deg,
-        };
-        let swing_knee_deg = match curves.and_then(|c| c.swing_knee_deg.as_ref()) {
-            Some(c) => sample(c, swing_since),
-            None => t.swing_knee_deg,
-        };
         let mut out = JointTorques::default();
         // The stance (front) leg's knee and ankle follow the stance curves, in single and double
         // support alike.
@@ -314,70 +283,132 @@ impl Controller {
             &s.legs[stance],
             g.gains.stance_knee_ankle(),
             [
-                [-stance_knee_deg.to_radians(), 0.0],
-                [stance_ankle_deg.to_radians(), 0.0],
+                [-targets.stance_knee_deg.to_radians(), 0.0],
+                [targets.stance_ankle_deg.to_radians(), 0.0],
             ],
             false,
         );
-        if let (Some(trail), Some(po)) = (self.push_off_leg, st.push_off.as_ref()) {
-            // Double support: the trailing leg pushes off; the front (stance) leg follows the
-            // stance curves and its hip holds the torso, less the trailing hip's share.
-            let tl = &s.legs[trail];
-            let hip_gains = Pd {
-                kp: po.hip_gain_scale * g.gains.swing_hip.kp,
-                kd: po.hip_gain_scale * g.gains.swing_hip.kd,
-            };
-            let trail_hip = (pd(
-                hip_gains,
-                po.hip_deg.to_radians(),
-                tl.thigh_angle,
-                tl.thigh_rate,
-                lim.hip_n_m,
-            ) - po.torso_share * torso)
-                .clamp(-lim.hip_n_m, lim.hip_n_m);
-            out.legs[trail][0] = trail_hip;
-            // The trailing foot is down: its ankle damping stays in the torque, as the stance
-            // ankle's does.
-            self.knee_and_ankle(
-                &mut out,
-                trail,
-                tl,
-                [g.gains.knee, g.gains.ankle],
-                [
-                    [-po.knee_deg.to_radians(), 0.0],
-                    [po.ankle_deg.to_radians(), 0.0],
-                ],
-                false,
-            );
-            out.legs[stance][0] = (-torso - trail_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
-            return out;
+        let other_hip = match (self.push_off_leg, g.states.push_off.as_ref()) {
+            (Some(trail), Some(po)) => self.push_off(&mut out, &s.legs[trail], trail, po, torso),
+            _ => self.swing(&mut out, s, swing, &targets),
+        };
+        out.legs[stance][0] = (-torso - other_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
+        out
+    }
+
+    /// The targets of this instant: the state's, with the stance curves on the clock of the
+    /// last strike (the stance leg's heel strike) and the swing curves on the swing's clock
+    /// (the same without double support), degrees.
+    fn targets(&self, s: &BodyState) -> Targets {
+        let st = &self.gait.states;
+        let since = s.time - self.last_strike;
+        // The swing states run from the lift-off (the strike, without double support).
+        let swing_since = self.swing_time(s.time);
+        let state = match st.terminal {
+            Some(terminal) if swing_since >= st.early_s + st.late_s => terminal,
+            _ if self.late(s.time) => st.late,
+            _ => st.early,
+        };
+        let curves = st.curves.as_ref();
+        let (stance_knee_deg, stance_ankle_deg) = match curves {
+            Some(c) => (
+                sample(&c.stance_knee_deg, since),
+                sample(&c.stance_ankle_deg, since),
+            ),
+            None => (state.stance_knee_deg, state.stance_ankle_deg),
+        };
+        let swing_ankle_deg = match curves.and_then(|c| c.swing_ankle_deg.as_ref()) {
+            Some(c) => sample(c, swing_since),
+            None => state.swing_ankle_deg,
+        };
+        let swing_knee_deg = match curves.and_then(|c| c.swing_knee_deg.as_ref()) {
+            Some(c) => sample(c, swing_since),
+            None => state.swing_knee_deg,
+        };
+        Targets {
+            state,
+            stance_knee_deg,
+            stance_ankle_deg,
+            swing_knee_deg,
+            swing_ankle_deg,
         }
+    }
+
+    /// Double support: the trailing leg `trail` pushes off (its hip in the world frame, minus a
+    /// share of the torso torque); returns its hip torque, N·m, which the stance hip balances.
+    fn push_off(
+        &self,
+        out: &mut JointTorques,
+        tl: &LegState,
+        trail: usize,
+        po: &PushOffTargets,
+        torso: f64,
+    ) -> f64 {
+        let g = &self.gait;
+        let lim = &g.torque_limits;
+        let hip_gains = Pd {
+            kp: po.hip_gain_scale * g.gains.swing_hip.kp,
+            kd: po.hip_gain_scale * g.gains.swing_hip.kd,
+        };
+        let trail_hip = (clamped_pd(
+            hip_gains,
+            po.hip_deg.to_radians(),
+            tl.thigh_angle,
+            tl.thigh_rate,
+            lim.hip_n_m,
+        ) - po.torso_share * torso)
+            .clamp(-lim.hip_n_m, lim.hip_n_m);
+        out.legs[trail][0] = trail_hip;
+        // The trailing foot is down: its ankle damping stays in the torque, as the stance
+        // ankle's does.
+        self.knee_and_ankle(
+            out,
+            trail,
+            tl,
+            [g.gains.knee, g.gains.ankle],
+            [
+                [-po.knee_deg.to_radians(), 0.0],
+                [po.ankle_deg.to_radians(), 0.0],
+            ],
+            false,
+        );
+        trail_hip
+    }
+
+    /// Single support: the swing hip places the foot (world-frame thigh target with SIMBICON's
+    /// balance feedback and the speed regulation), the swing knee and ankle track their
+    /// targets; returns the swing hip torque, N·m, which the stance hip balances.
+    fn swing(&self, out: &mut JointTorques, s: &BodyState, swing: usize, t: &Targets) -> f64 {
+        let g = &self.gait;
+        let st = &g.states;
+        let stance = 1 - swing;
+        let v_d = self.desired_speed(s);
+        let d = s.com_x - s.legs[stance].ankle_x;
         let sw = &s.legs[swing];
-        let hip_t = t.swing_hip_deg.to_radians()
-            + t.c_d * d
-            + t.c_v * s.com_vx
+        let hip_t = t.state.swing_hip_deg.to_radians()
+            + t.state.c_d * d
+            + t.state.c_v * s.com_vx
             + st.speed_gain * (s.com_vx - v_d);
-        let swing_hip = pd(
+        let swing_hip = clamped_pd(
             g.gains.swing_hip,
             hip_t,
             sw.thigh_angle,
             sw.thigh_rate,
-            lim.hip_n_m,
+            g.torque_limits.hip_n_m,
         );
         out.legs[swing][0] = swing_hip;
         self.knee_and_ankle(
-            &mut out,
+            out,
             swing,
             sw,
             g.gains.swing_knee_ankle(),
             [
-                [-swing_knee_deg.to_radians(), 0.0],
-                [swing_ankle_deg.to_radians(), 0.0],
+                [-t.swing_knee_deg.to_radians(), 0.0],
+                [t.swing_ankle_deg.to_radians(), 0.0],
             ],
             true,
         );
-        out.legs[stance][0] = (-torso - swing_hip).clamp(-lim.hip_n_m, lim.hip_n_m);
-        out
+        swing_hip
     }
 
     /// Desired COM speed relative to the surface, with the treadmill position hold, m/s.
@@ -394,6 +425,20 @@ impl Controller {
             None => self.speed,
         }
     }
+}
+
+/// The knee and ankle targets of one instant and the state they come from, clinical degrees.
+struct Targets {
+    state: StateTargets,
+    stance_knee_deg: f64,
+    stance_ankle_deg: f64,
+    swing_knee_deg: f64,
+    swing_ankle_deg: f64,
+}
+
+/// τ = kp (θd − θ) − kd θ̇, clamped at ±`max`, N·m.
+fn clamped_pd(gains: Pd, target: f64, angle: f64, rate: f64, max: f64) -> f64 {
+    (gains.kp * (target - angle) - gains.kd * rate).clamp(-max, max)
 }
 
 #[cfg(test)]

@@ -225,19 +225,6 @@ impl StepSettings {
         limits_near_only: true,
         align_impacts: true,
     };
-
-    /// Every step 0.5 ms of 4 substeps of 8 relax sweeps (the cross-check's settings).
-    pub const UNIFORM: StepSettings = StepSettings {
-        dt_s: 5e-4,
-        substeps: 4,
-        relax_iterations: 8,
-        coarse: None,
-        warm_up: None,
-        implicit_damping: false,
-        ccd: true,
-        limits_near_only: false,
-        align_impacts: true,
-    };
 }
 
 /// Command-line values of `heelstrike simulate`.
