@@ -8,6 +8,9 @@ use std::path::Path;
 /// Percent points of a normalised cycle: 0, 2, …, 100.
 pub const CYCLE_POINTS: usize = 51;
 
+/// Where Winter's reference is read (a built-in default: [`crate::builtin`]).
+pub const REFERENCE_FILE: &str = "gaits/reference/winter_normal_gait.csv";
+
 /// Winter's reference curves at 0, 2, …, 100 % of the cycle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reference {

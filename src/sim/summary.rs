@@ -10,7 +10,6 @@ use crate::realism::{Agreement, GrfShape, Reference, agreement, grf_shape, norma
 use crate::scenario::Surface;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::path::Path;
 
 /// Largest |joint torque| per joint kind over a run, N·m.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -175,7 +174,7 @@ impl RunSummary {
             internal_error_median: internal_error_median(strikes),
             cadence_steps_per_min: cadence,
             peak_joint_torque_n_m: d.peak_torque,
-            realism: realism(&d.samples, &d.strike_times[0]),
+            realism: realism(&d.reference, &d.samples, &d.strike_times[0]),
             vertical_grf: grf_shape(&d.right_grf, &d.strike_times[0], &all, weight),
             settings: RunSettings::of(d, o),
         }
@@ -222,8 +221,11 @@ fn internal_error_median(strikes: &[StrikeRecord]) -> BTreeMap<String, f64> {
 }
 
 /// Right-leg joint angles over the run's right-heel cycles against Winter's reference.
-fn realism(samples: &[(f64, [[f64; 3]; 2])], right_strikes: &[f64]) -> Option<Realism> {
-    let reference = Reference::load(Path::new("gaits/reference/winter_normal_gait.csv")).ok()?;
+fn realism(
+    reference: &Reference,
+    samples: &[(f64, [[f64; 3]; 2])],
+    right_strikes: &[f64],
+) -> Option<Realism> {
     let times: Vec<f64> = samples.iter().map(|s| s.0).collect();
     let cycles = right_strikes.windows(2).count();
     let mut joints = BTreeMap::new();

@@ -23,6 +23,7 @@ use crate::gait::{BodyState, Controller, Gait, JointTorques, LegMode};
 use crate::impulse::Law;
 use crate::model::Model;
 use crate::posture::{Posture, Side};
+use crate::realism::{REFERENCE_FILE, Reference};
 use crate::scenario::Surface;
 use nalgebra::{DVector, Vector2};
 use std::io::Write;
@@ -195,6 +196,9 @@ impl StrikesFile {
 /// `WalkData` methods; each field says which stage fills it). Times in s, positions in m.
 pub(super) struct WalkData {
     pub world: World,
+    /// Winter's normal gait, read before the walk so that a broken file is an error rather than
+    /// a run without its realism block (set by `new`).
+    pub reference: Reference,
     controller: Controller,
     /// The engine's (strike) time step, s.
     pub dt: f64,
@@ -286,7 +290,9 @@ impl WalkData {
         };
         let dt = o.step.dt_s;
         let every = |period_s: f64| ((period_s / dt).round() as u64).max(1);
+        let reference = Reference::load(Path::new(REFERENCE_FILE))?;
         Ok(WalkData {
+            reference,
             state: body_state(&world),
             world,
             controller,
