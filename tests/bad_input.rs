@@ -651,6 +651,11 @@ const CASES: &[Case] = &[
         args: &["merge", "gaits", "--out", "{D}"],
         names: &["gaits", "not a sweep folder"],
     },
+    // The main job checks its walks' inputs before it computes anything.
+    Case {
+        args: &["paper", "--gait", "no-such-gait.toml", "--out", "{D}"],
+        names: &["no-such-gait.toml", "cannot read"],
+    },
     // A binary file where a scenario is expected.
     Case {
         args: &["impulse", "assets/fonts/DejaVuSans.ttf"],

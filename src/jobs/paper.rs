@@ -14,7 +14,9 @@ use crate::report::paper_comparison;
 use crate::scenario::Scenario;
 use crate::sweep::SweepReport;
 use crate::sweep::manifest::Superseded;
-use crate::sweep::paper::walking_comparison;
+use crate::sweep::paper::{paper_grid, walking_comparison};
+use crate::sweep::runner::Runner;
+use crate::sweep::walking::WalkRunner;
 use std::path::PathBuf;
 
 /// Options of the main job.
@@ -55,6 +57,8 @@ pub fn run(o: &PaperOptions) -> Result<()> {
     super::check_out_folder("out", &o.out)?;
     let ground = Scenario::load(&o.ground)?;
     let treadmill = Scenario::load(&o.treadmill)?;
+    // The walks' gait, model and start posture are checked before anything is computed.
+    WalkRunner::new(&o.gait, &o.model).check(&paper_grid().runs()?)?;
     closed_form(o, &ground, &treadmill)?;
     let report = walks(o)?;
     eprintln!("wrote {}", o.out.display());
