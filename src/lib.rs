@@ -51,5 +51,6 @@ pub mod sim;
 pub mod study;
 pub mod sweep;
 pub mod tree;
+pub mod trial;
 
 pub use error::{Error, Result};
