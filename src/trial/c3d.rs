@@ -58,7 +58,8 @@ pub struct Plate {
 /// One event of the file.
 #[derive(Debug, Clone)]
 pub struct Event {
-    /// `EVENT:LABELS` (e.g. `Foot Strike`, `LHS`).
+    /// `EVENT:LABELS` (e.g. `Foot Strike`), trimmed; some files leave it blank and put the
+    /// name in the context (`Walk1.c3d`: label empty, context `LHS`).
     pub label: String,
     /// `EVENT:CONTEXTS` (e.g. `Left`), trimmed; empty if the file has none.
     pub context: String,
@@ -181,6 +182,23 @@ pub fn read(file: &Path) -> Result<Trial> {
     }
     let analog_per_frame = c3d.analog.samples_per_channel_per_frame as usize;
     let frames = c3d.points.rows();
+    let (first, last) = (
+        c3d.points.first_frame as usize,
+        c3d.points.last_frame as usize,
+    );
+    let stored = if params::numbers(&raw, "TRIAL:ACTUAL_END_FIELD").is_none() && last >= first {
+        last - first + 1
+    } else {
+        frames
+    };
+    if frames != stored {
+        return Err(parse(
+            file,
+            format!(
+                "{frames} frames of data where the header declares {stored} (frames {first}..={last}): the data section is cut short"
+            ),
+        ));
+    }
 
     let units: String = c3d.points.units.iter().collect();
     let scale = length_scale(&units)
