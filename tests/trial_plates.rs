@@ -262,6 +262,10 @@ fn markers_are_in_metres_and_empty_ones_are_found() {
         }
     }
     assert_eq!(pig.marker("RKNE").unwrap().label, "A22:RKNE");
+    // Walk1 labels RKNE twice; the second copy is empty, the first holds the knee.
+    let (walk, _) = load("Walk1.c3d");
+    assert_eq!(walk.markers.iter().filter(|m| m.label == "RKNE").count(), 2);
+    assert!(!walk.marker("RKNE").unwrap().is_empty());
 }
 
 #[test]

@@ -123,14 +123,21 @@ impl Trial {
         self.frames() as f64 / self.marker_rate_hz
     }
 
-    /// The marker whose label is `label` or ends in `:label` (a subject prefix).
+    /// The marker whose label is `label` or ends in `:label` (a subject prefix); where a label
+    /// is stored twice (`Walk1.c3d` has an empty second `RKNE`), the first that holds data.
     pub fn marker(&self, label: &str) -> Option<&Marker> {
-        self.markers.iter().find(|m| {
+        let mut matching = self.markers.iter().filter(|m| {
             m.label == label
                 || m.label
                     .rsplit_once(':')
                     .is_some_and(|(_, bare)| bare == label)
-        })
+        });
+        let first = matching.next()?;
+        if first.is_empty() {
+            Some(matching.find(|m| !m.is_empty()).unwrap_or(first))
+        } else {
+            Some(first)
+        }
     }
 }
 
@@ -172,7 +179,7 @@ pub fn read(file: &Path) -> Result<Trial> {
 
     let marker_rate_hz = c3d.points.frame_rate as f64;
     let analog_rate_hz = c3d.analog.rate as f64;
-    if !(marker_rate_hz > 0.0) {
+    if !marker_rate_hz.is_finite() || marker_rate_hz <= 0.0 {
         return Err(Error::invalid(
             file,
             "POINT:RATE",
