@@ -336,6 +336,10 @@ fn bad_files_are_errors_that_name_the_file() {
     let cut = dir.join("truncated.c3d");
     std::fs::write(&cut, &whole[..whole.len() / 2]).unwrap();
     expect_error(&cut, "a truncated file");
+    let pig = std::fs::read(data("gait-pig.c3d")).unwrap();
+    let cut_pig = dir.join("truncated-pig.c3d");
+    std::fs::write(&cut_pig, &pig[..pig.len() * 2 / 3]).unwrap();
+    expect_error(&cut_pig, "a truncated file with TRIAL fields");
     let header_only = dir.join("header-only.c3d");
     std::fs::write(&header_only, &whole[..512]).unwrap();
     expect_error(&header_only, "a header alone");
@@ -357,4 +361,33 @@ fn bad_files_are_errors_that_name_the_file() {
     assert!(m.contains("CHANNEL") && m.contains("99"), "{m}");
 
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn events_move_to_the_clock_of_the_first_stored_frame() {
+    // The same trial stored as frames 11..=152 of a longer recording: the events, on the file's
+    // clock, come 10 frames earlier on the trial's, and nothing else changes.
+    let (t, _) = load("gait-pig.c3d");
+    let mut bytes = std::fs::read(data("gait-pig.c3d")).unwrap();
+    let word = |b: &[u8], i: usize| u16::from_le_bytes([b[2 * i], b[2 * i + 1]]);
+    let (first, last) = (word(&bytes, 3), word(&bytes, 4));
+    bytes[6..8].copy_from_slice(&(first + 10).to_le_bytes());
+    bytes[8..10].copy_from_slice(&(last + 10).to_le_bytes());
+    // The file also has TRIAL:ACTUAL_START_FIELD and _END_FIELD (low word first), which rule.
+    for name in ["ACTUAL_START_FIELD", "ACTUAL_END_FIELD"] {
+        let at = parameter_data(&bytes, "TRIAL", name);
+        let low = word(&bytes[at..], 0);
+        bytes[at..at + 2].copy_from_slice(&(low + 10).to_le_bytes());
+    }
+    let dir = temp_dir("clock");
+    let file = dir.join("later.c3d");
+    std::fs::write(&file, &bytes).unwrap();
+    let later = trial::read(&file).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(later.first_frame, t.first_frame + 10);
+    assert_eq!(later.frames(), t.frames());
+    let shift = 10.0 / t.marker_rate_hz;
+    for (a, b) in t.events.iter().zip(&later.events) {
+        assert!((a.time_s - shift - b.time_s).abs() < 1e-9, "{a:?} vs {b:?}");
+    }
 }

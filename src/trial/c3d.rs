@@ -189,11 +189,12 @@ pub fn read(file: &Path) -> Result<Trial> {
     }
     let analog_per_frame = c3d.analog.samples_per_channel_per_frame as usize;
     let frames = c3d.points.rows();
-    let (first, last) = (
-        c3d.points.first_frame as usize,
-        c3d.points.last_frame as usize,
-    );
-    let stored = if params::numbers(&raw, "TRIAL:ACTUAL_END_FIELD").is_none() && last >= first {
+    // TRIAL:ACTUAL_START_FIELD / _END_FIELD where present (they hold frame numbers past 65535).
+    let first = first_frame(&raw, c3d.points.first_frame as u64) as usize;
+    let last = params::numbers(&raw, "TRIAL:ACTUAL_END_FIELD")
+        .and_then(frame_words)
+        .unwrap_or(c3d.points.last_frame as u64) as usize;
+    let stored = if last >= first {
         last - first + 1
     } else {
         frames
@@ -238,7 +239,7 @@ pub fn read(file: &Path) -> Result<Trial> {
     }
 
     let plates = read_plates(file, &c3d, &raw, scale, channels)?;
-    let first_frame = first_frame(&raw, c3d.points.first_frame as u64);
+    let first_frame = first as u64;
     let events = read_events(&raw, marker_rate_hz, first_frame);
     let body_mass_kg = params::numbers(&raw, "PROCESSING:BODYMASS")
         .and_then(|v| v.first().copied())
@@ -262,13 +263,17 @@ pub fn read(file: &Path) -> Result<Trial> {
 
 /// `TRIAL:ACTUAL_START_FIELD` (two 16-bit words, low first) where present, else the header's.
 fn first_frame(raw: &params::Parameters, header: u64) -> u64 {
-    match params::numbers(raw, "TRIAL:ACTUAL_START_FIELD") {
-        Some([low, high, ..]) => {
-            let word = |x: f64| (x as i64 as u16) as u64;
-            let frame = word(*low) + (word(*high) << 16);
-            if frame > 0 { frame } else { header }
-        }
-        _ => header,
+    params::numbers(raw, "TRIAL:ACTUAL_START_FIELD")
+        .and_then(frame_words)
+        .unwrap_or(header)
+}
+
+/// A frame number stored as two 16-bit words, low first; `None` if absent or 0.
+fn frame_words(words: &[f64]) -> Option<u64> {
+    let word = |x: f64| (x as i64 as u16) as u64;
+    match words {
+        [low, high, ..] => Some(word(*low) + (word(*high) << 16)).filter(|&f| f > 0),
+        _ => None,
     }
 }
 
