@@ -16,6 +16,7 @@
 //!   world) and [`crosscheck`] (one impact in the engine against the closed form);
 //! - walking: [`sim`] (a walk, every strike analysed as it happens) and [`realism`] (gait cycles
 //!   against Winter's normal gait);
+//! - real trials: [`trial`] (C3D files: markers, events, force plates at the analog rate);
 //! - batches and studies: [`sweep`] (grids of runs in parallel, resumable, shardable),
 //!   [`study`] (closed-form parameter studies);
 //! - outputs: [`log`] (MCAP logs), [`figures`] (PNG and SVG), [`report`] (terminal tables);
