@@ -188,57 +188,13 @@ pub fn read(file: &Path) -> Result<Trial> {
         ));
     }
     let analog_per_frame = c3d.analog.samples_per_channel_per_frame as usize;
-    let frames = c3d.points.rows();
-    // TRIAL:ACTUAL_START_FIELD / _END_FIELD where present (they hold frame numbers past 65535).
-    let first = first_frame(&raw, c3d.points.first_frame as u64) as usize;
-    let last = params::numbers(&raw, "TRIAL:ACTUAL_END_FIELD")
-        .and_then(frame_words)
-        .unwrap_or(c3d.points.last_frame as u64) as usize;
-    let stored = if last >= first {
-        last - first + 1
-    } else {
-        frames
-    };
-    if frames != stored {
-        return Err(parse(
-            file,
-            format!(
-                "{frames} frames of data where the header declares {stored} (frames {first}..={last}): the data section is cut short"
-            ),
-        ));
-    }
-
+    let (first, frames) = stored_frames(file, &c3d, &raw)?;
     let units: String = c3d.points.units.iter().collect();
     let scale = length_scale(&units)
         .ok_or_else(|| Error::invalid(file, "POINT:UNITS", units.trim(), "expected mm, cm or m"))?;
-    let markers = (0..c3d.points.cols())
-        .map(|j| Marker {
-            label: c3d.points.labels.get(j).cloned().unwrap_or_default(),
-            positions_m: (0..frames)
-                .map(|i| {
-                    let p = &c3d.points[i][j];
-                    let valid = p.residual >= 0.0 && p.point.iter().any(|&x| x != 0.0);
-                    valid.then(|| p.point.map(|x| x as f64 * scale))
-                })
-                .collect(),
-        })
-        .collect();
-
-    let channels = c3d.analog.cols();
-    let analog: Vec<Vec<f64>> = (0..channels)
-        .map(|c| (0..c3d.analog.rows()).map(|k| c3d.analog[k][c]).collect())
-        .collect();
-    let samples = analog.first().map_or(0, Vec::len);
-    if samples != frames * analog_per_frame {
-        return Err(parse(
-            file,
-            format!(
-                "{samples} analog samples per channel for {frames} frames × {analog_per_frame}: the data section is cut short"
-            ),
-        ));
-    }
-
-    let plates = read_plates(file, &c3d, &raw, scale, channels)?;
+    let markers = read_markers(&c3d, frames, scale);
+    let analog = read_analog(file, &c3d, frames, analog_per_frame)?;
+    let plates = read_plates(file, &c3d, &raw, scale, analog.len())?;
     let first_frame = first as u64;
     let events = read_events(&raw, marker_rate_hz, first_frame);
     let body_mass_kg = params::numbers(&raw, "PROCESSING:BODYMASS")
@@ -259,6 +215,75 @@ pub fn read(file: &Path) -> Result<Trial> {
         events,
         body_mass_kg,
     })
+}
+
+/// The first stored frame and the number of frames, checked against the data: from
+/// `TRIAL:ACTUAL_START_FIELD` / `_END_FIELD` where present (they hold frame numbers past 65535),
+/// else the header's.
+fn stored_frames(
+    file: &Path,
+    c3d: &c3dio::C3d,
+    raw: &params::Parameters,
+) -> Result<(usize, usize)> {
+    let frames = c3d.points.rows();
+    let first = first_frame(raw, c3d.points.first_frame as u64) as usize;
+    let last = params::numbers(raw, "TRIAL:ACTUAL_END_FIELD")
+        .and_then(frame_words)
+        .unwrap_or(c3d.points.last_frame as u64) as usize;
+    let stored = if last >= first {
+        last - first + 1
+    } else {
+        frames
+    };
+    if frames != stored {
+        return Err(parse(
+            file,
+            format!(
+                "{frames} frames of data where the header declares {stored} (frames {first}..={last}): the data section is cut short"
+            ),
+        ));
+    }
+    Ok((first, frames))
+}
+
+/// Every labelled marker, positions in m (`None` where the residual is negative or the point is
+/// all zeros: no data).
+fn read_markers(c3d: &c3dio::C3d, frames: usize, scale: f64) -> Vec<Marker> {
+    (0..c3d.points.cols())
+        .map(|j| Marker {
+            label: c3d.points.labels.get(j).cloned().unwrap_or_default(),
+            positions_m: (0..frames)
+                .map(|i| {
+                    let p = &c3d.points[i][j];
+                    let valid = p.residual >= 0.0 && p.point.iter().any(|&x| x != 0.0);
+                    valid.then(|| p.point.map(|x| x as f64 * scale))
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// The analog channels (`[channel][sample]`, scaled as the file says), checked to hold
+/// `analog_per_frame` samples for every frame.
+fn read_analog(
+    file: &Path,
+    c3d: &c3dio::C3d,
+    frames: usize,
+    analog_per_frame: usize,
+) -> Result<Vec<Vec<f64>>> {
+    let analog: Vec<Vec<f64>> = (0..c3d.analog.cols())
+        .map(|c| (0..c3d.analog.rows()).map(|k| c3d.analog[k][c]).collect())
+        .collect();
+    let samples = analog.first().map_or(0, Vec::len);
+    if samples != frames * analog_per_frame {
+        return Err(parse(
+            file,
+            format!(
+                "{samples} analog samples per channel for {frames} frames × {analog_per_frame}: the data section is cut short"
+            ),
+        ));
+    }
+    Ok(analog)
 }
 
 /// `TRIAL:ACTUAL_START_FIELD` (two 16-bit words, low first) where present, else the header's.
@@ -330,38 +355,10 @@ fn read_plates(
                 ));
             }
         };
-        let mut chans = Vec::with_capacity(n);
-        for (k, &ch) in fp.channels.iter().take(n).enumerate() {
-            if ch == 0 || ch as usize > channels {
-                return Err(Error::invalid(
-                    file,
-                    format!("FORCE_PLATFORM:CHANNEL[{}][{}]", k + 1, p + 1),
-                    ch,
-                    format!("the file has analog channels 1..={channels}"),
-                ));
-            }
-            chans.push(ch as usize - 1);
-        }
+        let chans = plate_channels(file, &fp.channels, p, n, channels)?;
         let cal_matrix = if kind == PlateKind::Type4 {
-            // The file's (6, 6, n) array, first index fastest: cal[row][col] = data[col·6 + row].
-            // Only the type-4 plates' matrices are stored, in order.
-            let base = type4_seen * 36;
             type4_seen += 1;
-            if cal.len() < base + 36 {
-                return Err(Error::invalid(
-                    file,
-                    "FORCE_PLATFORM:CAL_MATRIX",
-                    format!("{} values", cal.len()),
-                    format!("plate {} is of type 4 and needs a 6×6 matrix", p + 1),
-                ));
-            }
-            let mut m = [[0.0; 6]; 6];
-            for (r, row) in m.iter_mut().enumerate() {
-                for (c, x) in row.iter_mut().enumerate() {
-                    *x = cal[base + c * 6 + r];
-                }
-            }
-            Some(m)
+            Some(calibration_matrix(file, cal, type4_seen - 1, p)?)
         } else {
             None
         };
@@ -381,6 +378,51 @@ fn read_plates(
         });
     }
     Ok(plates)
+}
+
+/// Plate `p`'s first `n` analog channels, 0-based, each checked to exist.
+fn plate_channels(
+    file: &Path,
+    listed: &[u8],
+    p: usize,
+    n: usize,
+    channels: usize,
+) -> Result<Vec<usize>> {
+    let mut chans = Vec::with_capacity(n);
+    for (k, &ch) in listed.iter().take(n).enumerate() {
+        if ch == 0 || ch as usize > channels {
+            return Err(Error::invalid(
+                file,
+                format!("FORCE_PLATFORM:CHANNEL[{}][{}]", k + 1, p + 1),
+                ch,
+                format!("the file has analog channels 1..={channels}"),
+            ));
+        }
+        chans.push(ch as usize - 1);
+    }
+    Ok(chans)
+}
+
+/// The 6×6 calibration matrix of the `index`-th type-4 plate (plate `p`): the file's (6, 6, n)
+/// array, first index fastest, cal[row][col] = data[col·6 + row]; only the type-4 plates'
+/// matrices are stored, in order.
+fn calibration_matrix(file: &Path, cal: &[f64], index: usize, p: usize) -> Result<[[f64; 6]; 6]> {
+    let base = index * 36;
+    if cal.len() < base + 36 {
+        return Err(Error::invalid(
+            file,
+            "FORCE_PLATFORM:CAL_MATRIX",
+            format!("{} values", cal.len()),
+            format!("plate {} is of type 4 and needs a 6×6 matrix", p + 1),
+        ));
+    }
+    let mut m = [[0.0; 6]; 6];
+    for (r, row) in m.iter_mut().enumerate() {
+        for (c, x) in row.iter_mut().enumerate() {
+            *x = cal[base + c * 6 + r];
+        }
+    }
+    Ok(m)
 }
 
 /// Metres per length unit of a plate's moment channels (see [`Plate::moment_scale`]): the
