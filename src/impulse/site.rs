@@ -17,17 +17,6 @@ pub enum Site {
 }
 
 impl Site {
-    /// The seven internal-impulse sites, in chain order.
-    pub const JOINTS: [Site; 7] = [
-        Site::SupportContact,
-        Site::SupportAnkle,
-        Site::SupportKnee,
-        Site::SupportHip,
-        Site::FrontHip,
-        Site::FrontKnee,
-        Site::FrontAnkle,
-    ];
-
     /// Every site: the front heel, then the joints in chain order.
     pub const ALL: [Site; 8] = [
         Site::FrontHeel,
@@ -39,6 +28,17 @@ impl Site {
         Site::FrontKnee,
         Site::FrontAnkle,
     ];
+
+    /// The seven internal-impulse sites, in chain order: [`Site::ALL`] without the heel.
+    pub const JOINTS: [Site; 7] = {
+        let mut joints = [Site::FrontHeel; 7];
+        let mut k = 0;
+        while k < 7 {
+            joints[k] = Site::ALL[k + 1];
+            k += 1;
+        }
+        joints
+    };
 
     /// The site's name in files and reports.
     pub const fn name(self) -> &'static str {
@@ -80,27 +80,26 @@ impl Site {
 }
 
 /// Names of [`Site::JOINTS`], in chain order: the keys of every per-joint output.
-pub const JOINT_NAMES: [&str; 7] = [
-    Site::SupportContact.name(),
-    Site::SupportAnkle.name(),
-    Site::SupportKnee.name(),
-    Site::SupportHip.name(),
-    Site::FrontHip.name(),
-    Site::FrontKnee.name(),
-    Site::FrontAnkle.name(),
-];
+pub const JOINT_NAMES: [&str; 7] = {
+    let mut names = [""; 7];
+    let mut k = 0;
+    while k < 7 {
+        names[k] = Site::JOINTS[k].name();
+        k += 1;
+    }
+    names
+};
 
 /// Names of [`Site::ALL`].
-pub const SITE_NAMES: [&str; 8] = [
-    Site::FrontHeel.name(),
-    JOINT_NAMES[0],
-    JOINT_NAMES[1],
-    JOINT_NAMES[2],
-    JOINT_NAMES[3],
-    JOINT_NAMES[4],
-    JOINT_NAMES[5],
-    JOINT_NAMES[6],
-];
+pub const SITE_NAMES: [&str; 8] = {
+    let mut names = [""; 8];
+    let mut k = 0;
+    while k < 8 {
+        names[k] = Site::ALL[k].name();
+        k += 1;
+    }
+    names
+};
 
 #[cfg(test)]
 mod tests {

@@ -51,7 +51,9 @@ pub fn paper_grid() -> SweepGrid {
 }
 
 /// Runs the walks into `out` (a sweep folder; resumable; walks of other inputs replaced or kept
-/// as `policy` says) and returns the comparison table and the sweep's report.
+/// as `policy` says) and returns the comparison table and the sweep's report. The caller checks
+/// the gait and model first (`Runner::check` on [`paper_grid`]'s runs, as `jobs::paper::run`
+/// does before anything is computed), so that bad inputs are one error, not every run failed.
 pub fn walking_comparison(
     gait: &Path,
     model: &Path,
@@ -61,7 +63,6 @@ pub fn walking_comparison(
 ) -> Result<(String, SweepReport)> {
     let grid = paper_grid();
     let runner = WalkRunner::new(gait, model);
-    runner.check(&grid.runs()?)?;
     set_aside_other_sweep(out, &runner.describe(), &grid, policy)?;
     let report = run_sweep(&grid, &runner, out, jobs, None, Progress::Auto)?;
     remove_replaced(out)?;
