@@ -343,7 +343,7 @@ impl Model {
 /// `so2008` subject (ankle→ball 0.2 m, heel 0.05 m behind the ankle at 1.81 m) and Winter's ankle
 /// height 0.039·H.
 pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
-    let arg = |name: &str, v: f64| -> Result<()> {
+    let arg = |name: &str, v: f64, range: &std::ops::RangeInclusive<f64>, unit: &str| {
         if !v.is_finite() || v <= 0.0 {
             return Err(Error::Argument {
                 argument: name.into(),
@@ -351,11 +351,6 @@ pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
                 reason: "must be a finite number > 0".into(),
             });
         }
-        Ok(())
-    };
-    arg("height", height_m)?;
-    arg("mass", mass_kg)?;
-    let plausible = |name: &str, v: f64, range: &std::ops::RangeInclusive<f64>, unit: &str| {
         if range.contains(&v) {
             return Ok(());
         }
@@ -365,17 +360,105 @@ pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
             reason: crate::input::within(range, unit),
         })
     };
-    plausible(
+    arg(
         "height",
         height_m,
         &HEIGHT_M,
         "m (a height in metres, not cm)",
     )?;
-    plausible("mass", mass_kg, &BODY_MASS_KG, "kg")?;
+    arg("mass", mass_kg, &BODY_MASS_KG, "kg")?;
+    let name = format!("Winter anthropometry, {height_m} m, {mass_kg} kg");
+    build_winter(name, height_m, mass_kg, &BodyLengths::winter(height_m))
+}
+
+/// The lengths of a body's segments, m: what Winter's table gives for a height
+/// ([`BodyLengths::winter`]), or what was measured on a subject (a C3D trial's markers).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyLengths {
+    /// Hip joint → shoulder, m.
+    pub trunk_m: f64,
+    /// Hip joint → knee joint, m.
+    pub thigh_m: f64,
+    /// Knee joint → ankle joint, m.
+    pub shank_m: f64,
+    /// Ankle joint → ball, along the sole, m (the model's `foot.length_m`).
+    pub foot_m: f64,
+    /// Ankle joint above the sole, m.
+    pub ankle_height_m: f64,
+    /// Heel contact point behind the ankle along the sole, m.
+    pub heel_behind_ankle_m: f64,
+}
+
+/// Winter's joint heights as fractions of standing height: hip, knee, ankle, shoulder.
+const WINTER_HIP: f64 = 0.530;
+const WINTER_KNEE: f64 = 0.285;
+const WINTER_ANKLE: f64 = 0.039;
+const WINTER_SHOULDER: f64 = 0.818;
+
+impl BodyLengths {
+    /// Winter's lengths for a standing height `height_m` (the foot's contact points scaled
+    /// from the `so2008` subject, as [`winter_model`] says).
+    pub fn winter(height_m: f64) -> BodyLengths {
+        BodyLengths {
+            trunk_m: (WINTER_SHOULDER - WINTER_HIP) * height_m,
+            thigh_m: (WINTER_HIP - WINTER_KNEE) * height_m,
+            shank_m: (WINTER_KNEE - WINTER_ANKLE) * height_m,
+            foot_m: 0.2 / 1.81 * height_m,
+            ankle_height_m: WINTER_ANKLE * height_m,
+            heel_behind_ankle_m: 0.05 / 1.81 * height_m,
+        }
+    }
+
+    /// The standing height Winter's table gives a body with this hip height (thigh + shank +
+    /// ankle height = 0.530 H), m.
+    pub fn winter_height_m(&self) -> f64 {
+        (self.thigh_m + self.shank_m + self.ankle_height_m) / WINTER_HIP
+    }
+
+    /// The lengths by name (for messages and files).
+    pub fn named(&self) -> [(&'static str, f64); 6] {
+        [
+            ("trunk_m", self.trunk_m),
+            ("thigh_m", self.thigh_m),
+            ("shank_m", self.shank_m),
+            ("foot_m", self.foot_m),
+            ("ankle_height_m", self.ankle_height_m),
+            ("heel_behind_ankle_m", self.heel_behind_ankle_m),
+        ]
+    }
+}
+
+/// A Winter body of `mass_kg` with measured segment lengths: masses, centres of mass and radii of
+/// gyration from Winter's table as fractions of mass and of each *measured* length. Its
+/// `height_m` is [`BodyLengths::winter_height_m`]. `what` names the source in messages (a file).
+pub fn winter_model_measured(mass_kg: f64, lengths: &BodyLengths, what: &Path) -> Result<Model> {
+    require_in(what, "mass_kg", mass_kg, &BODY_MASS_KG, "kg")?;
+    for (field, v) in lengths.named() {
+        require_in(what, field, v, &MEASURED_LENGTH_M, "m")?;
+    }
+    let height_m = lengths.winter_height_m();
+    require_in(
+        what,
+        "height_m (from the leg lengths)",
+        height_m,
+        &HEIGHT_M,
+        "m",
+    )?;
+    let name = format!(
+        "Winter anthropometry, {mass_kg:.1} kg, measured lengths (height {height_m:.3} m by Winter's hip height)"
+    );
+    build_winter(name, height_m, mass_kg, lengths)
+}
+
+/// Range a measured segment length may take, m: from a child's foot to a tall adult's trunk.
+const MEASURED_LENGTH_M: std::ops::RangeInclusive<f64> = 0.005..=1.5;
+
+/// The Winter body of the given lengths (see [`winter_model`] for the sources).
+fn build_winter(name: String, height_m: f64, mass_kg: f64, l: &BodyLengths) -> Result<Model> {
     // Six decimals: µm, mg and 1e-6 kg·m² are far below what the table resolves.
     let round = |x: f64| (x * 1e6).round() / 1e6;
-    let segment = |length_fraction: f64, mass_fraction: f64, com: f64, gyration: f64| {
-        let length_m = length_fraction * height_m;
+    let segment = |length_m: f64, mass_fraction: f64, com: f64, gyration: f64| {
         let mass = mass_fraction * mass_kg;
         Segment {
             length_m: round(length_m),
@@ -384,29 +467,24 @@ pub fn winter_model(height_m: f64, mass_kg: f64) -> Result<Model> {
             com_fraction: com,
         }
     };
-    // Lengths: hip 0.530 H, knee 0.285 H, ankle 0.039 H, shoulder 0.818 H.
-    let trunk = segment(0.818 - 0.530, 0.678, 0.626, 0.496);
-    let thigh = segment(0.530 - 0.285, 0.100, 0.433, 0.323);
-    let shank = segment(0.285 - 0.039, 0.0465, 0.433, 0.302);
-    let foot_length = 0.2 / 1.81 * height_m;
     let foot_mass = 0.0145 * mass_kg;
     let model = Model {
-        name: format!("Winter anthropometry, {height_m} m, {mass_kg} kg"),
+        name,
         source:
             "Winter, Biomechanics and Motor Control of Human Movement, Table 4.1; foot contact \
                  points scaled from So, Yi & Han (2008)"
                 .into(),
         height_m,
-        trunk,
-        thigh,
-        shank,
+        trunk: segment(l.trunk_m, 0.678, 0.626, 0.496),
+        thigh: segment(l.thigh_m, 0.100, 0.433, 0.323),
+        shank: segment(l.shank_m, 0.0465, 0.433, 0.302),
         foot: Foot {
-            length_m: round(foot_length),
+            length_m: round(l.foot_m),
             mass_kg: round(foot_mass),
-            inertia_kg_m2: round(foot_mass * (0.475 * foot_length).powi(2)),
+            inertia_kg_m2: round(foot_mass * (0.475 * l.foot_m).powi(2)),
             com_fraction: 0.5,
-            ankle_height_m: round(0.039 * height_m),
-            heel_behind_ankle_m: round(0.05 / 1.81 * height_m),
+            ankle_height_m: round(l.ankle_height_m),
+            heel_behind_ankle_m: round(l.heel_behind_ankle_m),
         },
         joint_limits: JointLimits {
             hip_deg: [-30.0, 120.0],

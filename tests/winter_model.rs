@@ -290,3 +290,37 @@ friction = 0.8
         .expect("number");
     assert!(residual <= 1e-12);
 }
+
+/// Limiting case of the measured-lengths generator: given exactly the lengths Winter's table
+/// gives a height, it builds the same body as the height route (same segments and foot), and its
+/// height read back from the legs is that height.
+#[test]
+fn measured_lengths_equal_to_the_table_give_the_table_body() {
+    use heelstrike::model::{BodyLengths, winter_model_measured};
+    for (height, mass) in [(1.55, 50.0), (1.81, 82.0), (1.95, 110.0)] {
+        let lengths = BodyLengths::winter(height);
+        assert!((lengths.winter_height_m() - height).abs() < 1e-12);
+        let measured = winter_model_measured(mass, &lengths, Path::new("lengths")).expect("model");
+        let table = winter_model(height, mass).expect("model");
+        assert_eq!(measured.trunk, table.trunk);
+        assert_eq!(measured.thigh, table.thigh);
+        assert_eq!(measured.shank, table.shank);
+        assert_eq!(measured.foot, table.foot);
+        assert!((measured.height_m - height).abs() < 1e-12);
+    }
+}
+
+/// A measured length that no human segment has is refused, naming the field and the value.
+#[test]
+fn implausible_measured_length_is_an_error_naming_it() {
+    use heelstrike::model::{BodyLengths, winter_model_measured};
+    let mut lengths = BodyLengths::winter(1.75);
+    lengths.thigh_m = 4.2;
+    let err = winter_model_measured(70.0, &lengths, Path::new("lengths.toml"))
+        .expect_err("a 4.2 m thigh is refused")
+        .to_string();
+    assert!(
+        err.contains("lengths.toml") && err.contains("thigh_m") && err.contains("4.2"),
+        "{err}"
+    );
+}
