@@ -37,7 +37,7 @@ pub use layout::Layout;
 pub use material::ContactMaterial;
 pub use placement::{Placement, SegmentPose};
 pub use segment::SegmentId;
-pub use settings::{EngineSettings, LIMIT_SAFETY_RAD};
+pub use settings::{EngineSettings, GRAVITY_M_PER_S2, LIMIT_SAFETY_RAD};
 pub use spec::SurfaceSpec;
 pub use support_hold::SupportHold;
 pub use world::World;

@@ -54,6 +54,9 @@ pub struct EngineSettings {
     pub limits_near_only: bool,
 }
 
+/// Standard gravity used everywhere (the engine's world and every body weight), m/s².
+pub const GRAVITY_M_PER_S2: f64 = 9.81;
+
 impl Default for EngineSettings {
     /// 0.5 ms, 4 substeps of 1 biased and 8 relax sweeps (128 in impact steps), 5 mm contact
     /// spheres, standard gravity, ordinary support contact, default drive, recycling off.
@@ -74,7 +77,7 @@ impl Default for EngineSettings {
             impact_relax_iterations: 128,
             friction_in_bias_pass: false,
             contact_radius_m: 0.005,
-            gravity_m_per_s2: Vector2::new(0.0, -9.81),
+            gravity_m_per_s2: Vector2::new(0.0, -GRAVITY_M_PER_S2),
             support: SupportHold::Surface,
             drive: DriveSettings::default(),
             contact_recycling: false,

@@ -149,6 +149,19 @@ pub struct StrikeRecord {
     pub impulse_measure: f64,
 }
 
+/// What the closed form needs of a strike.
+pub struct Strike<'a> {
+    /// Clinical angles, the striking leg as the front one, rad.
+    pub posture: &'a Posture,
+    /// Striking heel velocity relative to the surface, m/s.
+    pub heel_velocity: Vector2<f64>,
+    pub surface: Surface,
+    /// Coefficient of restitution of the heel contact, in [0, 1].
+    pub restitution: f64,
+    /// Coulomb friction coefficient of the heel contact.
+    pub friction: f64,
+}
+
 /// The closed-form side of a strike: every law at the engine's pre-impact state.
 pub struct ClosedForm {
     /// The requested laws, by name.
@@ -171,9 +184,23 @@ impl ClosedForm {
         friction: f64,
         laws: &[Law],
     ) -> ClosedForm {
-        let system = ImpactSystem::new(model, &pre.posture, surface);
+        let strike = Strike {
+            posture: &pre.posture,
+            heel_velocity: pre.heel_velocity,
+            surface,
+            restitution,
+            friction,
+        };
+        ClosedForm::of(model, &strike, laws)
+    }
+
+    /// Every law for `model` at a strike given by its posture and heel velocity (a measured
+    /// strike, or an engine's pre-impact state through [`ClosedForm::at`]).
+    pub fn of(model: &Model, strike: &Strike, laws: &[Law]) -> ClosedForm {
+        let (restitution, friction) = (strike.restitution, strike.friction);
+        let system = ImpactSystem::new(model, strike.posture, strike.surface);
         let outcomes = Law::ALL
-            .map(|law| evaluate_law(&system, law, pre.heel_velocity, restitution, friction));
+            .map(|law| evaluate_law(&system, law, strike.heel_velocity, restitution, friction));
         let outcome = |law: Law| {
             let k = Law::ALL.iter().position(|&l| l == law).expect("a law");
             outcomes[k].clone()

@@ -155,7 +155,7 @@ impl RunSummary {
         let strikes = &d.strikes;
         let mut all: Vec<f64> = d.strike_times.iter().flatten().copied().collect();
         all.sort_by(f64::total_cmp);
-        let weight = o.model.total_mass() * 9.81;
+        let weight = o.model.total_mass() * crate::engine::settings::GRAVITY_M_PER_S2;
         RunSummary {
             status: d.status.clone(),
             simulated_s,
