@@ -31,6 +31,22 @@ pub const BUILT_IN: [(&str, &str); 6] = [
     ),
 ];
 
+/// The shipped gait trials (binary C3D files), by path relative to the repository root.
+pub const BUILT_IN_TRIALS: [(&str, &[u8]); 3] = [
+    (
+        "gaits/trials/gait-raw.c3d",
+        include_bytes!("../gaits/trials/gait-raw.c3d"),
+    ),
+    (
+        "gaits/trials/gait-pig.c3d",
+        include_bytes!("../gaits/trials/gait-pig.c3d"),
+    ),
+    (
+        "gaits/trials/Walk1.c3d",
+        include_bytes!("../gaits/trials/Walk1.c3d"),
+    ),
+];
+
 /// Where an input's text came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Source {
@@ -65,9 +81,21 @@ pub fn built_in(path: &Path) -> Option<&'static str> {
         .map(|(_, text)| *text)
 }
 
+/// The built-in bytes of `path`: a default text or a shipped trial.
+fn built_in_bytes(path: &Path) -> Option<&'static [u8]> {
+    let trial = || {
+        let path = normalise(path);
+        BUILT_IN_TRIALS
+            .iter()
+            .find(|(name, _)| path == Path::new(name))
+            .map(|(_, bytes)| *bytes)
+    };
+    built_in(path).map(str::as_bytes).or_else(trial)
+}
+
 /// Whether `path` can be read: it exists, or it is a built-in default.
 pub fn exists(path: &Path) -> bool {
-    path.exists() || built_in(path).is_some()
+    path.exists() || built_in_bytes(path).is_some()
 }
 
 /// The bytes of `file`, and where they came from: the file if it exists, else the built-in
@@ -75,9 +103,9 @@ pub fn exists(path: &Path) -> bool {
 pub fn read_bytes(file: &Path) -> Result<(Vec<u8>, Source)> {
     match std::fs::read(file) {
         Ok(bytes) => Ok((bytes, Source::File)),
-        Err(source) => match built_in(file) {
-            Some(text) if source.kind() == std::io::ErrorKind::NotFound => {
-                Ok((text.as_bytes().to_vec(), Source::BuiltIn))
+        Err(source) => match built_in_bytes(file) {
+            Some(bytes) if source.kind() == std::io::ErrorKind::NotFound => {
+                Ok((bytes.to_vec(), Source::BuiltIn))
             }
             _ => Err(Error::Read {
                 file: file.to_path_buf(),
@@ -112,6 +140,10 @@ mod tests {
         for (name, text) in BUILT_IN {
             let file = std::fs::read_to_string(root.join(name)).unwrap();
             assert_eq!(text, file, "{name}");
+        }
+        for (name, bytes) in BUILT_IN_TRIALS {
+            let file = std::fs::read(root.join(name)).unwrap();
+            assert!(bytes == file.as_slice(), "{name}");
         }
     }
 

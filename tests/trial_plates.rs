@@ -1,5 +1,5 @@
 //! The C3D reader and the plate computation held against physics on the three shipped trials
-//! (`../shared/data/c3d/`: two type-2 plates in `gait-raw.c3d` and `gait-pig.c3d`, two type-4
+//! (`gaits/trials/`: two type-2 plates in `gait-raw.c3d` and `gait-pig.c3d`, two type-4
 //! plates in `Walk1.c3d`), and bad files turned into errors that name the file.
 
 use std::path::{Path, PathBuf};
@@ -12,7 +12,7 @@ const G: f64 = 9.81;
 const CONTACT_N: f64 = 20.0;
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/c3d/")).join(name)
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/gaits/trials/")).join(name)
 }
 
 fn load(name: &str) -> (Trial, Vec<PlateSeries>) {

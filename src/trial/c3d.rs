@@ -162,10 +162,8 @@ fn length_scale(units: &str) -> Option<f64> {
 /// stored frame. Errors ([`Error::Read`], [`Error::Parse`], [`Error::Invalid`]) name the file and
 /// what is wrong: not a C3D, cut short, no force plates, a plate's channel out of range.
 pub fn read(file: &Path) -> Result<Trial> {
-    let bytes = std::fs::read(file).map_err(|source| Error::Read {
-        file: file.to_path_buf(),
-        source,
-    })?;
+    // A shipped trial's path reads as built in where the file is absent (`crate::builtin`).
+    let (bytes, _) = crate::builtin::read_bytes(file)?;
     if bytes.len() < 512 || bytes[1] != 0x50 {
         return Err(parse(
             file,
