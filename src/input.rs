@@ -30,6 +30,9 @@ pub const DT_S: RangeInclusive<f64> = 1.0e-6..=0.01;
 pub const SOLVER_ITERATIONS: RangeInclusive<u64> = 1..=64;
 /// Steps of an impact window.
 pub const WINDOW_STEPS: RangeInclusive<u64> = 1..=100;
+/// Cut-off of a marker low-pass filter, Hz (gait kinematics: 4–10 Hz; it must also be below
+/// the trial's Nyquist frequency, checked with the trial).
+pub const CUTOFF_HZ: RangeInclusive<f64> = 0.5..=50.0;
 /// Parallel runs of a sweep.
 pub const JOBS: RangeInclusive<u64> = 1..=1024;
 
@@ -208,6 +211,11 @@ pub fn restitution_arg(text: &str) -> std::result::Result<f64, String> {
 /// Parses a friction flag ([`FRICTION`]).
 pub fn friction_arg(text: &str) -> std::result::Result<f64, String> {
     number_in(text, &FRICTION, "")
+}
+
+/// Parses a filter cut-off flag, Hz ([`CUTOFF_HZ`]).
+pub fn cutoff_arg(text: &str) -> std::result::Result<f64, String> {
+    number_in(text, &CUTOFF_HZ, "Hz")
 }
 
 /// Parses a height flag, m ([`HEIGHT_M`]).

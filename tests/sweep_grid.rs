@@ -13,6 +13,7 @@ fn default_grid() -> SweepGrid {
         belt_masses_kg: vec![5.0, 20.0, 50.0, 200.0],
         restitutions: None,
         duration_s: 60.0,
+        trials: Vec::new(),
     }
 }
 
@@ -63,6 +64,7 @@ fn ids_stay_distinct_for_values_that_round_alike() {
         belt_masses_kg: vec![20.0, 20.5],
         restitutions: Some(vec![0.0, 0.675, 1.0]),
         duration_s: 1.0,
+        trials: Vec::new(),
     };
     let runs = grid.runs().unwrap();
     assert_eq!(runs.len(), 2 * 3 * 3 + 3 * 3);

@@ -14,6 +14,7 @@ fn walking_runs_land_in_the_summary_with_their_status() {
         belt_masses_kg: vec![],
         restitutions: None,
         duration_s: 1.0,
+        trials: Vec::new(),
     };
     let dir = std::env::temp_dir().join(format!("heelstrike-sweep-walk-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -44,6 +44,7 @@ fn walks() -> &'static Path {
             belt_masses_kg: vec![20.0],
             restitutions: None,
             duration_s: 4.0,
+            trials: Vec::new(),
         };
         let runner = WalkRunner::new(
             &root().join("gaits/walk.toml"),

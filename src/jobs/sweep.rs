@@ -130,6 +130,7 @@ impl SweepOptions {
             belt_masses_kg,
             restitutions: self.restitution.clone(),
             duration_s: self.duration,
+            trials: Vec::new(),
         };
         Ok(grid)
     }

@@ -109,6 +109,7 @@ impl Runner for ClosedFormRunner {
             status: RunStatus::ClosedFormOnly,
             laws,
             note: CLOSED_FORM_NOTE.to_string(),
+            measured: None,
         })
     }
 }

@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 pub use crate::scenario::SurfaceKind;
 use crate::scenario::{Surface, default_restitution};
 use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
 
 /// What to sweep. [`SweepGrid::runs`] expands it into runs, in this order: surfaces as listed;
 /// within `belt_inertial`, belt masses as listed; then speeds as listed; then restitutions as
@@ -23,6 +24,11 @@ pub struct SweepGrid {
     pub restitutions: Option<Vec<f64>>,
     /// Simulated time per run, s, finite and > 0.
     pub duration_s: f64,
+    /// Motion-capture trials (C3D files): when any are listed, the grid is one run per trial and
+    /// restitution (the default: the ground's), and speeds, surfaces and belt masses are not
+    /// swept (a trial's speed is measured, the surface is its force plates: `ground`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trials: Vec<PathBuf>,
 }
 
 /// One run of a sweep: everything a [`super::Runner`] needs to know.
@@ -41,6 +47,8 @@ pub struct RunSpec {
     pub restitution: f64,
     /// Simulated time, s.
     pub duration_s: f64,
+    /// The trial (C3D file) of a trial run; its speed is measured, so `speed_m_per_s` is NaN.
+    pub trial: Option<PathBuf>,
 }
 
 impl RunSpec {
@@ -109,6 +117,9 @@ impl SweepGrid {
         let range = |r: &std::ops::RangeInclusive<f64>, unit: &str| {
             format!("in [{}, {}]{unit}", r.start(), r.end())
         };
+        if !self.trials.is_empty() {
+            return self.validate_trials();
+        }
         check_list(
             "speeds",
             &self.speeds_m_per_s,
@@ -160,6 +171,9 @@ impl SweepGrid {
     /// gives the same list.
     pub fn runs(&self) -> Result<Vec<RunSpec>> {
         self.validate()?;
+        if !self.trials.is_empty() {
+            return Ok(self.trial_runs());
+        }
         let mut runs = Vec::new();
         for &kind in &self.surfaces {
             let surfaces: Vec<(Surface, String)> = match kind {
@@ -190,11 +204,81 @@ impl SweepGrid {
                             speed_m_per_s: v,
                             restitution: e,
                             duration_s: self.duration_s,
+                            trial: None,
                         });
                     }
                 }
             }
         }
         Ok(runs)
+    }
+}
+
+impl SweepGrid {
+    /// The restitutions of a trial grid: as listed, else the ground's.
+    fn trial_restitutions(&self) -> Vec<f64> {
+        let ground = [default_restitution(Surface::Ground)];
+        self.restitutions.as_deref().unwrap_or(&ground).to_vec()
+    }
+
+    /// A trial grid: files listed once each, restitutions in [0, 1]; nothing else swept.
+    fn validate_trials(&self) -> Result<()> {
+        for (i, t) in self.trials.iter().enumerate() {
+            if self.trials[..i].contains(t) {
+                let name = t.display();
+                return Err(argument("trials", &name, format!("{name} is listed twice")));
+            }
+        }
+        if self.surfaces != [SurfaceKind::Ground] || !self.belt_masses_kg.is_empty() {
+            return Err(argument(
+                "surfaces",
+                self.surfaces
+                    .iter()
+                    .map(|s| s.name())
+                    .collect::<Vec<_>>()
+                    .join(","),
+                "a trial sweep is on the trials' force plates (ground) only",
+            ));
+        }
+        let range = &crate::input::RESTITUTION;
+        check_list(
+            "restitution",
+            &self.trial_restitutions(),
+            |v| range.contains(&v),
+            "in [0, 1]",
+        )
+    }
+
+    /// One run per trial and restitution, in the listed order; ids
+    /// `<k>-<file stem>-e<restitution>` (k: the trial's 1-based position, so two files of the same
+    /// name in different folders stay apart), lower-case `[a-z0-9._-]`.
+    fn trial_runs(&self) -> Vec<RunSpec> {
+        let mut runs = Vec::new();
+        for (k, trial) in self.trials.iter().enumerate() {
+            let stem = trial.file_stem().unwrap_or_default().to_string_lossy();
+            let safe: String = stem
+                .to_lowercase()
+                .chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
+                        c
+                    } else {
+                        '_'
+                    }
+                })
+                .collect();
+            for e in self.trial_restitutions() {
+                runs.push(RunSpec {
+                    index: runs.len(),
+                    id: format!("{:03}-{safe}-e{}", k + 1, label(e, 2)),
+                    surface: Surface::Ground,
+                    speed_m_per_s: f64::NAN,
+                    restitution: e,
+                    duration_s: self.duration_s,
+                    trial: Some(trial.clone()),
+                });
+            }
+        }
+        runs
     }
 }

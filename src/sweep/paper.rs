@@ -47,6 +47,7 @@ pub fn paper_grid() -> SweepGrid {
         belt_masses_kg: PAPER_BELT_MASSES_KG.to_vec(),
         restitutions: None,
         duration_s: PAPER_WALK_S,
+        trials: Vec::new(),
     }
 }
 
@@ -301,6 +302,7 @@ mod tests {
             belt_masses_kg: vec![],
             restitutions: None,
             duration_s: 1.0,
+            trials: Vec::new(),
         }
     }
 

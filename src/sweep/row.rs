@@ -179,10 +179,15 @@ impl SummaryRow {
             RunStatus::ClosedFormOnly => (RowStatus::ClosedFormOnly, outcome.note.clone(), None),
             RunStatus::Fell { cause, time_s } => (RowStatus::Fell, cause.clone(), finite(*time_s)),
         };
+        let bare = SummaryRow::bare(spec, status, cause);
         let base = SummaryRow {
             fall_time_s,
             strikes: Some(0),
-            ..SummaryRow::bare(spec, status, cause)
+            speed_m_per_s: outcome
+                .measured
+                .map_or(bare.speed_m_per_s, |m| m.speed_m_per_s),
+            duration_s: outcome.measured.map_or(bare.duration_s, |m| m.duration_s),
+            ..bare
         };
         if outcome.laws.is_empty() {
             return vec![base];

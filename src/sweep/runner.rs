@@ -100,6 +100,18 @@ pub struct RunOutcome {
     /// A note for the `cause` column when the run did not fall (e.g. what a closed-form-only
     /// run is); empty for none.
     pub note: String,
+    /// What was measured rather than asked for (a trial's speed and length), written in the
+    /// `speed_m_per_s` and `duration_s` columns in place of the spec's; `None` for simulations.
+    pub measured: Option<MeasuredRun>,
+}
+
+/// A measured run's speed and duration (a motion-capture trial).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasuredRun {
+    /// Mean forward speed, m/s (NaN where it could not be measured).
+    pub speed_m_per_s: f64,
+    /// Length of the recording, s.
+    pub duration_s: f64,
 }
 
 /// What a runner's description records of an input file: its path, and a CRC-32 of its

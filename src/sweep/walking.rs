@@ -218,6 +218,7 @@ impl Runner for WalkRunner {
             status,
             laws: summarise(&outcome.strikes, &options.laws),
             note: String::new(),
+            measured: None,
         })
     }
 }

@@ -48,6 +48,7 @@ pub fn small_grid() -> SweepGrid {
         belt_masses_kg: vec![20.0, 200.0],
         restitutions: Some(vec![0.0, 0.68]),
         duration_s: 2.0,
+        trials: Vec::new(),
     }
 }
 
@@ -135,6 +136,7 @@ impl Runner for StandIn {
             status,
             laws,
             note: String::new(),
+            measured: None,
         })
     }
 }
