@@ -5,11 +5,19 @@
 //! - [`plates`]: each plate's force, moment and centre of pressure at the analog rate
 //!   ([`PlateSeries`]), computed from the channels and the plate parameters as the C3D format
 //!   defines them;
+//! - [`strikes`]: heel strikes from the plates, the file's events and the heel paths, merged
+//!   into one strike per foot contact ([`find_strikes`]);
+//! - [`measured`]: a plate strike's impulses over 1–50 ms, transient and loading rate
+//!   ([`measure`]), and the body mass from the plates;
 //! - `params`: the few parameters read directly from the file's parameter section.
 
 pub mod c3d;
 mod params;
+pub mod measured;
 pub mod plates;
+pub mod strikes;
 
 pub use c3d::{Event, Marker, Plate, PlateKind, Trial, read};
+pub use measured::{Measured, WINDOWS_MS, body_mass_from_plates, measure};
 pub use plates::{PlateSeries, plate_series};
+pub use strikes::{Detection, FootPaths, Strike, StrikeSearch, find_strikes};
