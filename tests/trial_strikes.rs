@@ -71,7 +71,11 @@ fn search(name: &str) -> (Trial, Vec<PlateSeries>, FootPaths, StrikeSearch) {
 
 /// The file's foot-strike events, `(foot, time)`; `gait-raw.c3d` takes `gait-pig.c3d`'s.
 fn events(name: &str) -> Vec<(Side, f64)> {
-    let file = if name == "gait-raw.c3d" { "gait-pig.c3d" } else { name };
+    let file = if name == "gait-raw.c3d" {
+        "gait-pig.c3d"
+    } else {
+        name
+    };
     let t = trial::read(&data(file)).unwrap();
     t.events
         .iter()
@@ -92,15 +96,27 @@ fn every_plate_strike_is_found_on_the_foot_the_events_name() {
     for name in FILES {
         let (t, _, _, found) = search(name);
         let plate = plate_strikes(&found);
-        assert_eq!(plate.len(), t.plates.len(), "{name}: one strike per plate: {found:#?}");
+        assert_eq!(
+            plate.len(),
+            t.plates.len(),
+            "{name}: one strike per plate: {found:#?}"
+        );
         assert!(found.skipped.is_empty(), "{name}: {:?}", found.skipped);
         for s in plate {
             let (foot, time) = events(name)
                 .into_iter()
                 .min_by(|a, b| (a.1 - s.time_s).abs().total_cmp(&(b.1 - s.time_s).abs()))
                 .unwrap();
-            assert!((time - s.time_s).abs() < 0.05, "{name}: an event at {:.4}", s.time_s);
-            assert_eq!(s.foot, foot, "{name}: plate {:?} at {:.4} s", s.plate, s.time_s);
+            assert!(
+                (time - s.time_s).abs() < 0.05,
+                "{name}: an event at {:.4}",
+                s.time_s
+            );
+            assert_eq!(
+                s.foot, foot,
+                "{name}: plate {:?} at {:.4} s",
+                s.plate, s.time_s
+            );
         }
     }
 }
@@ -111,7 +127,11 @@ fn contact_times_are_within_one_analog_sample_of_the_threshold_crossing() {
         let (t, s, _, found) = search(name);
         let dt = 1.0 / t.analog_rate_hz;
         for strike in plate_strikes(&found) {
-            let fz: Vec<f64> = s[strike.plate.unwrap()].force_n.iter().map(|f| f[2]).collect();
+            let fz: Vec<f64> = s[strike.plate.unwrap()]
+                .force_n
+                .iter()
+                .map(|f| f[2])
+                .collect();
             // Brute force: the first sample above the threshold after one at or below it.
             let k = (1..fz.len())
                 .find(|&k| fz[k] > CONTACT_THRESHOLD_N && fz[k - 1] <= CONTACT_THRESHOLD_N)
@@ -126,7 +146,10 @@ fn contact_times_are_within_one_analog_sample_of_the_threshold_crossing() {
             // The interpolated force at the crossing is the threshold.
             let w = (strike.time_s - t.analog_time_s(k - 1)) / dt;
             let f = fz[k - 1] * (1.0 - w) + fz[k] * w;
-            assert!((f - CONTACT_THRESHOLD_N).abs() < 1e-9, "{name}: {f} N at the crossing");
+            assert!(
+                (f - CONTACT_THRESHOLD_N).abs() < 1e-9,
+                "{name}: {f} N at the crossing"
+            );
         }
     }
 }
@@ -135,7 +158,11 @@ fn contact_times_are_within_one_analog_sample_of_the_threshold_crossing() {
 fn events_and_plate_times_agree_within_one_marker_frame() {
     for name in ["gait-pig.c3d", "Walk1.c3d"] {
         let (t, _, _, found) = search(name);
-        assert!(found.disagreements.is_empty(), "{name}: {:?}", found.disagreements);
+        assert!(
+            found.disagreements.is_empty(),
+            "{name}: {:?}",
+            found.disagreements
+        );
         let frame = 1.0 / t.marker_rate_hz;
         for s in plate_strikes(&found) {
             let nearest = events(name)
@@ -146,7 +173,9 @@ fn events_and_plate_times_agree_within_one_marker_frame() {
                 .unwrap();
             assert!(nearest.abs() <= frame, "{name}: {:.1} ms", nearest * 1e3);
             assert!(
-                s.notes.iter().any(|n| n.contains("after the plate") && n.contains("event")),
+                s.notes
+                    .iter()
+                    .any(|n| n.contains("after the plate") && n.contains("event")),
                 "{name}: the event is a note of the plate strike: {:?}",
                 s.notes
             );
@@ -172,9 +201,12 @@ fn kinematic_strikes_off_the_plates_land_near_the_events() {
                 .map(|k| k.time_s - time)
                 .min_by(|a, b| a.abs().total_cmp(&b.abs()))
                 .unwrap_or(f64::INFINITY);
-            println!("{name}: {foot:?} event {time:.4} s, kinematic {:+.1} ms", nearest * 1e3);
+            println!(
+                "{name}: {foot:?} event {time:.4} s, kinematic {:+.1} ms",
+                nearest * 1e3
+            );
             assert!(
-                nearest.abs() <= strikes::KINEMATIC_MATCH_FRAMES * frame,
+                nearest.abs() <= 2.0 * frame,
                 "{name}: {foot:?} {time:.4} s: nearest kinematic strike {:.1} ms away",
                 nearest * 1e3
             );
@@ -188,5 +220,303 @@ fn kinematic_strikes_off_the_plates_land_near_the_events() {
             checked += 1;
         }
         assert!(checked >= 2, "{name}: events off the plates: {checked}");
+    }
+}
+
+/// The body weight from the plates (N), checked by its own test below.
+fn weight(name: &str, t: &Trial, s: &[PlateSeries], found: &StrikeSearch) -> f64 {
+    let (mass, how) = measured::body_mass_from_plates(t, s, found)
+        .unwrap_or_else(|| panic!("{name}: no mass from the plates"));
+    println!("{name}: {how}");
+    mass * G
+}
+
+#[test]
+fn windowed_impulses_grow_with_the_window_and_match_the_force() {
+    for name in FILES {
+        let (t, s, p, found) = search(name);
+        let w = weight(name, &t, &s, &found);
+        for strike in plate_strikes(&found) {
+            let series = &s[strike.plate.unwrap()];
+            let m = measured::measure(series, &t, strike.time_s, p.progression, w)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            let up: Vec<f64> = trial::WINDOWS_MS
+                .iter()
+                .map(|w| m.impulse_n_s[&format!("{w}ms")][1])
+                .collect();
+            assert!(up.windows(2).all(|p| p[1] > p[0]), "{name}: {up:?}");
+            // The force rises through the first millisecond: its 1 ms impulse lies between the
+            // force at contact and the force 1 ms later, × 1 ms.
+            let f = |dt: f64| {
+                let x = (strike.time_s + dt) * t.analog_rate_hz;
+                let k = x.floor() as usize;
+                let fz = &series.force_n;
+                fz[k][2] + (fz[k + 1][2] - fz[k][2]) * (x - k as f64)
+            };
+            let (lo, hi) = (f(0.0) * 1e-3, f(1e-3) * 1e-3);
+            assert!(
+                lo <= up[0] && up[0] <= hi,
+                "{name}: {lo} ≤ {} ≤ {hi}",
+                up[0]
+            );
+            // A second route to the 50 ms impulse: the samples inside the window by the
+            // rectangle rule, plus the partial intervals at each end at the nearest sample's
+            // force; they differ by less than one sample interval of the largest force.
+            let dt = 1.0 / t.analog_rate_hz;
+            let (a, b) = (strike.time_s, strike.time_s + 0.05);
+            let (ka, kb) = ((a / dt).ceil() as usize, (b / dt).floor() as usize);
+            let fz = |k: usize| series.force_n[k][2];
+            let inside: f64 = (ka..kb).map(|k| fz(k) * dt).sum();
+            let route = inside + fz(ka) * (ka as f64 * dt - a) + fz(kb) * (b - kb as f64 * dt);
+            assert!(
+                (route - up[4]).abs() < fz(kb) * dt,
+                "{name}: {route} vs {} N·s",
+                up[4]
+            );
+            // Additivity: [0, 20] + [20, 50] ms = [0, 50] ms.
+            let part = |a: f64, b: f64| {
+                impulse_n_s(series, &t, strike.time_s + a, strike.time_s + b).unwrap()[2]
+            };
+            let sum = part(0.0, 0.02) + part(0.02, 0.05);
+            assert!(
+                (sum - up[4]).abs() < 1e-9 * up[4],
+                "{name}: {sum} vs {}",
+                up[4]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_whole_stance_integrates_like_the_sample_sum() {
+    for name in FILES {
+        let (t, s, _, found) = search(name);
+        for strike in plate_strikes(&found) {
+            let series = &s[strike.plate.unwrap()];
+            let (start, end_s) = measured::contact_span(series, &t, strike.time_s).unwrap();
+            let trapezoid = impulse_n_s(series, &t, strike.time_s, end_s).unwrap()[2];
+            let end = (end_s * t.analog_rate_hz).ceil() as usize;
+            let rectangles: f64 =
+                series.force_n[start..end].iter().map(|f| f[2]).sum::<f64>() / t.analog_rate_hz;
+            // The two rules differ by about half a sample at each end (threshold-level forces).
+            let tolerance = 2.0 * CONTACT_THRESHOLD_N / t.analog_rate_hz;
+            assert!(
+                (trapezoid - rectangles).abs() <= tolerance,
+                "{name}: {trapezoid} vs {rectangles} N·s"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_weight_over_a_stride_is_the_mean_of_the_two_plates_per_step() {
+    for name in FILES {
+        let (t, s, _, found) = search(name);
+        let w = weight(name, &t, &s, &found);
+        let plates = plate_strikes(&found);
+        let (a, b) = (plates[0], plates[1]);
+        let step = b.time_s - a.time_s;
+        let per_plate: Vec<f64> = [a, b]
+            .iter()
+            .map(|st| {
+                let series = &s[st.plate.unwrap()];
+                let (_, end_s) = measured::contact_span(series, &t, st.time_s).unwrap();
+                impulse_n_s(series, &t, st.time_s, end_s).unwrap()[2] / step
+            })
+            .collect();
+        // Two routes: the stride time from the next strike vs twice the step (equal steps).
+        let equal_steps = 0.5 * (per_plate[0] + per_plate[1]);
+        assert!(
+            (w / equal_steps - 1.0).abs() < 0.05,
+            "{name}: {w} vs {equal_steps} N"
+        );
+        assert!((45.0..120.0).contains(&(w / G)), "{name}: {} kg", w / G);
+        // The heaviest loading in walking is 1.0–1.4 body weights.
+        let peak = s.iter().map(|x| x.peak_vertical().0).fold(0.0, f64::max);
+        assert!(
+            (1.0..1.4).contains(&(peak / w)),
+            "{name}: peak {} weights",
+            peak / w
+        );
+    }
+}
+
+#[test]
+fn the_loading_rate_is_the_slope_to_the_first_peak() {
+    for name in FILES {
+        let (t, s, p, found) = search(name);
+        let w = weight(name, &t, &s, &found);
+        for strike in plate_strikes(&found) {
+            let series = &s[strike.plate.unwrap()];
+            let m = measured::measure(series, &t, strike.time_s, p.progression, w).unwrap();
+            if let Some(peak) = m.transient_peak_n {
+                assert_eq!(Some(m.first_peak_time_s), m.transient_time_s, "{name}");
+                assert_eq!(peak, m.first_peak_n, "{name}");
+            }
+            // The first peak is a local maximum reached after contact, and no later than the
+            // largest force of the stance.
+            let k = (m.first_peak_time_s * t.analog_rate_hz).round() as usize;
+            let fz = |k: usize| series.force_n[k][2];
+            assert!(fz(k) >= fz(k - 1) && fz(k) > fz(k + 1), "{name}");
+            assert!(m.first_peak_time_s > strike.time_s, "{name}");
+            // The mean slope is below the steepest sample-to-sample rise on the way up.
+            let start = strike.contact_sample.unwrap();
+            let steepest = (start..k)
+                .map(|j| (fz(j + 1) - fz(j)) * t.analog_rate_hz / w)
+                .fold(0.0, f64::max);
+            assert!(
+                m.loading_rate_bw_per_s > 0.0 && m.loading_rate_bw_per_s <= steepest,
+                "{name}: {} vs steepest {steepest} BW/s",
+                m.loading_rate_bw_per_s
+            );
+        }
+    }
+}
+
+/// Plate `index`'s channels multiplied by `factor` (0 unloads the plate).
+fn scale_plate(t: &mut Trial, index: usize, factor: f64) {
+    for c in t.plates[index].channels.clone() {
+        t.analog[c].iter_mut().for_each(|x| *x *= factor);
+    }
+}
+
+#[test]
+fn zeroed_plates_give_no_plate_strikes_and_say_so() {
+    for name in FILES {
+        let (mut t, _) = load(name);
+        for i in 0..t.plates.len() {
+            scale_plate(&mut t, i, 0.0);
+        }
+        let s: Vec<PlateSeries> = (0..t.plates.len())
+            .map(|i| trial::plate_series(&t, i))
+            .collect();
+        let found = trial::find_strikes(&t, &s, &paths(&t), CONTACT_THRESHOLD_N);
+        assert!(plate_strikes(&found).is_empty(), "{name}");
+        assert_eq!(
+            found.skipped.len(),
+            t.plates.len(),
+            "{name}: {:?}",
+            found.skipped
+        );
+        assert!(
+            found.skipped.iter().all(|r| r.contains("no contact")),
+            "{name}"
+        );
+        // The strikes remain, from the events and the heel paths.
+        assert!(found.strikes.len() >= 4, "{name}: {found:#?}");
+        assert!(
+            measured::body_mass_from_plates(&t, &s, &found).is_none(),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn a_plate_loaded_from_the_start_or_a_spike_is_skipped_with_the_reason() {
+    let (mut t, s) = load("gait-pig.c3d");
+    let start = s[0].contacts(CONTACT_THRESHOLD_N)[0].0;
+    // Plate 1 starts mid-stance; plate 2 keeps only the first 30 ms of its contact.
+    for c in t.plates[0].channels.clone() {
+        let baseline = t.analog[c][0];
+        let channel = &mut t.analog[c];
+        channel.drain(..start + 40);
+        channel.resize(channel.len() + start + 40, baseline);
+    }
+    let (a, _) = s[1].contacts(CONTACT_THRESHOLD_N)[0];
+    let spike_end = a + (0.03 * t.analog_rate_hz) as usize;
+    for c in t.plates[1].channels.clone() {
+        let baseline = t.analog[c][0];
+        t.analog[c][spike_end..]
+            .iter_mut()
+            .for_each(|x| *x = baseline);
+    }
+    let s: Vec<PlateSeries> = (0..2).map(|i| trial::plate_series(&t, i)).collect();
+    let found = trial::find_strikes(&t, &s, &paths(&t), CONTACT_THRESHOLD_N);
+    assert!(plate_strikes(&found).is_empty(), "{found:#?}");
+    let skipped = &found.skipped;
+    assert_eq!(skipped.len(), 2, "{skipped:?}");
+    assert!(
+        skipped[0].contains("plate 1") && skipped[0].contains("first sample"),
+        "{skipped:?}"
+    );
+    assert!(
+        skipped[1].contains("plate 2") && skipped[1].contains("spike"),
+        "{skipped:?}"
+    );
+}
+
+#[test]
+fn a_window_past_the_data_or_the_contact_is_an_error_naming_it() {
+    let (t, s, p, found) = search("gait-pig.c3d");
+    let strike = plate_strikes(&found)[0];
+    let mut short = s[strike.plate.unwrap()].clone();
+    let keep = strike.contact_sample.unwrap() + (0.03 * t.analog_rate_hz) as usize;
+    short.force_n.truncate(keep);
+    let e = measured::measure(&short, &t, strike.time_s, p.progression, 600.0).unwrap_err();
+    assert!(e.contains("50ms") && e.contains("plate 1"), "{e}");
+    // A contact that ends 6–9 ms after it starts: the 5 ms window fits, the 10 ms does not.
+    let mut brief = s[strike.plate.unwrap()].clone();
+    let end = strike.contact_sample.unwrap() + (0.008 * t.analog_rate_hz) as usize;
+    brief.force_n[end..].iter_mut().for_each(|f| *f = [0.0; 3]);
+    let e = measured::measure(&brief, &t, strike.time_s, p.progression, 600.0).unwrap_err();
+    assert!(
+        e.contains("10ms") && e.contains("end of the contact"),
+        "{e}"
+    );
+    let e = measured::measure(&s[0], &t, 0.1, p.progression, 600.0).unwrap_err();
+    assert!(e.contains("no contact"), "{e}");
+}
+
+#[test]
+fn strike_events_are_recognised_in_the_usual_spellings() {
+    let event = |label: &str, context: &str| trial::Event {
+        label: label.into(),
+        context: context.into(),
+        time_s: 0.0,
+    };
+    let cases = [
+        ("Foot Strike", "Left", Some(Side::Left)),
+        ("Foot Strike", "Right", Some(Side::Right)),
+        ("", "LHS", Some(Side::Left)),
+        ("", "RHS", Some(Side::Right)),
+        ("RHS", "", Some(Side::Right)),
+        ("heel strike", "right", Some(Side::Right)),
+        ("Left Foot Strike", "General", Some(Side::Left)),
+        ("L_HS", "", Some(Side::Left)),
+        ("Foot Contact", "Left", Some(Side::Left)),
+        ("Foot Off", "Left", None),
+        ("", "LTO", None),
+        ("Foot Strike", "", None),
+        ("Event", "General", None),
+    ];
+    for (label, context, foot) in cases {
+        assert_eq!(
+            strikes::strike_event_foot(&event(label, context)),
+            foot,
+            "{label:?} {context:?}"
+        );
+    }
+    assert_eq!(side_index(Side::Right), 0);
+}
+
+/// The figures of docs/trials_strikes.md (`-- --nocapture` prints them).
+#[test]
+fn report() {
+    for name in FILES {
+        let (t, s, p, found) = search(name);
+        let w = weight(name, &t, &s, &found);
+        for strike in &found.strikes {
+            println!(
+                "{name} {:?} {:?} {:.4} plate {:?} {:?}",
+                strike.foot, strike.detected_by, strike.time_s, strike.plate, strike.notes
+            );
+            let Some(i) = strike.plate else { continue };
+            let m = measured::measure(&s[i], &t, strike.time_s, p.progression, w).unwrap();
+            println!("   {}", serde_json::to_string(&m).unwrap());
+        }
+        println!(
+            "   disagreements {:?} skipped {:?}",
+            found.disagreements, found.skipped
+        );
     }
 }

@@ -86,7 +86,10 @@ pub fn impulse_n_s(
         std::array::from_fn(|i| 0.5 * (a[i] + b[i]) * dt)
     };
     let add = |s: &mut [f64; 3], d: [f64; 3]| (0..3).for_each(|i| s[i] += d[i]);
-    let (first, last) = ((from_s * rate).ceil() as usize, (to_s * rate).floor() as usize);
+    let (first, last) = (
+        (from_s * rate).ceil() as usize,
+        (to_s * rate).floor() as usize,
+    );
     let (f_from, f_to) = (at(f, rate, from_s), at(f, rate, to_s));
     if first > last {
         return Ok(trapezoid(f_from, f_to, to_s - from_s));
@@ -95,7 +98,10 @@ pub fn impulse_n_s(
     for k in first..last {
         add(&mut sum, trapezoid(f[k], f[k + 1], 1.0 / rate));
     }
-    add(&mut sum, trapezoid(f[last], f_to, to_s - last as f64 / rate));
+    add(
+        &mut sum,
+        trapezoid(f[last], f_to, to_s - last as f64 / rate),
+    );
     Ok(sum)
 }
 
@@ -161,7 +167,13 @@ pub fn measure(
     let rate = trial.analog_rate_hz;
     let end = ((end_s * rate).floor() as usize).min(fz.len() - 1);
     let search_end = (start + (TRANSIENT_SEARCH_S * rate).round() as usize).min(end);
-    let transient = first_peak(&fz, start, search_end, end, TRANSIENT_MIN_BW * body_weight_n);
+    let transient = first_peak(
+        &fz,
+        start,
+        search_end,
+        end,
+        TRANSIENT_MIN_BW * body_weight_n,
+    );
     let peak = transient
         .or_else(|| first_peak(&fz, start, end, end, FIRST_PEAK_MIN_BW * body_weight_n))
         .ok_or_else(|| {
@@ -206,16 +218,16 @@ fn level_time_s(fz: &[f64], peak: usize, fraction: f64, rate: f64) -> f64 {
     let level = fraction * fz[peak];
     let below = (0..peak).rev().find(|&k| fz[k] <= level).unwrap_or(0);
     let (a, b) = (fz[below], fz[below + 1]);
-    let w = if b > a { ((level - a) / (b - a)).clamp(0.0, 1.0) } else { 0.0 };
+    let w = if b > a {
+        ((level - a) / (b - a)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (below as f64 + w) / rate
 }
 
 /// A whole stance on a plate: it starts at a plate strike and unloads before the data end.
-fn whole_stance(
-    strike: &Strike,
-    plates: &[PlateSeries],
-    trial: &Trial,
-) -> Option<(f64, f64, f64)> {
+fn whole_stance(strike: &Strike, plates: &[PlateSeries], trial: &Trial) -> Option<(f64, f64, f64)> {
     let series = plates.iter().find(|s| Some(s.plate) == strike.plate)?;
     let (_, end_s) = contact_span(series, trial, strike.time_s).ok()?;
     let data_end_s = (series.force_n.len() - 1) as f64 / trial.analog_rate_hz;
@@ -242,19 +254,29 @@ pub fn body_mass_from_plates(
 ) -> Option<(f64, String)> {
     let all = &strikes.strikes;
     for (i, a) in all.iter().enumerate() {
-        let Some(b) = all[i + 1..].iter().find(|s| s.detected_by == Detection::Plate) else {
+        let Some(b) = all[i + 1..]
+            .iter()
+            .find(|s| s.detected_by == Detection::Plate)
+        else {
             continue;
         };
         if a.detected_by != Detection::Plate || a.foot == b.foot || a.plate == b.plate {
             continue;
         }
-        let next_of_a = all[i + 1..].iter().find(|s| s.foot == a.foot && s.time_s > b.time_s);
-        if all[i + 1..].iter().take_while(|s| s.time_s < b.time_s).any(|s| s.foot == a.foot) {
+        let next_of_a = all[i + 1..]
+            .iter()
+            .find(|s| s.foot == a.foot && s.time_s > b.time_s);
+        if all[i + 1..]
+            .iter()
+            .take_while(|s| s.time_s < b.time_s)
+            .any(|s| s.foot == a.foot)
+        {
             continue;
         }
-        let (Some((ta, _, ja)), Some((tb, _, jb))) =
-            (whole_stance(a, plates, trial), whole_stance(b, plates, trial))
-        else {
+        let (Some((ta, _, ja)), Some((tb, _, jb))) = (
+            whole_stance(a, plates, trial),
+            whole_stance(b, plates, trial),
+        ) else {
             continue;
         };
         let step_s = tb - ta;

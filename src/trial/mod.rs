@@ -12,8 +12,8 @@
 //! - `params`: the few parameters read directly from the file's parameter section.
 
 pub mod c3d;
-mod params;
 pub mod measured;
+mod params;
 pub mod plates;
 pub mod strikes;
 

@@ -112,7 +112,12 @@ pub struct StrikeSearch {
 
 /// The time at which the vertical force rises through `threshold_n` between analog samples
 /// `above − 1` (at or below) and `above` (above), linearly interpolated, s.
-pub fn crossing_time_s(series: &PlateSeries, analog_rate_hz: f64, above: usize, threshold_n: f64) -> f64 {
+pub fn crossing_time_s(
+    series: &PlateSeries,
+    analog_rate_hz: f64,
+    above: usize,
+    threshold_n: f64,
+) -> f64 {
     let after = series.force_n[above][2];
     let Some(before) = above.checked_sub(1).map(|k| series.force_n[k][2]) else {
         return 0.0;
@@ -236,8 +241,20 @@ fn foot_at_contact(
     );
     let (foot, note) = match mean {
         [None, None] => return Err(format!("neither heel has a position {window}")),
-        [Some(r), None] => (Side::Right, format!("left heel missing {window}: right by default ({:.0} mm from the centre of pressure)", r * 1e3)),
-        [None, Some(l)] => (Side::Left, format!("right heel missing {window}: left by default ({:.0} mm from the centre of pressure)", l * 1e3)),
+        [Some(r), None] => (
+            Side::Right,
+            format!(
+                "left heel missing {window}: right by default ({:.0} mm from the centre of pressure)",
+                r * 1e3
+            ),
+        ),
+        [None, Some(l)] => (
+            Side::Left,
+            format!(
+                "right heel missing {window}: left by default ({:.0} mm from the centre of pressure)",
+                l * 1e3
+            ),
+        ),
         [Some(r), Some(l)] => {
             let foot = if r <= l { Side::Right } else { Side::Left };
             let note = format!(
@@ -360,7 +377,8 @@ pub fn kinematic_strikes(trial: &Trial, paths: &FootPaths) -> Vec<Strike> {
     for foot in [Side::Right, Side::Left] {
         let ahead = heel_ahead_of_pelvis(paths, foot);
         for i in 1..ahead.len().saturating_sub(1) {
-            let (Some(before), Some(x), Some(after)) = (ahead[i - 1], ahead[i], ahead[i + 1]) else {
+            let (Some(before), Some(x), Some(after)) = (ahead[i - 1], ahead[i], ahead[i + 1])
+            else {
                 continue;
             };
             let window = &ahead[i.saturating_sub(half)..(i + half + 1).min(ahead.len())];
@@ -402,7 +420,11 @@ fn nearest_plate_strike(
         .iter_mut()
         .filter(|s| s.detected_by == Detection::Plate && foot.is_none_or(|f| f == s.foot))
         .filter(|s| (s.time_s - time_s).abs() <= within_s)
-        .min_by(|a, b| (a.time_s - time_s).abs().total_cmp(&(b.time_s - time_s).abs()))
+        .min_by(|a, b| {
+            (a.time_s - time_s)
+                .abs()
+                .total_cmp(&(b.time_s - time_s).abs())
+        })
 }
 
 /// Events at a plate contact become notes on the plate strike (same foot, within one marker
@@ -413,7 +435,8 @@ fn merge_into_plates(trial: &Trial, events: Vec<Strike>, search: &mut StrikeSear
     let frame_s = 1.0 / trial.marker_rate_hz + 1e-9;
     let mut unmatched = Vec::new();
     for event in events {
-        let Some(plate) = nearest_plate_strike(&mut search.strikes, event.time_s, None, SAME_CONTACT_S)
+        let Some(plate) =
+            nearest_plate_strike(&mut search.strikes, event.time_s, None, SAME_CONTACT_S)
         else {
             unmatched.push(event);
             continue;
@@ -471,7 +494,11 @@ fn merge_kinematics(
             format!(
                 "kinematic strike (Zeni et al. 2008) at {t:.4} s, {:+.1} ms after the {}",
                 (t - to.time_s) * 1e3,
-                if to.detected_by == Detection::Plate { "plate" } else { "event" }
+                if to.detected_by == Detection::Plate {
+                    "plate"
+                } else {
+                    "event"
+                }
             )
         };
         let strikes = &mut search.strikes;
@@ -492,7 +519,9 @@ fn merge_kinematics(
         }
         let event = events
             .iter_mut()
-            .filter(|e| e.foot == strike.foot && (e.time_s - t).abs() <= KINEMATIC_MATCH_FRAMES * frame_s)
+            .filter(|e| {
+                e.foot == strike.foot && (e.time_s - t).abs() <= KINEMATIC_MATCH_FRAMES * frame_s
+            })
             .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()));
         match event {
             Some(event) => event.notes.push(describe(event)),
