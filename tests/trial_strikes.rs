@@ -520,3 +520,171 @@ fn report() {
         );
     }
 }
+
+#[test]
+fn the_same_trial_before_and_after_processing_gives_the_same_mass() {
+    // gait-raw times its stride by the heel path, gait-pig by its events: two routes.
+    let mass = |name: &str| {
+        let (t, s, _, found) = search(name);
+        measured::body_mass_from_plates(&t, &s, &found).unwrap().0
+    };
+    let (raw, pig) = (mass("gait-raw.c3d"), mass("gait-pig.c3d"));
+    assert!((raw / pig - 1.0).abs() < 0.03, "{raw} vs {pig} kg");
+}
+
+/// A plate series on gait-pig's clock whose vertical force is piecewise linear through
+/// `(time after contact s, N)` breakpoints, 20 N at `contact_s`, with forward force −0.1 × the
+/// vertical; 0 more than 2 ms before contact (so the samples bracketing it lie on the ramp).
+fn synthetic(t: &Trial, contact_s: f64, points: &[(f64, f64)]) -> PlateSeries {
+    let mut series = trial::plate_series(t, 0);
+    let value = |dt: f64| {
+        if dt < -0.002 {
+            return 0.0;
+        }
+        let mut previous = (0.0, CONTACT_THRESHOLD_N);
+        for &(x, y) in points {
+            if dt <= x {
+                return previous.1 + (y - previous.1) * (dt - previous.0) / (x - previous.0);
+            }
+            previous = (x, y);
+        }
+        0.0
+    };
+    for (k, f) in series.force_n.iter_mut().enumerate() {
+        let fz = value(t.analog_time_s(k) - contact_s).max(0.0);
+        *f = [-0.1 * fz, 0.0, fz];
+    }
+    series
+}
+
+#[test]
+fn a_piecewise_linear_force_integrates_exactly_and_its_impact_peak_is_found() {
+    let (t, _) = load("gait-pig.c3d");
+    let dt = 1.0 / t.analog_rate_hz;
+    // Contact 0.3 of a sample after sample 400; the impact peak on sample 413, the dip on 425.
+    let contact_s = 400.3 * dt;
+    let (peak_s, dip_s) = (12.7 * dt, 24.7 * dt);
+    let slope = 400.0 / peak_s;
+    let points = [
+        (-0.002, 20.0 - 0.002 * slope),
+        (peak_s, 420.0),
+        (dip_s, 320.0),
+        (0.15, 700.0),
+        (0.6, 0.0),
+    ];
+    let series = synthetic(&t, contact_s, &points);
+    let weight = 600.0;
+    let m = measured::measure(&series, &t, contact_s, [1.0, 0.0, 0.0], weight).unwrap();
+    for w in [1.0, 5.0, 10.0] {
+        let window = w * 1e-3;
+        let exact = 20.0 * window + 0.5 * slope * window * window;
+        let [forward, up] = m.impulse_n_s[&format!("{w}ms")];
+        assert!((up - exact).abs() < 1e-9, "{w} ms: {up} vs {exact} N·s");
+        assert!(
+            (forward + 0.1 * exact).abs() < 1e-9,
+            "{w} ms forward: {forward}"
+        );
+    }
+    assert!((m.transient_peak_n.unwrap() - 420.0).abs() < 1e-9, "{m:?}");
+    assert!(
+        (m.transient_time_s.unwrap() - 413.0 * dt).abs() < 1e-12,
+        "{m:?}"
+    );
+    // 20–80 % of the peak lies on the ramp: the mean slope is the ramp's.
+    let expected = slope / weight;
+    assert!(
+        (m.loading_rate_bw_per_s - expected).abs() < 1e-9 * expected,
+        "{m:?}"
+    );
+}
+
+#[test]
+fn a_force_without_an_impact_peak_has_no_transient_and_a_loading_rate_to_its_first_peak() {
+    let (t, _) = load("gait-pig.c3d");
+    let dt = 1.0 / t.analog_rate_hz;
+    let contact_s = 500.6 * dt;
+    let peak_s = 120.4 * dt;
+    let slope = 680.0 / peak_s;
+    let points = [
+        (-0.002, 20.0 - 0.002 * slope),
+        (peak_s, 700.0),
+        (0.3, 500.0),
+        (0.45, 690.0),
+        (0.6, 0.0),
+    ];
+    let series = synthetic(&t, contact_s, &points);
+    let m = measured::measure(&series, &t, contact_s, [1.0, 0.0, 0.0], 650.0).unwrap();
+    assert!(
+        m.transient_peak_n.is_none() && m.transient_time_s.is_none(),
+        "{m:?}"
+    );
+    assert!((m.first_peak_n - 700.0).abs() < 1e-9, "{m:?}");
+    let expected = slope / 650.0;
+    assert!(
+        (m.loading_rate_bw_per_s - expected).abs() < 1e-9 * expected,
+        "{m:?}"
+    );
+}
+
+#[test]
+fn a_second_contact_on_a_plate_is_a_second_strike_and_says_so() {
+    let (mut t, s) = load("gait-pig.c3d");
+    let (start, end) = s[0].contacts(CONTACT_THRESHOLD_N)[0];
+    // Plate 1's stance repeated 0.75 s later, after it has unloaded.
+    let shift = (0.75 * t.analog_rate_hz) as usize;
+    assert!(start + shift > end + 10);
+    for c in t.plates[0].channels.clone() {
+        let copy: Vec<f64> = t.analog[c][start - 10..end + 10].to_vec();
+        t.analog[c][start - 10 + shift..end + 10 + shift].copy_from_slice(&copy);
+    }
+    let s: Vec<PlateSeries> = (0..2).map(|i| trial::plate_series(&t, i)).collect();
+    let found = trial::find_strikes(&t, &s, &paths(&t), CONTACT_THRESHOLD_N);
+    let on_plate_1: Vec<_> = plate_strikes(&found)
+        .into_iter()
+        .filter(|x| x.plate == Some(0))
+        .collect();
+    assert_eq!(on_plate_1.len(), 2, "{found:#?}");
+    let gap = on_plate_1[1].time_s - on_plate_1[0].time_s;
+    assert!(
+        (gap - shift as f64 / t.analog_rate_hz).abs() < 1e-9,
+        "{gap}"
+    );
+    assert!(
+        on_plate_1[1]
+            .notes
+            .iter()
+            .any(|n| n.contains("second contact on plate 1")),
+        "{found:#?}"
+    );
+}
+
+#[test]
+fn an_event_off_by_more_than_a_frame_or_on_the_other_foot_is_a_disagreement() {
+    let (mut t, s) = load("gait-pig.c3d");
+    for e in &mut t.events {
+        if e.label == "Foot Strike" && (e.time_s - 0.57).abs() < 1e-3 {
+            e.time_s += 0.05;
+        }
+        if e.label == "Foot Strike" && (e.time_s - 1.0362).abs() < 1e-3 {
+            e.context = "Left".into();
+        }
+    }
+    let found = trial::find_strikes(&t, &s, &paths(&t), CONTACT_THRESHOLD_N);
+    let d = &found.disagreements;
+    assert_eq!(d.len(), 2, "{d:?}");
+    assert!(
+        d.iter()
+            .any(|x| x.contains("+50.7 ms") && x.contains("more than one")),
+        "{d:?}"
+    );
+    assert!(d.iter().any(|x| x.contains("names the left foot")), "{d:?}");
+    // Never merged: the plate strikes keep their own time and side.
+    let plate = plate_strikes(&found);
+    assert_eq!(plate.len(), 2);
+    assert_eq!((plate[0].foot, plate[1].foot), (Side::Left, Side::Right));
+    assert!(plate.iter().all(|p| {
+        p.also_found
+            .iter()
+            .all(|o| o.detected_by != Detection::Event)
+    }));
+}

@@ -238,6 +238,40 @@ fn whole_stance(strike: &Strike, plates: &[PlateSeries], trial: &Trial) -> Optio
     Some((strike.time_s, end_s, impulse))
 }
 
+/// The stride from plate strike `a` to the next strike of the same foot, s, and how it was
+/// timed: by the same source at both ends where `a` has a time from the next one's source
+/// (a kinematic estimate's lead then cancels), else from the plate's time.
+fn stride_between(a: &Strike, next: &Strike) -> (f64, String) {
+    let same_source = a
+        .also_found
+        .iter()
+        .find(|o| o.detected_by == next.detected_by && next.detected_by != Detection::Plate);
+    let source = |d: Detection| match d {
+        Detection::Plate => "plate",
+        Detection::Event => "event",
+        Detection::Kinematics => "kinematic",
+    };
+    match same_source {
+        Some(o) => (
+            next.time_s - o.time_s,
+            format!(
+                "{} strike {:.4} s to the next {0} strike {:.4} s",
+                source(next.detected_by),
+                o.time_s,
+                next.time_s
+            ),
+        ),
+        None => (
+            next.time_s - a.time_s,
+            format!(
+                "plate strike to the next {} strike {:.4} s",
+                source(next.detected_by),
+                next.time_s
+            ),
+        ),
+    }
+}
+
 /// Body mass from the plates (kg, and how it was found), for files without
 /// `PROCESSING:Bodymass`. Over one stride of steady walking the body's vertical momentum
 /// returns, so the two feet's vertical impulses over the stride equal the weight × the stride
@@ -282,21 +316,21 @@ pub fn body_mass_from_plates(
         let step_s = tb - ta;
         // A next strike far from two steps means strikes were missed between: not a stride.
         let stride = next_of_a
-            .map(|next| (next.time_s - ta, next.time_s))
+            .map(|next| stride_between(a, next))
             .filter(|(stride_s, _)| (1.5 * step_s..=2.5 * step_s).contains(stride_s));
         let (stride_s, how) = match stride {
-            Some((stride_s, next_s)) => (stride_s, format!("to its next strike at {next_s:.4} s")),
+            Some((stride_s, how)) => (stride_s, how),
             None => (
                 2.0 * step_s,
-                "taken as twice the step time (next strike not known; steps assumed equal)".into(),
+                "twice the step time (next strike not known; steps assumed equal)".into(),
             ),
         };
         let weight_n = (ja + jb) / stride_s;
         let mass_kg = weight_n / G;
         let description = format!(
             "plates: (one whole stance's vertical impulse of each foot, {ja:.1} N·s on plate {} \
-             and {jb:.1} N·s on plate {}) / the stride time {stride_s:.4} s (from the plate \
-             strike at {ta:.4} s {how}) = {weight_n:.0} N, {mass_kg:.1} kg; assumes steady walking \
+             and {jb:.1} N·s on plate {}) / the stride time {stride_s:.4} s ({how}) = \
+             {weight_n:.0} N, {mass_kg:.1} kg; assumes steady walking \
              (each foot's stances alike from stride to stride)",
             a.plate.map_or(0, |p| p + 1),
             b.plate.map_or(0, |p| p + 1),

@@ -97,6 +97,17 @@ pub struct Strike {
     pub contact_sample: Option<usize>,
     /// What else was found for this contact (other sources and their time differences).
     pub notes: Vec<String>,
+    /// The times other sources found for this same contact (merged into it), s.
+    pub also_found: Vec<SourceTime>,
+}
+
+/// A time another source found for a strike's contact.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SourceTime {
+    /// The other source.
+    pub detected_by: Detection,
+    /// Its time, s from the first stored frame.
+    pub time_s: f64,
 }
 
 /// Everything the strike search found.
@@ -111,7 +122,8 @@ pub struct StrikeSearch {
 }
 
 /// The time at which the vertical force rises through `threshold_n` between analog samples
-/// `above − 1` (at or below) and `above` (above), linearly interpolated, s.
+/// `above − 1` (at or below) and `above` (above), linearly interpolated, s; 0 for
+/// `above = 0` (no sample before it: the plate is loaded from the start).
 pub fn crossing_time_s(
     series: &PlateSeries,
     analog_rate_hz: f64,
@@ -205,6 +217,7 @@ pub fn plate_strikes(
             plate: Some(series.plate),
             contact_sample: Some(start),
             notes,
+            also_found: Vec::new(),
         });
     }
     strikes
@@ -339,6 +352,7 @@ pub fn event_strikes(trial: &Trial) -> Vec<Strike> {
                 plate: None,
                 contact_sample: None,
                 notes: vec![format!("event {}", event_name(event))],
+                also_found: Vec::new(),
             })
         })
         .collect()
@@ -402,6 +416,7 @@ pub fn kinematic_strikes(trial: &Trial, paths: &FootPaths) -> Vec<Strike> {
                     "heel {:.0} mm ahead of the pelvis (Zeni et al. 2008)",
                     x * 1e3
                 )],
+                also_found: Vec::new(),
             });
         }
     }
@@ -456,6 +471,10 @@ fn merge_into_plates(trial: &Trial, events: Vec<Strike>, search: &mut StrikeSear
                 side_name(event.foot)
             ));
         } else if delta_ms.abs() <= frame_s * 1e3 {
+            plate.also_found.push(SourceTime {
+                detected_by: Detection::Event,
+                time_s: event.time_s,
+            });
             plate.notes.push(format!(
                 "{name} at {:.4} s, {delta_ms:+.1} ms after the plate",
                 event.time_s
@@ -490,6 +509,10 @@ fn merge_kinematics(
     let mut standing = Vec::new();
     for strike in kinematic {
         let t = strike.time_s;
+        let found = SourceTime {
+            detected_by: Detection::Kinematics,
+            time_s: t,
+        };
         let describe = |to: &Strike| {
             format!(
                 "kinematic strike (Zeni et al. 2008) at {t:.4} s, {:+.1} ms after the {}",
@@ -504,6 +527,7 @@ fn merge_kinematics(
         let strikes = &mut search.strikes;
         if let Some(plate) = nearest_plate_strike(strikes, t, Some(strike.foot), SAME_CONTACT_S) {
             plate.notes.push(describe(plate));
+            plate.also_found.push(found);
             continue;
         }
         let other = Some(strike.foot.other());
@@ -524,7 +548,10 @@ fn merge_kinematics(
             })
             .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()));
         match event {
-            Some(event) => event.notes.push(describe(event)),
+            Some(event) => {
+                event.notes.push(describe(event));
+                event.also_found.push(found);
+            }
             None => standing.push(strike),
         }
     }
