@@ -499,20 +499,58 @@ fn strike_events_are_recognised_in_the_usual_spellings() {
     assert_eq!(side_index(Side::Right), 0);
 }
 
-/// The figures of docs/trials_strikes.md (`-- --nocapture` prints them).
+/// The figures of docs/trials_strikes.md (`-- --nocapture` prints them as table rows).
 #[test]
 fn report() {
     for name in FILES {
         let (t, s, p, found) = search(name);
         let w = weight(name, &t, &s, &found);
         for strike in &found.strikes {
-            println!(
-                "{name} {:?} {:?} {:.4} plate {:?} {:?}",
-                strike.foot, strike.detected_by, strike.time_s, strike.plate, strike.notes
-            );
-            let Some(i) = strike.plate else { continue };
+            let Some(i) = strike.plate else {
+                println!(
+                    "{name} {:?} {:?} {:.4} {:?}",
+                    strike.foot, strike.detected_by, strike.time_s, strike.notes
+                );
+                continue;
+            };
             let m = measured::measure(&s[i], &t, strike.time_s, p.progression, w).unwrap();
-            println!("   {}", serde_json::to_string(&m).unwrap());
+            let event = strike
+                .also_found
+                .iter()
+                .find(|o| o.detected_by == Detection::Event);
+            let kinematic = strike
+                .also_found
+                .iter()
+                .find(|o| o.detected_by == Detection::Kinematics);
+            let cell = |o: Option<&strikes::SourceTime>| {
+                o.map_or("–".to_string(), |o| {
+                    format!("{:.4} ({:+.1})", o.time_s, (o.time_s - strike.time_s) * 1e3)
+                })
+            };
+            let up: Vec<String> = trial::WINDOWS_MS
+                .iter()
+                .map(|x| format!("{:.3}", m.impulse_n_s[&format!("{x}ms")][1]))
+                .collect();
+            let fwd: Vec<String> = trial::WINDOWS_MS
+                .iter()
+                .map(|x| format!("{:.3}", m.impulse_n_s[&format!("{x}ms")][0]))
+                .collect();
+            println!(
+                "| `{name}` | {} | {:?} | {:.4} | {} | {} | {} | {} | {} | {:.0} N at {:.4} | {:.2} |",
+                i + 1,
+                strike.foot,
+                strike.time_s,
+                cell(event),
+                cell(kinematic),
+                up.join(" / "),
+                fwd.join(" / "),
+                m.transient_peak_n
+                    .map_or("none".into(), |x| format!("{x:.0} N")),
+                m.first_peak_n,
+                m.first_peak_time_s,
+                m.loading_rate_bw_per_s
+            );
+            println!("   {:?}", strike.notes);
         }
         println!(
             "   disagreements {:?} skipped {:?}",
