@@ -465,6 +465,11 @@ fn a_window_past_the_data_or_the_contact_is_an_error_naming_it() {
     );
     let e = measured::measure(&s[0], &t, 0.1, p.progression, 600.0).unwrap_err();
     assert!(e.contains("no contact"), "{e}");
+    let series = &s[strike.plate.unwrap()];
+    let e = measured::measure(series, &t, strike.time_s, [f64::NAN, 0.0, 0.0], 600.0).unwrap_err();
+    assert!(e.contains("progression"), "{e}");
+    let e = measured::measure(series, &t, strike.time_s, p.progression, 0.0).unwrap_err();
+    assert!(e.contains("body weight"), "{e}");
 }
 
 #[test]

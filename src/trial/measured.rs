@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::c3d::Trial;
 use super::plates::PlateSeries;
-use super::strikes::{CONTACT_THRESHOLD_N, Detection, Strike, StrikeSearch};
+use super::strikes::{CONTACT_THRESHOLD_N, Detection, Strike, StrikeSearch, is_unit_horizontal};
 
 /// The windows after contact over which the impulse is integrated, ms. 1 ms is the paper's
 /// quantity (its "impulse" is the force × its 1 ms sample); 5–20 ms span the heel pad's
@@ -147,6 +147,11 @@ pub fn measure(
 ) -> Result<Measured, String> {
     if !(body_weight_n.is_finite() && body_weight_n > 0.0) {
         return Err(format!("body weight = {body_weight_n} N: must be positive"));
+    }
+    if !is_unit_horizontal(progression) {
+        return Err(format!(
+            "progression {progression:?}: must be a unit horizontal vector"
+        ));
     }
     let (start, end_s) = contact_span(series, trial, contact_time_s)?;
     let mut impulses = BTreeMap::new();

@@ -124,7 +124,7 @@ pub struct StrikeSearch {
 /// The time at which the vertical force rises through `threshold_n` between analog samples
 /// `above − 1` (at or below) and `above` (above), linearly interpolated, s; 0 for
 /// `above = 0` (no sample before it: the plate is loaded from the start).
-pub fn crossing_time_s(
+fn crossing_time_s(
     series: &PlateSeries,
     analog_rate_hz: f64,
     above: usize,
@@ -154,12 +154,26 @@ pub fn find_strikes(
     }
     let events = event_strikes(trial);
     let events = merge_into_plates(trial, events, &mut search);
-    let kinematic = kinematic_strikes(trial, paths);
+    let kinematic = if is_unit_horizontal(paths.progression) {
+        kinematic_strikes(trial, paths)
+    } else {
+        search.skipped.push(format!(
+            "kinematic strikes: progression {:?} is not a unit horizontal vector",
+            paths.progression
+        ));
+        Vec::new()
+    };
     let (events, kinematic) = merge_kinematics(trial, events, kinematic, &mut search);
     search.strikes.extend(events);
     search.strikes.extend(kinematic);
     search.strikes.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     search
+}
+
+/// Whether `v` is a unit vector in the horizontal plane (lab z up), to 1e-6.
+pub fn is_unit_horizontal(v: [f64; 3]) -> bool {
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    (norm - 1.0).abs() < 1e-6 && v[2].abs() < 1e-6
 }
 
 /// The strikes on one plate: every contact that starts after the first sample and lasts at
