@@ -57,7 +57,7 @@ pub struct Measured {
     pub loading_rate_bw_per_s: f64,
 }
 
-/// The vertical force of a series at time `t` (linear between samples), N.
+/// The force of a series at time `t` (linear between samples), N.
 fn at(values: &[[f64; 3]], rate: f64, t: f64) -> [f64; 3] {
     let x = t * rate;
     let k = (x.floor() as usize).min(values.len() - 2);
