@@ -8,6 +8,7 @@
 //! - [`speed_walks`]: Fig 8 (walks), impulse per site against speed from the walks' strikes;
 //! - [`force_plate`]: Fig 10, the 1 ms force-platform trace around heel strikes;
 //! - [`walks`]: what the walk figures read from a walking sweep folder;
+//! - [`trial`]: a measured trial's plate strikes against the closed form, and its fits;
 //! - [`numbers`]: `figures.json`, the numbers every figure shows, for documents to cite;
 //! - [`render`], [`chart`], [`font`], [`palette`], [`stick`], [`sites`]: what they share.
 
@@ -24,6 +25,7 @@ pub mod sites;
 pub mod speed;
 pub mod speed_walks;
 pub mod stick;
+pub mod trial;
 pub mod walks;
 
 pub use render::{Figure, render};

@@ -7,7 +7,8 @@
 //! - [`joints`], [`contacts`], [`force_plate`], [`impact`]: our channels' messages;
 //! - [`foxglove`]: the Foxglove message types logged on `/scene` and `/tf`;
 //! - [`scene`], [`tf`]: builders from a stick figure, a surface and arrows to those messages;
-//! - [`time`]: seconds → log time and Foxglove timestamps.
+//! - [`time`]: seconds → log time and Foxglove timestamps;
+//! - [`trial`]: the log of a measured trial (markers, fitted figure, plates, strikes).
 
 pub mod contacts;
 pub mod force_plate;
@@ -19,6 +20,7 @@ pub mod scene;
 pub mod tf;
 pub mod time;
 pub mod topic;
+pub mod trial;
 pub mod writer;
 
 pub use contacts::{ContactPoint, ContactsMessage};
@@ -27,5 +29,6 @@ pub use impact::{ImpactLaws, ImpactMessage, Impulse, JointImpulses, LawImpulses}
 pub use joints::{JointState, JointsMessage};
 pub use scene::{ArrowKind, SceneArrow, SceneStyle, StickFigure, SurfaceView, scene_update};
 pub use tf::{BodyFrame, frame_transforms};
-pub use topic::{LogMessage, Topic};
+pub use topic::{LogMessage, Topic, TrialTopic};
+pub use trial::{TrialLogInput, write_trial_log};
 pub use writer::McapLog;

@@ -94,3 +94,81 @@ pub trait LogMessage: Serialize {
         serde_json::to_writer(out, self)
     }
 }
+
+/// One channel of a trial log (`super::trial`): the walk logs' `/scene` and `/tf`, and the
+/// trial's own joint angles, plates and strikes. Apart from [`Topic`], whose six channels every
+/// [`super::McapLog`] registers: the walk logs' `/joints` carries rates and torques a trial has
+/// not measured, and their `/force_plate` one sagittal total, not each plate in 3-D.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TrialTopic {
+    /// `foxglove.SceneUpdate`: markers, the fitted figure, the ground and the plate forces.
+    Scene,
+    /// `foxglove.FrameTransforms`: the sagittal frame `world` in the lab.
+    Tf,
+    /// Clinical joint angles at each marker frame (the angle keys of [`Topic::Joints`]).
+    Joints,
+    /// Force and centre of pressure of every plate at each analog sample.
+    Plates,
+    /// One message per heel strike, at its time.
+    Strikes,
+}
+
+impl TrialTopic {
+    /// Every channel, in registration order.
+    pub const ALL: [TrialTopic; 5] = [
+        TrialTopic::Scene,
+        TrialTopic::Tf,
+        TrialTopic::Joints,
+        TrialTopic::Plates,
+        TrialTopic::Strikes,
+    ];
+
+    /// The topic name, e.g. `/plates`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TrialTopic::Scene => Topic::Scene.name(),
+            TrialTopic::Tf => Topic::Tf.name(),
+            TrialTopic::Joints => Topic::Joints.name(),
+            TrialTopic::Plates => "/plates",
+            TrialTopic::Strikes => "/strikes",
+        }
+    }
+
+    /// The schema name (the JSON schema's `title`).
+    pub fn schema_name(self) -> &'static str {
+        match self {
+            TrialTopic::Scene => Topic::Scene.schema_name(),
+            TrialTopic::Tf => Topic::Tf.schema_name(),
+            TrialTopic::Joints => "heelstrike.TrialJoints",
+            TrialTopic::Plates => "heelstrike.TrialPlates",
+            TrialTopic::Strikes => "heelstrike.TrialStrike",
+        }
+    }
+
+    /// The schema file, relative to the repository root.
+    pub fn schema_file(self) -> &'static str {
+        match self {
+            TrialTopic::Scene => Topic::Scene.schema_file(),
+            TrialTopic::Tf => Topic::Tf.schema_file(),
+            TrialTopic::Joints => "schemas/heelstrike/TrialJoints.json",
+            TrialTopic::Plates => "schemas/heelstrike/TrialPlates.json",
+            TrialTopic::Strikes => "schemas/heelstrike/TrialStrike.json",
+        }
+    }
+
+    /// The schema file's bytes, compiled in.
+    pub fn schema(self) -> &'static [u8] {
+        match self {
+            TrialTopic::Scene => Topic::Scene.schema(),
+            TrialTopic::Tf => Topic::Tf.schema(),
+            TrialTopic::Joints => include_bytes!("../../schemas/heelstrike/TrialJoints.json"),
+            TrialTopic::Plates => include_bytes!("../../schemas/heelstrike/TrialPlates.json"),
+            TrialTopic::Strikes => include_bytes!("../../schemas/heelstrike/TrialStrike.json"),
+        }
+    }
+
+    /// Position in [`TrialTopic::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
