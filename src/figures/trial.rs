@@ -271,6 +271,15 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Tick decimals for a range (N·s): fewer the wider it is.
+fn decimals(y: (f64, f64)) -> usize {
+    match y.1 - y.0 {
+        s if s > 20.0 => 0,
+        s if s > 2.0 => 1,
+        _ => 2,
+    }
+}
+
 /// Dashed vertical lines at contact and at each window end, the windows labelled at the top.
 fn draw_windows<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
@@ -362,7 +371,7 @@ impl PlateStrikesFigure {
             &format!("∫F dt, {name} (N·s)"),
         )
         .x_label_formatter(&|v| palette::tick(*v, 0))
-        .y_label_formatter(&|v| palette::tick(*v, 2))
+        .y_label_formatter(&|v| palette::tick(*v, decimals(y)))
         .draw()?;
         draw_windows(&mut chart, &self.windows_ms, y, x_max)?;
         let crossings = self.crossings_ms(k);
@@ -390,10 +399,12 @@ impl PlateStrikesFigure {
             ))?
             .label("measured ∫F dt from contact")
             .legend(line_key(colour));
-        let corner = if y.1.abs() >= y.0.abs() {
-            SeriesLabelPosition::LowerRight
+        // The curve runs from (0, 0) to its end: the corner opposite its end is clear of it.
+        let end = curve.last().map_or(0.0, |p| p.1);
+        let corner = if end >= 0.0 {
+            SeriesLabelPosition::UpperLeft
         } else {
-            SeriesLabelPosition::UpperRight
+            SeriesLabelPosition::LowerLeft
         };
         draw_legend(&mut chart, corner)
     }
