@@ -760,6 +760,12 @@ fn a_shipped_trial_logs_every_plate_sample_and_stays_small() {
         stats.message_count as usize,
         2 * frames + t.analog_samples()
     );
+    let mut json: BTreeMap<String, usize> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        *json.entry(m.channel.topic.clone()).or_default() += m.data.len();
+    }
+    println!("JSON bytes per channel before compression: {json:?}");
     // The C3D holds every analog channel and marker in binary; the log's JSON is compressed.
     assert!(size < 2 * c3d, "{size} bytes against the C3D's {c3d}");
 }
