@@ -769,3 +769,77 @@ fn a_shipped_trial_logs_every_plate_sample_and_stays_small() {
     // The C3D holds every analog channel and marker in binary; the log's JSON is compressed.
     assert!(size < 2 * c3d, "{size} bytes against the C3D's {c3d}");
 }
+
+/// The horizontal direction of travel of a trial: the mean marker's displacement over the trial.
+fn progression(t: &trial::Trial) -> [f64; 3] {
+    let mut d = [0.0; 3];
+    for m in &t.markers {
+        let valid: Vec<[f64; 3]> = m.positions_m.iter().flatten().copied().collect();
+        if let (Some(a), Some(b)) = (valid.first(), valid.last()) {
+            d[0] += b[0] - a[0];
+            d[1] += b[1] - a[1];
+        }
+    }
+    d
+}
+
+#[test]
+fn the_shipped_trials_plate_strikes_draw_with_the_plate_impulse() {
+    for name in ["gait-raw.c3d", "Walk1.c3d"] {
+        let file =
+            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/c3d/")).join(name);
+        let t = trial::read(&file).unwrap();
+        let forward = progression(&t);
+        let norm = forward[0].hypot(forward[1]);
+        let mut traces = Vec::new();
+        for p in 0..t.plates.len() {
+            let s = trial::plate_series(&t, p);
+            let Some(&(contact, _)) = s.contacts(20.0).first() else {
+                continue;
+            };
+            let dt_ms = 1e3 / t.analog_rate_hz;
+            let before = (20.0 / dt_ms).round() as usize;
+            let after = ((60.0 / dt_ms).round() as usize).min(s.force_n.len() - 1 - contact);
+            let samples = contact.saturating_sub(before)..=contact + after;
+            let along = |f: &[f64; 3]| (f[0] * forward[0] + f[1] * forward[1]) / norm;
+            traces.push(PlateStrikeTrace {
+                title: format!("{name}, plate {p}, {:.3} s", t.analog_time_s(contact)),
+                time_ms: samples
+                    .clone()
+                    .map(|k| (k as f64 - contact as f64) * dt_ms)
+                    .collect(),
+                forward_n: samples.clone().map(|k| along(&s.force_n[k])).collect(),
+                vertical_n: samples.clone().map(|k| s.force_n[k][2]).collect(),
+                predictions: Vec::new(),
+            });
+            // Trapezoids from a sample at contact = the left-rectangle sum plus half the change
+            // of force over the window, dt (F(end) − F(0)) / 2: the same impulse two ways.
+            let trace = traces.last().unwrap();
+            let [_, up] = trace.impulse_curves();
+            let from = before.min(contact);
+            let rectangles: f64 = trace.vertical_n[from..trace.vertical_n.len() - 1]
+                .iter()
+                .sum::<f64>()
+                * dt_ms
+                * 1e-3;
+            let end = trace.vertical_n.last().unwrap() - trace.vertical_n[from];
+            let trapezoids = rectangles + 0.5 * end * dt_ms * 1e-3;
+            let measured = up.last().unwrap().1;
+            assert!(
+                (measured - trapezoids).abs() < 1e-9 * trapezoids.abs(),
+                "{name} plate {p}: {measured} vs {trapezoids} N·s"
+            );
+            println!(
+                "{name} plate {p}: up impulse over 1/10/50 ms {:.3} / {:.3} / {:.3} N·s",
+                impulse_at_ms(&up, 1.0).unwrap_or(f64::NAN),
+                impulse_at_ms(&up, 10.0).unwrap_or(f64::NAN),
+                impulse_at_ms(&up, 50.0).unwrap_or(f64::NAN)
+            );
+        }
+        assert_eq!(traces.len(), 2, "{name}: both plates struck");
+        let figure = PlateStrikesFigure::new(&file, traces, WINDOWS_MS.to_vec()).unwrap();
+        let dir = scratch(&format!("trial-shipped-figure-{name}"));
+        let files = heelstrike::figures::render(&figure, &dir).unwrap();
+        assert!(files.iter().all(|f| f.is_file()));
+    }
+}
