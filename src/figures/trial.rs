@@ -16,6 +16,7 @@ use super::stick::equal_aspect;
 use crate::error::{Error, Result};
 use crate::impulse::Law;
 use crate::log::scene::StickFigure;
+use crate::log::trial::figure_points;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -518,24 +519,6 @@ pub struct StrikeFit {
 #[derive(Debug, Clone)]
 pub struct FitsFigure {
     pub fits: Vec<StrikeFit>,
-}
-
-/// The ten points of a figure, sagittal m: trunk top, hip, then knee, ankle, heel and ball of
-/// the right and the left leg.
-pub fn figure_points(f: &StickFigure) -> [[f64; 2]; 10] {
-    let (r, l) = (&f.right, &f.left);
-    [
-        f.trunk_top,
-        f.hip,
-        r.knee,
-        r.ankle,
-        r.heel,
-        r.ball,
-        l.knee,
-        l.ankle,
-        l.heel,
-        l.ball,
-    ]
 }
 
 impl FitsFigure {

@@ -43,7 +43,8 @@ pub const MARKER_DIAMETER_M: f64 = 0.02;
 pub struct SagittalPlane {
     /// The plane's origin in the lab, m (its z is the floor, sagittal up = 0).
     pub origin_m: [f64; 3],
-    /// The progression direction in the lab, horizontal (z = 0), any length > 0.
+    /// The progression direction in the lab: its horizontal part (x, y; z is ignored), any
+    /// length > 0.
     pub forward: [f64; 3],
 }
 
@@ -191,7 +192,9 @@ fn finite<const N: usize>(v: &[f64; N]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-fn figure_points(f: &StickFigure) -> [[f64; 2]; 10] {
+/// The ten points of a figure, sagittal m: trunk top, hip, then knee, ankle, heel and ball of
+/// the right and the left leg.
+pub fn figure_points(f: &StickFigure) -> [[f64; 2]; 10] {
     let (r, l) = (&f.right, &f.left);
     [
         f.trunk_top,
@@ -400,7 +403,7 @@ fn arrow_3d(tail: [f64; 3], vector: [f64; 3], color: Color) -> Option<ArrowPrimi
 const MARKER: Color = Color::rgb8(20, 20, 20);
 const REACTION: Color = Color::rgb8(30, 150, 60);
 
-/// The `/scene` message of frame `i` at time `stamp`.
+/// The `/scene` message of frame `i`, at `t_s` (s).
 fn frame_scene(input: &TrialLogInput, i: usize, t_s: f64) -> Result<SceneUpdate> {
     let stamp = Timestamp::from_ns(log_time_ns(t_s)?);
     let style = SceneStyle::default();
