@@ -728,7 +728,7 @@ fn bad_input_is_an_error_naming_the_field_and_nothing_is_written() {
 fn a_shipped_trial_logs_every_plate_sample_and_stays_small() {
     let file = PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/c3d/gait-raw.c3d"
+        "/gaits/trials/gait-raw.c3d"
     ));
     let t = trial::read(&file).unwrap();
     let frames = t.frames();
@@ -787,7 +787,7 @@ fn progression(t: &trial::Trial) -> [f64; 3] {
 fn the_shipped_trials_plate_strikes_draw_with_the_plate_impulse() {
     for name in ["gait-raw.c3d", "Walk1.c3d"] {
         let file =
-            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/c3d/")).join(name);
+            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/gaits/trials/")).join(name);
         let t = trial::read(&file).unwrap();
         let forward = progression(&t);
         let norm = forward[0].hypot(forward[1]);

@@ -1,4 +1,4 @@
-//! Heel strikes found on the three shipped trials (`../shared/data/c3d/`) and the plates'
+//! Heel strikes found on the three shipped trials (`gaits/trials/`) and the plates'
 //! measured side of each, held against the files' own events (`gait-pig.c3d`: Foot Strike
 //! Left/Right; `Walk1.c3d`: LHS/RHS; `gait-raw.c3d` is the same trial as `gait-pig.c3d`), a
 //! brute-force scan of the samples, and physics (monotone impulses, the weight over a stride).
@@ -13,7 +13,7 @@ use heelstrike::trial::{self, Detection, FootPaths, PlateSeries, StrikeSearch, T
 const FILES: [&str; 3] = ["gait-raw.c3d", "gait-pig.c3d", "Walk1.c3d"];
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/c3d/")).join(name)
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/gaits/trials/")).join(name)
 }
 
 fn load(name: &str) -> (Trial, Vec<PlateSeries>) {
