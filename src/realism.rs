@@ -147,7 +147,7 @@ pub fn agreement(simulated: &[f64], reference: &[f64]) -> Agreement {
 }
 
 /// The shape of the vertical ground reaction force over a stance, mean over stances, body weights.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct GrfShape {
     pub stances: usize,
     /// Largest 10 ms mean in the first half of the stance (the impact transient, the first 20 ms
