@@ -31,6 +31,9 @@ pub const BUILT_IN: [(&str, &str); 6] = [
     ),
 ];
 
+/// The default marker map (`models/markers.toml`, Plug-in-Gait and Helen Hayes names), built in.
+pub const MARKERS: &str = include_str!("../models/markers.toml");
+
 /// Where an input's text came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Source {
