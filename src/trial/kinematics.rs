@@ -3,9 +3,11 @@
 //!
 //! The stages ([`kinematics`]): find the map's markers; low-pass them (zero-lag Butterworth,
 //! [`super::filter`]); take the lab's vertical and the progression from the data; hip centres by
-//! Harrington et al. (2007); knee and ankle centres at the lateral markers (in the sagittal
-//! projection the medial offset to the joint centre, along the joint axis, drops out); project on
-//! the sagittal plane (forward, up); segment angles; clinical angles in the conventions of
+//! Harrington et al. (2007); knee and ankle centres by Davis et al. (1991)'s chord from the
+//! lateral marker and the wand (the medial offset along a joint axis perpendicular to the sagittal
+//! plane would drop out of the projection, but the wand plane is turned with the limb's rotation,
+//! and on `gait-pig.c3d` the offset's sagittal part shifts the knee angle by 4–8°); project on the
+//! sagittal plane (forward, up); segment angles; clinical angles in the conventions of
 //! [`crate::posture`]; medians of the segment lengths.
 
 use std::path::PathBuf;
@@ -30,9 +32,9 @@ const FOOT_FLAT_SPEED: f64 = 0.15;
 pub struct SideKinematics {
     /// Hip joint centre (Harrington 2007), [forward, up] m, filtered.
     pub hip: Vec<Option<Point2>>,
-    /// Knee centre (the lateral knee marker), filtered.
+    /// Knee centre (Davis 1991 chord from the knee marker and thigh wand), filtered.
     pub knee: Vec<Option<Point2>>,
-    /// Ankle centre (the lateral malleolus marker), filtered.
+    /// Ankle centre (Davis 1991 chord from the ankle marker and shank wand), filtered.
     pub ankle: Vec<Option<Point2>>,
     /// Heel: the heel marker, or the fallback's heel point on the sole; filtered.
     pub heel: Vec<Option<Point2>>,
@@ -54,6 +56,10 @@ pub struct SideKinematics {
     /// Pitch of the foot line (heel → toe, or ankle → toe) at foot-flat, deg: the offset taken
     /// off so that a flat foot reads a foot angle of 0.
     pub foot_flat_pitch_deg: f64,
+    /// Hip centre → knee centre, 3-D, m, per frame (rigid: nearly constant).
+    pub thigh_length_m: Vec<Option<f64>>,
+    /// Knee centre → ankle centre, 3-D, m, per frame.
+    pub shank_length_m: Vec<Option<f64>>,
     /// The labels used: knee, ankle, heel (empty if the fallback), toe.
     pub labels: [String; 4],
 }
@@ -63,9 +69,9 @@ pub struct SideKinematics {
 pub struct MeasuredLengths {
     /// Hip-centre midpoint → shoulder midpoint, 3-D; `None` without shoulder markers.
     pub trunk_m: Option<f64>,
-    /// Hip centre → lateral knee marker, 3-D.
+    /// Hip centre → knee centre, 3-D.
     pub thigh_m: Option<f64>,
-    /// Lateral knee → lateral ankle marker, 3-D.
+    /// Knee centre → ankle centre, 3-D.
     pub shank_m: Option<f64>,
     /// Ankle centre → toe marker, sagittal, along the sole (the foot line corrected for pitch).
     pub foot_along_sole_m: Option<f64>,
@@ -306,6 +312,8 @@ struct Pelvis {
     hip_right: Vec<Option<Point3>>,
     /// PSIS midpoint → ASIS midpoint.
     forward: Vec<Option<Point3>>,
+    /// Unit vector left ASIS → right ASIS.
+    right_axis: Vec<Option<Point3>>,
 }
 
 /// Hip joint centres by Harrington et al. (2007, J Biomech 40:595, the regression on pelvis width
@@ -334,6 +342,7 @@ fn pelvis(frames: usize, left: &SidePaths, right: &SidePaths, sacrum: Option<&Pa
         hip_left: vec![None; frames],
         hip_right: vec![None; frames],
         forward: vec![None; frames],
+        right_axis: vec![None; frames],
     };
     for i in 0..frames {
         let (Some((l, r)), Some(back)) = (asis(i), psis_mid(i)) else {
@@ -355,6 +364,7 @@ fn pelvis(frames: usize, left: &SidePaths, right: &SidePaths, sacrum: Option<&Pa
         out.hip_left[i] = Some(centre(-z));
         out.hip_right[i] = Some(centre(z));
         out.forward[i] = Some(v);
+        out.right_axis[i] = Some(right_axis);
     }
     out
 }
@@ -381,6 +391,30 @@ fn chord(proximal: Point3, wand: Point3, lateral: Point3, offset: f64) -> Option
     ))
 }
 
+/// A wand is taken only if it is lateral: the median angle between the direction from the
+/// segment's axis to the wand and the pelvis's lateral axis is below this, deg (a marker on the
+/// front of the shank, as `Walk1.c3d`'s `RSHA`, would turn the chord's plane by ~90°).
+const WAND_LATERAL_DEG: f64 = 45.0;
+
+/// The median angle (deg) between the direction from the axis proximal → lateral to the wand and
+/// the side's lateral direction (`outward` × the pelvis's right axis).
+fn wand_angle(
+    proximal: &[Option<Point3>],
+    wand: &Paths,
+    lateral: &Paths,
+    right_axis: &[Option<Point3>],
+    outward: f64,
+) -> Option<f64> {
+    let angle = |i: usize| -> Option<f64> {
+        let along = unit(sub(proximal[i]?, lateral.smooth[i]?))?;
+        let w = sub(wand.smooth[i]?, lateral.smooth[i]?);
+        let across = unit(add_scaled(w, along, -dot(w, along)))?;
+        let cos = outward * dot(across, right_axis[i]?);
+        Some(cos.clamp(-1.0, 1.0).acos().to_degrees())
+    };
+    median((0..proximal.len()).filter_map(angle).collect())
+}
+
 /// Replaces the lateral knee and ankle markers by the knee and ankle centres (Davis 1991 chord,
 /// [`chord`]): knee from the hip centre, thigh wand and knee marker at (knee width + marker
 /// diameter) / 2; ankle from the knee centre, shank wand and ankle marker likewise. The filtered
@@ -388,16 +422,28 @@ fn chord(proximal: Point3, wand: Point3, lateral: Point3, offset: f64) -> Option
 /// moved by the filtered offset. Without a wand the centre is the lateral marker (reported).
 fn joint_centres(
     sp: &mut SidePaths,
-    hip3: &[Option<Point3>],
+    pelvis: &Pelvis,
     map: &MarkerMap,
     side: Side,
     fallbacks: &mut Vec<String>,
 ) {
+    let (hip3, outward) = match side {
+        Side::Left => (&pelvis.hip_left, -1.0),
+        Side::Right => (&pelvis.hip_right, 1.0),
+    };
     let w = map.widths;
     let knee_offset = (w.knee_width_m + w.marker_diameter_m) / 2.0;
     let ankle_offset = (w.ankle_width_m + w.marker_diameter_m) / 2.0;
     let centre = |proximal: &[Option<Point3>], wand: Option<&Paths>, lateral: &Paths, offset| {
-        let wand = wand?;
+        let wand = wand.ok_or("no wand marker with data".to_string())?;
+        let angle = wand_angle(proximal, wand, lateral, &pelvis.right_axis, outward)
+            .ok_or("no frame with the wand and the joint's markers".to_string())?;
+        if angle > WAND_LATERAL_DEG {
+            return Err(format!(
+                "its wand marker lies {angle:.0}° from lateral (median over the trial), not a \
+                 lateral wand"
+            ));
+        }
         let smooth: Vec<Option<Point3>> = (0..lateral.smooth.len())
             .map(|i| chord(proximal[i]?, wand.smooth[i]?, lateral.smooth[i]?, offset))
             .collect();
@@ -407,19 +453,21 @@ fn joint_centres(
                 Some(add_scaled(lateral.raw[i]?, moved, 1.0))
             })
             .collect();
-        Some(Paths { raw, smooth })
+        Ok(Paths { raw, smooth })
     };
     let name = side_name(side);
     match centre(hip3, sp.thigh.as_ref(), &sp.knee, knee_offset) {
-        Some(knee) => sp.knee = knee,
-        None => fallbacks.push(format!(
-            "{name} knee: no thigh wand marker with data; the knee centre is the lateral knee              marker (its medial offset drops out of the sagittal projection only if it is              perpendicular to the plane)"
+        Ok(knee) => sp.knee = knee,
+        Err(why) => fallbacks.push(format!(
+            "{name} knee: {why}; the knee centre is the lateral knee marker (its medial offset \
+             drops out of the sagittal projection only as far as it is perpendicular to it)"
         )),
     }
-    match centre(&sp.knee.smooth.clone(), sp.shank.as_ref(), &sp.ankle, ankle_offset) {
-        Some(ankle) => sp.ankle = ankle,
-        None => fallbacks.push(format!(
-            "{name} ankle: no shank wand marker with data; the ankle centre is the lateral              ankle marker"
+    let knee_centre = sp.knee.smooth.clone();
+    match centre(&knee_centre, sp.shank.as_ref(), &sp.ankle, ankle_offset) {
+        Ok(ankle) => sp.ankle = ankle,
+        Err(why) => fallbacks.push(format!(
+            "{name} ankle: {why}; the ankle centre is the lateral ankle marker"
         )),
     }
 }
@@ -703,6 +751,12 @@ fn fit_side(
     let thigh = |i: usize| Some(from_down(hip[i]?, knee[i]?));
     let shank = |i: usize| Some(from_down(knee[i]?, ankle[i]?));
     let angle = |f: &dyn Fn(usize) -> Option<f64>| (0..n).map(|i| deg(f(i))).collect();
+    let thigh_length_m: Vec<Option<f64>> = (0..n)
+        .map(|i| Some(norm(sub(sp.knee.smooth[i]?, hip3[i]?))))
+        .collect();
+    let shank_length_m: Vec<Option<f64>> = (0..n)
+        .map(|i| Some(norm(sub(sp.ankle.smooth[i]?, sp.knee.smooth[i]?))))
+        .collect();
     let side = SideKinematics {
         hip_deg: angle(&|i| Some(thigh(i)? - trunk.trunk[i]?)),
         hip_to_pelvis_deg: angle(&|i| Some(thigh(i)? - trunk.pelvis[i]?)),
@@ -716,14 +770,12 @@ fn fit_side(
         hip,
         knee,
         ankle,
+        thigh_length_m,
+        shank_length_m,
         labels,
     };
-    let thigh_m = (0..n)
-        .filter_map(|i| Some(norm(sub(sp.knee.smooth[i]?, hip3[i]?))))
-        .collect();
-    let shank_m = (0..n)
-        .filter_map(|i| Some(norm(sub(sp.ankle.smooth[i]?, sp.knee.smooth[i]?))))
-        .collect();
+    let thigh_m = side.thigh_length_m.iter().flatten().copied().collect();
+    let shank_m = side.shank_length_m.iter().flatten().copied().collect();
     (side, foot, thigh_m, shank_m)
 }
 
@@ -764,14 +816,8 @@ pub fn kinematics(trial: &Trial, map: &MarkerMap, cutoff_hz: f64) -> Result<Kine
     let sagittal = Sagittal { forward, up };
     let pelvis = pelvis(trial.frames(), &left, &right, sacrum.as_ref());
     let mut fallbacks = Vec::new();
-    joint_centres(&mut left, &pelvis.hip_left, map, Side::Left, &mut fallbacks);
-    joint_centres(
-        &mut right,
-        &pelvis.hip_right,
-        map,
-        Side::Right,
-        &mut fallbacks,
-    );
+    joint_centres(&mut left, &pelvis, map, Side::Left, &mut fallbacks);
+    joint_centres(&mut right, &pelvis, map, Side::Right, &mut fallbacks);
     let trunk = fit_trunk(
         sagittal,
         &pelvis,
