@@ -383,3 +383,19 @@ fn builtin_map_is_the_file() {
     assert_eq!(map.left.toe, MarkerMap::builtin().left.toe);
     assert!(MarkerMap::load(Path::new("no/such/map.toml")).is_err());
 }
+
+/// Where a marker is missing at the frame asked for, the posture's error names the angle, the
+/// frame and the marker (`gait-raw.c3d` loses its knee markers near the end).
+#[test]
+fn missing_marker_at_a_frame_is_named() {
+    let (_, k) = load("gait-raw.c3d");
+    let frame = (0..k.frames())
+        .rev()
+        .find(|&i| k.right.knee[i].is_none())
+        .expect("a frame without the right knee");
+    let err = k
+        .posture_at(frame as f64 / k.rate_hz, Side::Right)
+        .unwrap_err();
+    assert!(err.contains(&format!("frame {frame}")), "{err}");
+    assert!(err.contains("knee"), "{err}");
+}

@@ -73,10 +73,11 @@ pub struct Widths {
     /// Marker diameter, m (default 0.014, the common Plug-in-Gait marker). The heel marker's
     /// centre sits one radius behind the heel.
     pub marker_diameter_m: f64,
-    /// Knee width (across the femoral epicondyles), m (default 0.10, about the adult mean).
+    /// Knee width (across the femoral epicondyles), m (default 0.10: a round adult value, to be
+    /// replaced by the subject's measurement).
     #[serde(default = "default_knee_width")]
     pub knee_width_m: f64,
-    /// Ankle width (across the malleoli), m (default 0.07, about the adult mean).
+    /// Ankle width (across the malleoli), m (default 0.07: a round adult value, as the knee's).
     #[serde(default = "default_ankle_width")]
     pub ankle_width_m: f64,
 }
