@@ -96,7 +96,8 @@ pub struct Kinematics {
     pub filter: Filter,
     /// Marker frames per second.
     pub rate_hz: f64,
-    /// Unit lab vector of progression (horizontal, first → last pelvis position).
+    /// Unit lab vector of progression (horizontal, from the first to the last frame's ASIS
+    /// midpoint).
     pub progression: Point3,
     /// Unit lab vector up (from the data: the lab axis nearest the ankle → pelvis direction).
     pub vertical: Point3,
@@ -157,7 +158,7 @@ fn cross(a: Point3, b: Point3) -> Point3 {
 }
 
 /// Median of the values (NaN-free by construction); `None` if empty.
-pub fn median(mut values: Vec<f64>) -> Option<f64> {
+fn median(mut values: Vec<f64>) -> Option<f64> {
     if values.is_empty() {
         return None;
     }
