@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use std::path::{Component, Path, PathBuf};
 
 /// The default inputs, by path relative to the repository root, with their text as built.
-pub const BUILT_IN: [(&str, &str); 6] = [
+pub const BUILT_IN: [(&str, &str); 7] = [
     ("models/so2008.toml", include_str!("../models/so2008.toml")),
     (
         "gaits/paper_ground.toml",
@@ -29,6 +29,7 @@ pub const BUILT_IN: [(&str, &str); 6] = [
         "gaits/reference/winter_normal_gait.csv",
         include_str!("../gaits/reference/winter_normal_gait.csv"),
     ),
+    ("models/markers.toml", MARKERS),
 ];
 
 /// The shipped gait trials (binary C3D files), by path relative to the repository root.
@@ -46,6 +47,8 @@ pub const BUILT_IN_TRIALS: [(&str, &[u8]); 3] = [
         include_bytes!("../gaits/trials/Walk1.c3d"),
     ),
 ];
+/// The default marker map (`models/markers.toml`, Plug-in-Gait and Helen Hayes names), built in.
+pub const MARKERS: &str = include_str!("../models/markers.toml");
 
 /// Where an input's text came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
