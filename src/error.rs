@@ -31,6 +31,13 @@ pub enum Error {
         value: String,
         reason: String,
     },
+    /// A motion-capture trial that cannot be analysed: what is missing or wrong in it.
+    #[error("{file}: {what}: {reason}")]
+    Trial {
+        file: PathBuf,
+        what: String,
+        reason: String,
+    },
     /// A posture that cannot be put on the surface as asked.
     #[error("{file}: posture: {reason}")]
     Posture { file: PathBuf, reason: String },

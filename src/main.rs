@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use heelstrike::error::Result;
 use heelstrike::jobs::paper::{self, PaperOptions};
 use heelstrike::jobs::sweep::{self, SweepOptions};
+use heelstrike::jobs::trial::{self, TrialOptions};
 use heelstrike::jobs::{
     CrosscheckOptions, FiguresOptions, ImpulseOptions, MergeOptions, WinterModelOptions,
 };
@@ -50,6 +51,10 @@ enum Command {
     },
     /// Joins the summaries of sweep folders (shards of one grid) into one.
     Merge(MergeOptions),
+    /// A motion-capture trial (C3D): every heel strike found (plates, events, markers), the
+    /// closed form at each from the subject's measured posture and heel velocity, held against
+    /// the force plate's measured impulse (docs/trials.md).
+    Trial(TrialOptions),
 }
 
 fn main() -> ExitCode {
@@ -76,5 +81,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Paper(o) => paper::run(&o),
         Command::Sweep { options, step } => sweep::run(&options, step.settings()?),
         Command::Merge(o) => heelstrike::jobs::merge(&o),
+        Command::Trial(o) => trial::run(&o),
     }
 }

@@ -786,8 +786,7 @@ fn progression(t: &trial::Trial) -> [f64; 3] {
 #[test]
 fn the_shipped_trials_plate_strikes_draw_with_the_plate_impulse() {
     for name in ["gait-raw.c3d", "Walk1.c3d"] {
-        let file =
-            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/gaits/trials/")).join(name);
+        let file = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/gaits/trials/")).join(name);
         let t = trial::read(&file).unwrap();
         let forward = progression(&t);
         let norm = forward[0].hypot(forward[1]);

@@ -22,8 +22,17 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// The measured windows after contact, ms: the paper's 1 ms force × 1 ms and longer ones.
-pub const WINDOWS_MS: [f64; 5] = [1.0, 5.0, 10.0, 20.0, 50.0];
+/// The measured windows after contact, ms ([`crate::trial::WINDOWS_MS`], the one list).
+pub const WINDOWS_MS: [f64; 5] = {
+    let w = crate::trial::WINDOWS_MS;
+    [
+        w[0] as f64,
+        w[1] as f64,
+        w[2] as f64,
+        w[3] as f64,
+        w[4] as f64,
+    ]
+};
 
 /// One law's closed-form heel impulse at a strike.
 #[derive(Debug, Clone, Copy, PartialEq)]

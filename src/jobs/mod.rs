@@ -10,6 +10,7 @@
 
 pub mod paper;
 pub mod sweep;
+pub mod trial;
 
 use crate::crosscheck::{CrossCheckOptions, crosscheck_table};
 use crate::engine::SupportHold;

@@ -13,8 +13,13 @@
 //!   into one strike per foot contact ([`find_strikes`]);
 //! - [`measured`]: a plate strike's impulses over 1–50 ms, transient and loading rate
 //!   ([`measure`]), and the body mass from the plates;
+//! - [`report`]: a trial's strikes analysed ([`report::analyse`]: the subject's body, the closed
+//!   form at each strike, the measured side), the `trial.json` contract;
+//! - [`table`]: measured against predicted heel impulses, as a table and a CSV;
+//! - [`beside`]: the trials' heel strikes beside the simulated walks' (the main job's table);
 //! - `params`: the few parameters read directly from the file's parameter section.
 
+pub mod beside;
 pub mod c3d;
 pub mod filter;
 pub mod kinematics;
@@ -22,7 +27,10 @@ pub mod markers;
 pub mod measured;
 mod params;
 pub mod plates;
+pub mod render;
+pub mod report;
 pub mod strikes;
+pub mod table;
 
 pub use c3d::{Event, Marker, Plate, PlateKind, Trial, read};
 pub use filter::{Filter, LowPass};
