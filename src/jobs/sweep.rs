@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use crate::scenario::SurfaceKind;
 use crate::sim::setup::StepSettings;
 use crate::sweep::manifest::{Manifest, Superseded, remove_replaced, set_aside};
+use crate::sweep::trial::TrialRunner;
 use crate::sweep::walking::WalkRunner;
 use crate::sweep::{
     ClosedFormRunner, Progress, RunSpec, Runner, Shard, SweepGrid, SweepReport, run_sweep,
@@ -22,6 +23,8 @@ pub enum RunnerKind {
     Walk,
     /// The closed-form analysis of one heel strike.
     ClosedForm,
+    /// A motion-capture trial (`--trials`), analysed as `heelstrike trial` does.
+    Trial,
 }
 
 /// Options of `heelstrike sweep` (the step preset comes apart, as a [`StepSettings`]).
@@ -95,6 +98,20 @@ pub struct SweepOptions {
     /// `--runner walk`: do not write each run's MCAP log (`run.mcap`).
     #[arg(long)]
     pub no_mcap: bool,
+    /// `--runner trial`: the C3D files, one run each (e.g. `--trials data/*.c3d`).
+    #[arg(long, num_args = 1..)]
+    pub trials: Vec<PathBuf>,
+    /// `--runner trial`: marker map (default: Plug-in-Gait and Helen Hayes names).
+    #[arg(long)]
+    pub markers: Option<PathBuf>,
+    /// `--runner trial`: heel friction coefficient of the closed form, in [0, 10].
+    #[arg(long, default_value_t = 0.8, allow_negative_numbers = true,
+          value_parser = crate::input::friction_arg)]
+    pub friction: f64,
+    /// `--runner trial`: cut-off of the markers' zero-lag low-pass, Hz, in [0.5, 50].
+    #[arg(long, default_value_t = crate::trial::filter::DEFAULT_CUTOFF_HZ,
+          allow_negative_numbers = true, value_parser = crate::input::cutoff_arg)]
+    pub cutoff: f64,
     /// Move a folder of the same grid left by another version or other inputs aside to
     /// `<out>.superseded-<k>` and keep it (default: replace it once the new runs have finished).
     #[arg(long)]
@@ -112,6 +129,16 @@ impl SweepOptions {
     /// The grid of these options (not yet validated: [`SweepGrid::validate`]); a bad surface
     /// name is an error naming the argument and the value.
     pub fn grid(&self) -> Result<SweepGrid> {
+        if self.runner == RunnerKind::Trial {
+            return self.trial_grid();
+        }
+        if let Some(t) = self.trials.first() {
+            return Err(Error::Argument {
+                argument: "trials".into(),
+                value: t.display().to_string(),
+                reason: "trials are swept with `--runner trial`".into(),
+            });
+        }
         let surfaces = self
             .surfaces
             .iter()
@@ -133,6 +160,26 @@ impl SweepOptions {
             trials: Vec::new(),
         };
         Ok(grid)
+    }
+
+    /// The grid of `--runner trial`: the trials and restitutions (speeds, surfaces and belt
+    /// masses are the trials' own).
+    fn trial_grid(&self) -> Result<SweepGrid> {
+        if self.trials.is_empty() {
+            return Err(Error::Argument {
+                argument: "trials".into(),
+                value: "(none)".into(),
+                reason: "`--runner trial` needs the C3D files, e.g. --trials data/*.c3d".into(),
+            });
+        }
+        Ok(SweepGrid {
+            speeds_m_per_s: Vec::new(),
+            surfaces: vec![SurfaceKind::Ground],
+            belt_masses_kg: Vec::new(),
+            restitutions: self.restitution.clone(),
+            duration_s: self.duration,
+            trials: self.trials.clone(),
+        })
     }
 }
 
@@ -158,6 +205,14 @@ pub fn run(o: &SweepOptions, step: StepSettings) -> Result<()> {
             let runner = WalkRunner::new(&o.gait, &o.model)
                 .with_step(step)
                 .with_mcap(!o.no_mcap);
+            sweep_into(o, &grid, &runner, jobs, shard)?
+        }
+        RunnerKind::Trial => {
+            let outputs = crate::jobs::trial::TrialOutputs {
+                mcap: !o.no_mcap,
+                figures: true,
+            };
+            let runner = TrialRunner::new(o.markers.as_deref(), o.friction, o.cutoff, outputs)?;
             sweep_into(o, &grid, &runner, jobs, shard)?
         }
     };

@@ -13,9 +13,7 @@
 
 use super::{check_out_folder, write_json, write_text};
 use crate::error::{Error, Result};
-use crate::model::Model;
 use crate::scenario::GROUND_RESTITUTION;
-use crate::trial::markers::MarkerMap;
 use crate::trial::report::{TrialAnalysis, TrialSettings, analyse};
 use crate::trial::table::{comparison_csv, comparison_table};
 use std::path::{Path, PathBuf};
@@ -60,23 +58,22 @@ pub struct TrialOptions {
 impl TrialOptions {
     /// The settings of the analysis: every input file read and checked here.
     pub fn settings(&self) -> Result<TrialSettings> {
-        let markers = match &self.markers {
-            Some(file) => MarkerMap::load(file)?,
-            None => MarkerMap::builtin(),
-        };
-        let model = match &self.model {
-            Some(file) => Some((file.clone(), Model::load(file)?)),
-            None => None,
-        };
-        Ok(TrialSettings {
-            markers,
-            mass_kg: self.mass,
-            model,
-            restitution: self.restitution,
-            friction: self.friction,
-            cutoff_hz: self.cutoff,
-            threshold_n: crate::trial::strikes::CONTACT_THRESHOLD_N,
-        })
+        TrialSettings::load(
+            self.markers.as_deref(),
+            self.model.as_deref(),
+            self.mass,
+            self.restitution,
+            self.friction,
+            self.cutoff,
+        )
+    }
+
+    /// Which optional files to write.
+    pub fn outputs(&self) -> TrialOutputs {
+        TrialOutputs {
+            mcap: !self.no_mcap,
+            figures: !self.no_figures,
+        }
     }
 
     /// The output folder.
@@ -94,14 +91,23 @@ pub fn run(o: &TrialOptions) -> Result<()> {
     check_out_folder("out", &out)?;
     let settings = o.settings()?;
     let analysis = analyse(&o.file, &settings)?;
-    let table = write_trial(&analysis, &out, o)?;
+    let table = write_trial(&analysis, &out, o.outputs())?;
     print!("{table}");
     eprintln!("wrote {}", out.display());
     Ok(())
 }
 
+/// Which of a trial's optional files are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TrialOutputs {
+    /// `trial.mcap`.
+    pub mcap: bool,
+    /// `figures/`.
+    pub figures: bool,
+}
+
 /// Writes every file of one analysed trial into `out`; the comparison table's text.
-pub fn write_trial(a: &TrialAnalysis, out: &Path, o: &TrialOptions) -> Result<String> {
+pub fn write_trial(a: &TrialAnalysis, out: &Path, o: TrialOutputs) -> Result<String> {
     std::fs::create_dir_all(out).map_err(|source| Error::Write {
         file: out.to_path_buf(),
         source,
@@ -124,10 +130,10 @@ pub fn write_trial(a: &TrialAnalysis, out: &Path, o: &TrialOptions) -> Result<St
         &out.join("model.toml"),
         &format!("# {}\n{model}", a.report.subject.model),
     )?;
-    if !o.no_mcap {
+    if o.mcap {
         crate::trial::render::write_log(a, &out.join("trial.mcap"))?;
     }
-    if !o.no_figures {
+    if o.figures {
         crate::trial::render::draw_figures(a, &out.join("figures"))?;
     }
     Ok(table)

@@ -47,7 +47,8 @@ pub struct RunSpec {
     pub restitution: f64,
     /// Simulated time, s.
     pub duration_s: f64,
-    /// The trial (C3D file) of a trial run; its speed is measured, so `speed_m_per_s` is NaN.
+    /// The trial (C3D file) of a trial run; its speed and length are measured (the outcome's),
+    /// so `speed_m_per_s` and `duration_s` are NaN here.
     pub trial: Option<PathBuf>,
 }
 
@@ -274,7 +275,7 @@ impl SweepGrid {
                     surface: Surface::Ground,
                     speed_m_per_s: f64::NAN,
                     restitution: e,
-                    duration_s: self.duration_s,
+                    duration_s: f64::NAN,
                     trial: Some(trial.clone()),
                 });
             }

@@ -12,7 +12,8 @@
 //! - [`run`]: [`run_sweep`], with resume;
 //! - [`mod@merge`]: [`merge()`], joining shard folders;
 //! - [`closed_form`]: [`ClosedFormRunner`], one closed-form heel strike per run;
-//! - [`walking`]: [`walking::WalkRunner`], one walk per run.
+//! - [`walking`]: [`walking::WalkRunner`], one walk per run;
+//! - [`trial`]: [`trial::TrialRunner`], one motion-capture trial per run.
 //!
 //! `docs/sweeps.md` describes the folder layout, the columns and running on a cluster.
 
@@ -27,6 +28,7 @@ pub mod run;
 pub mod runner;
 pub mod shard;
 pub mod table;
+pub mod trial;
 pub mod walking;
 
 pub use closed_form::ClosedFormRunner;
@@ -35,5 +37,5 @@ pub use merge::{MergeReport, merge};
 pub use progress::Progress;
 pub use row::{RowStatus, SummaryRow, columns};
 pub use run::{SweepReport, run_sweep};
-pub use runner::{LawSummary, RunOutcome, RunStatus, Runner, Stat};
+pub use runner::{LawSummary, MeasuredRun, RunOutcome, RunStatus, Runner, Stat};
 pub use shard::Shard;

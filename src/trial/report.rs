@@ -39,6 +39,37 @@ pub struct TrialSettings {
     pub threshold_n: f64,
 }
 
+impl TrialSettings {
+    /// Reads and checks the inputs (the marker map, a model file; `None`: the built-in map, the
+    /// Winter body of the measured lengths) with the contact threshold of the strike search.
+    pub fn load(
+        markers: Option<&Path>,
+        model: Option<&Path>,
+        mass_kg: Option<f64>,
+        restitution: f64,
+        friction: f64,
+        cutoff_hz: f64,
+    ) -> Result<TrialSettings> {
+        let markers = match markers {
+            Some(file) => MarkerMap::load(file)?,
+            None => MarkerMap::builtin(),
+        };
+        let model = match model {
+            Some(file) => Some((file.to_path_buf(), Model::load(file)?)),
+            None => None,
+        };
+        Ok(TrialSettings {
+            markers,
+            mass_kg,
+            model,
+            restitution,
+            friction,
+            cutoff_hz,
+            threshold_n: super::strikes::CONTACT_THRESHOLD_N,
+        })
+    }
+}
+
 /// Where the subject's mass came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -148,9 +179,15 @@ impl TrialAnalysis {
     }
 }
 
-/// Analyses `file` with `settings`.
+/// Reads `file` and analyses it with `settings`.
 pub fn analyse(file: &Path, settings: &TrialSettings) -> Result<TrialAnalysis> {
-    let trial = super::read(file)?;
+    analyse_trial(super::read(file)?, settings)
+}
+
+/// Analyses a trial already read (its `file` names it in messages).
+pub fn analyse_trial(trial: Trial, settings: &TrialSettings) -> Result<TrialAnalysis> {
+    let file = trial.file.clone();
+    let file = file.as_path();
     if trial.plates.is_empty() {
         return Err(trial_error(
             file,
@@ -241,6 +278,13 @@ fn analyse_strike(
     let v = kin
         .heel_velocity_at(strike.foot, strike.time_s)
         .ok_or("no heel velocity: the heel path has a gap in the two frames before contact")?;
+    if v[1] >= 0.0 {
+        return Err(format!(
+            "the heel is not coming down before contact (up velocity {:+.3} m/s over the two \
+             frames before): no impact for the closed form",
+            v[1]
+        ));
+    }
     let heel_velocity = Vector2::new(v[0], v[1]);
     let closed = |restitution: f64| {
         let s = crate::sim::strike::Strike {
@@ -349,14 +393,16 @@ fn body_lengths(m: &super::MeasuredLengths, file: &Path) -> Result<(BodyLengths,
     let thigh_m = need(m.thigh_m, "lengths.thigh_m")?;
     let shank_m = need(m.shank_m, "lengths.shank_m")?;
     let mut assumed = m.assumed.clone();
-    let ankle_guess = |h: f64| 0.039 * h;
-    // Winter: hip height 0.530 H = thigh + shank + 0.039 H.
-    let height_m = (thigh_m + shank_m) / (0.530 - 0.039);
+    // Winter: hip height 0.530 H = thigh + shank + ankle height (0.039 H where not measured).
+    let height_m = match m.ankle_height_m {
+        Some(ankle) => (thigh_m + shank_m + ankle) / 0.530,
+        None => (thigh_m + shank_m) / (0.530 - 0.039),
+    };
     let table = BodyLengths::winter(height_m);
     let mut pick = |v: Option<f64>, winter: f64, name: &str| {
         v.unwrap_or_else(|| {
             assumed.push(format!(
-                "{name}: not measured; Winter's {winter:.3} m for the height the legs give                  ({height_m:.3} m)"
+                "{name}: not measured; Winter's {winter:.3} m for the height the legs give ({height_m:.3} m)"
             ));
             winter
         })
@@ -366,7 +412,7 @@ fn body_lengths(m: &super::MeasuredLengths, file: &Path) -> Result<(BodyLengths,
         thigh_m,
         shank_m,
         foot_m: pick(m.ankle_to_ball_m, table.foot_m, "foot_m"),
-        ankle_height_m: pick(m.ankle_height_m, ankle_guess(height_m), "ankle_height_m"),
+        ankle_height_m: pick(m.ankle_height_m, table.ankle_height_m, "ankle_height_m"),
         heel_behind_ankle_m: pick(
             m.heel_behind_ankle_m,
             table.heel_behind_ankle_m,
