@@ -50,6 +50,13 @@ pub const BUILT_IN_TRIALS: [(&str, &[u8]); 3] = [
 /// The default marker map (`models/markers.toml`, Plug-in-Gait and Helen Hayes names), built in.
 pub const MARKERS: &str = include_str!("../models/markers.toml");
 
+/// The shipped trials' paths (the main job's default `--trials`).
+pub const SHIPPED_TRIALS: [&str; 3] = [
+    BUILT_IN_TRIALS[0].0,
+    BUILT_IN_TRIALS[1].0,
+    BUILT_IN_TRIALS[2].0,
+];
+
 /// Where an input's text came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Source {

@@ -3,7 +3,9 @@
 //!
 //! Writes into `out`: `closed_form_comparison.txt`, `closed_form_ground.json`,
 //! `closed_form_treadmill.json`, `walking_comparison.txt`, `walking/` (a sweep folder,
-//! [`crate::sweep::paper`]) and `figures/`.
+//! [`crate::sweep::paper`]), `figures/`, and the shipped trials: `trials/<name>/` (as
+//! `heelstrike trial` writes them) and `trials_vs_walks.txt` (their heel strikes beside the
+//! simulated walks').
 
 use super::{available_jobs, write_json, write_text};
 use crate::error::{Error, Result};
@@ -15,6 +17,7 @@ use crate::scenario::Scenario;
 use crate::sweep::SweepReport;
 use crate::sweep::manifest::Superseded;
 use crate::sweep::paper::{paper_grid, walking_comparison};
+use crate::sweep::run::run_folder;
 use crate::sweep::runner::Runner;
 use crate::sweep::walking::WalkRunner;
 use std::path::PathBuf;
@@ -34,6 +37,10 @@ pub struct PaperOptions {
     /// Body model of the walks.
     #[arg(long, default_value = "models/so2008.toml")]
     pub model: PathBuf,
+    /// Motion-capture trials whose heel strikes are set beside the simulated walks' (the
+    /// shipped ones are built in).
+    #[arg(long, num_args = 1.., default_values = crate::builtin::SHIPPED_TRIALS)]
+    pub trials: Vec<PathBuf>,
     /// Output folder.
     #[arg(long, default_value = "output/paper")]
     pub out: PathBuf,
@@ -61,19 +68,74 @@ pub fn run(o: &PaperOptions) -> Result<()> {
     WalkRunner::new(&o.gait, &o.model).check(&paper_grid().runs()?)?;
     closed_form(o, &ground, &treadmill)?;
     let report = walks(o)?;
+    let trials_failed = trials_beside_walks(o)?;
     eprintln!("wrote {}", o.out.display());
-    if report.failed.is_empty() {
+    if report.failed.is_empty() && trials_failed.is_empty() {
         return Ok(());
     }
-    for (id, message) in &report.failed {
+    for (id, message) in report.failed.iter().chain(&trials_failed) {
         eprintln!("  failed {id}: {message}");
     }
     Err(Error::RunsFailed {
-        failed: report.failed.len(),
-        runs: report.runs,
+        failed: report.failed.len() + trials_failed.len(),
+        runs: report.runs + o.trials.len(),
         summary: o.out.join("walking").join(crate::sweep::table::SUMMARY_CSV),
     })
 }
+
+/// The trials analysed into `<out>/trials/<stem>/` and their heel strikes beside the simulated
+/// ground walk nearest each trial's speed (`trials_vs_walks.txt`); the trials that failed, with
+/// their messages (the others go on).
+fn trials_beside_walks(o: &PaperOptions) -> Result<Vec<(String, String)>> {
+    use crate::trial::beside::{beside_table, trial_facts, walk_facts};
+    let settings = crate::trial::report::TrialSettings::load(
+        None,
+        None,
+        None,
+        crate::scenario::GROUND_RESTITUTION,
+        TRIAL_FRICTION,
+        crate::trial::filter::DEFAULT_CUTOFF_HZ,
+    )?;
+    let outputs = super::trial::TrialOutputs {
+        mcap: true,
+        figures: true,
+    };
+    let ground_walks: Vec<(f64, PathBuf)> = paper_grid()
+        .runs()?
+        .into_iter()
+        .filter(|r| r.surface == crate::scenario::Surface::Ground)
+        .map(|r| (r.speed_m_per_s, run_folder(&o.out.join("walking"), &r.id)))
+        .collect();
+    let (mut rows, mut failed) = (Vec::new(), Vec::new());
+    for file in &o.trials {
+        let stem = file.file_stem().unwrap_or_default().to_string_lossy().into_owned();
+        let analysed = crate::trial::report::analyse(file, &settings).and_then(|a| {
+            super::trial::write_trial(&a, &o.out.join("trials").join(&stem), outputs)?;
+            Ok(a)
+        });
+        let a = match analysed {
+            Ok(a) => a,
+            Err(e) => {
+                failed.push((file.display().to_string(), e.to_string()));
+                continue;
+            }
+        };
+        let facts = trial_facts(&a);
+        let nearest = facts.speed_m_per_s.and_then(|v| {
+            ground_walks
+                .iter()
+                .min_by(|a, b| (a.0 - v).abs().total_cmp(&(b.0 - v).abs()))
+        });
+        rows.push((facts, nearest.and_then(|(_, dir)| walk_facts(dir).ok())));
+    }
+    let table = beside_table(&rows);
+    print!("\n{table}");
+    write_text(&o.out.join("trials_vs_walks.txt"), &table)?;
+    Ok(failed)
+}
+
+/// Heel friction of the closed form at the trials' strikes (the paper scenarios' 0.8).
+const TRIAL_FRICTION: f64 = 0.8;
 
 /// The closed-form comparison: its table, both analyses and the closed-form figures.
 fn closed_form(o: &PaperOptions, ground: &Scenario, treadmill: &Scenario) -> Result<()> {
