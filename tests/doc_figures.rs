@@ -13,7 +13,11 @@ use heelstrike::sweep::paper::walking_comparison;
 use std::path::{Path, PathBuf};
 
 /// The documents that cite figures, with the fewest citations each must hold.
-const DOCUMENTS: [(&str, usize); 2] = [("docs/figures.md", 40), ("README.md", 3)];
+const DOCUMENTS: [(&str, usize); 3] = [
+    ("docs/figures.md", 40),
+    ("README.md", 3),
+    ("docs/trials.md", 20),
+];
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("heelstrike_{name}_{}", std::process::id()));
@@ -37,7 +41,36 @@ fn regenerate(out: &Path) -> FiguresJson {
         .expect("the main job's walks");
     let weight = body_weight_n(&Model::load(model).expect("model"));
     walk_figures(&walking, weight, &figures).expect("walk figures");
-    numbers::read(&figures).expect("figures.json")
+    let mut all = numbers::read(&figures).expect("figures.json");
+    all.extend(trial_numbers(&out.join("trials")));
+    all
+}
+
+/// The shipped trials' figures' numbers as the main job makes them (`trials/<name>/figures/`),
+/// each figure's stem prefixed by the trial's name with `-` as `_` (`gait_pig_trial_summary`).
+fn trial_numbers(out: &Path) -> FiguresJson {
+    use heelstrike::jobs::trial::{TrialOutputs, write_trial};
+    use heelstrike::trial::report::{TrialSettings, analyse};
+    let settings = TrialSettings::defaults().expect("settings");
+    let mut all = FiguresJson::new();
+    for file in heelstrike::builtin::SHIPPED_TRIALS {
+        let stem = Path::new(file)
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .replace('-', "_");
+        let dir = out.join(&stem);
+        let analysis = analyse(Path::new(file), &settings).expect("a shipped trial");
+        let outputs = TrialOutputs {
+            mcap: false,
+            figures: true,
+        };
+        write_trial(&analysis, &dir, outputs).expect("the trial's files");
+        for (figure, n) in numbers::read(&dir.join("figures")).expect("figures.json") {
+            all.insert(format!("{stem}_{figure}"), n);
+        }
+    }
+    all
 }
 
 #[test]

@@ -88,14 +88,7 @@ pub fn run(o: &PaperOptions) -> Result<()> {
 /// their messages (the others go on).
 fn trials_beside_walks(o: &PaperOptions) -> Result<Vec<(String, String)>> {
     use crate::trial::beside::{beside_table, trial_facts, walk_facts};
-    let settings = crate::trial::report::TrialSettings::load(
-        None,
-        None,
-        None,
-        crate::scenario::GROUND_RESTITUTION,
-        TRIAL_FRICTION,
-        crate::trial::filter::DEFAULT_CUTOFF_HZ,
-    )?;
+    let settings = crate::trial::report::TrialSettings::defaults()?;
     let outputs = super::trial::TrialOutputs {
         mcap: true,
         figures: true,
@@ -108,7 +101,11 @@ fn trials_beside_walks(o: &PaperOptions) -> Result<Vec<(String, String)>> {
         .collect();
     let (mut rows, mut failed) = (Vec::new(), Vec::new());
     for file in &o.trials {
-        let stem = file.file_stem().unwrap_or_default().to_string_lossy().into_owned();
+        let stem = file
+            .file_stem()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned();
         let analysed = crate::trial::report::analyse(file, &settings).and_then(|a| {
             super::trial::write_trial(&a, &o.out.join("trials").join(&stem), outputs)?;
             Ok(a)
@@ -133,9 +130,6 @@ fn trials_beside_walks(o: &PaperOptions) -> Result<Vec<(String, String)>> {
     write_text(&o.out.join("trials_vs_walks.txt"), &table)?;
     Ok(failed)
 }
-
-/// Heel friction of the closed form at the trials' strikes (the paper scenarios' 0.8).
-const TRIAL_FRICTION: f64 = 0.8;
 
 /// The closed-form comparison: its table, both analyses and the closed-form figures.
 fn closed_form(o: &PaperOptions, ground: &Scenario, treadmill: &Scenario) -> Result<()> {

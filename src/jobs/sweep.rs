@@ -105,7 +105,7 @@ pub struct SweepOptions {
     #[arg(long)]
     pub markers: Option<PathBuf>,
     /// `--runner trial`: heel friction coefficient of the closed form, in [0, 10].
-    #[arg(long, default_value_t = 0.8, allow_negative_numbers = true,
+    #[arg(long, default_value_t = crate::trial::report::DEFAULT_FRICTION, allow_negative_numbers = true,
           value_parser = crate::input::friction_arg)]
     pub friction: f64,
     /// `--runner trial`: cut-off of the markers' zero-lag low-pass, Hz, in [0.5, 50].

@@ -37,11 +37,11 @@ pub struct TrialOptions {
           value_parser = crate::input::restitution_arg)]
     pub restitution: f64,
     /// Heel friction coefficient of the closed form, in [0, 10].
-    #[arg(long, default_value_t = 0.8, allow_negative_numbers = true,
+    #[arg(long, default_value_t = crate::trial::report::DEFAULT_FRICTION, allow_negative_numbers = true,
           value_parser = crate::input::friction_arg)]
     pub friction: f64,
     /// Cut-off of the markers' zero-lag low-pass (4th-order Butterworth), Hz, in [0.5, 50].
-    #[arg(long, default_value_t = 6.0, allow_negative_numbers = true,
+    #[arg(long, default_value_t = crate::trial::filter::DEFAULT_CUTOFF_HZ, allow_negative_numbers = true,
           value_parser = crate::input::cutoff_arg)]
     pub cutoff: f64,
     /// Output folder [default: output/trial/<file stem>].

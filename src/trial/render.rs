@@ -5,6 +5,7 @@ use super::Marker;
 use super::markers::FoundMarkers;
 use super::report::{TrialAnalysis, TrialStrike};
 use crate::error::Result;
+use crate::figures::numbers;
 use crate::figures::trial::{
     FitsFigure, LawPrediction, PlateStrikeTrace, PlateStrikesFigure, SagittalMarker, StrikeFit,
     WINDOWS_MS, trial_figures,
@@ -41,7 +42,46 @@ pub fn draw_figures(a: &TrialAnalysis, dir: &Path) -> Result<Vec<PathBuf>> {
         .filter_map(|s| strike_fit(a, s))
         .collect();
     let fits = FitsFigure::new(file, fits)?;
-    trial_figures(&strikes, &fits, dir)
+    let mut files = trial_figures(&strikes, &fits, dir)?;
+    files.push(numbers::record(dir, SUMMARY_STEM, summary_numbers(a))?);
+    Ok(files)
+}
+
+/// The `figures.json` entry of the trial's own numbers (what the tables print), so documents can
+/// cite them.
+pub const SUMMARY_STEM: &str = "trial_summary";
+
+/// The trial's numbers: subject, speed, cadence, and per strike (`strikeK.`, time order) its
+/// time, heel velocity (both routes), front-leg angles and measured side.
+fn summary_numbers(a: &TrialAnalysis) -> numbers::Numbers {
+    let r = &a.report;
+    let mut n = numbers::Numbers::default();
+    n.put("mass_kg", r.subject.mass_kg);
+    n.put("speed_m_per_s", r.speed_m_per_s.unwrap_or(f64::NAN));
+    n.put(
+        "cadence_steps_per_min",
+        r.cadence_steps_per_min.unwrap_or(f64::NAN),
+    );
+    n.put("strikes", r.strikes.len() as f64);
+    for (k, s) in r.strikes.iter().enumerate() {
+        let key = |name: &str| format!("strike{k}.{name}");
+        n.put(key("time_s"), s.time_s);
+        n.put(key("heel_forward_m_per_s"), s.heel_velocity_m_per_s[0]);
+        n.put(key("heel_up_m_per_s"), s.heel_velocity_m_per_s[1]);
+        if let Some(v) = s.heel_velocity_filtered_m_per_s {
+            n.put(key("heel_forward_filtered_m_per_s"), v[0]);
+            n.put(key("heel_up_filtered_m_per_s"), v[1]);
+        }
+        for (name, deg) in &s.posture_deg {
+            n.put(key(name), *deg);
+        }
+        n.put(key("closure_gap_m"), s.closure_gap_m);
+        if let Some(m) = &s.measured {
+            n.put(key("loading_rate_bw_per_s"), m.loading_rate_bw_per_s);
+            n.put(key("first_peak_n"), m.first_peak_n);
+        }
+    }
+    n
 }
 
 /// Title of a strike's panel.

@@ -39,7 +39,24 @@ pub struct TrialSettings {
     pub threshold_n: f64,
 }
 
+/// Heel friction of the closed form at a trial's strikes unless told: the paper scenarios' 0.8.
+pub const DEFAULT_FRICTION: f64 = 0.8;
+
 impl TrialSettings {
+    /// The defaults of `heelstrike trial` (and of the main job's trials): the built-in marker
+    /// map, the file's or the plates' mass, the Winter body of the measured lengths, the paper's
+    /// ground restitution, [`DEFAULT_FRICTION`], a 6 Hz filter.
+    pub fn defaults() -> Result<TrialSettings> {
+        TrialSettings::load(
+            None,
+            None,
+            None,
+            crate::scenario::GROUND_RESTITUTION,
+            DEFAULT_FRICTION,
+            super::filter::DEFAULT_CUTOFF_HZ,
+        )
+    }
+
     /// Reads and checks the inputs (the marker map, a model file; `None`: the built-in map, the
     /// Winter body of the measured lengths) with the contact threshold of the strike search.
     pub fn load(
