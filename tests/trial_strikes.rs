@@ -504,7 +504,7 @@ fn strike_events_are_recognised_in_the_usual_spellings() {
     assert_eq!(side_index(Side::Right), 0);
 }
 
-/// The figures of docs/trials_strikes.md (`-- --nocapture` prints them as table rows).
+/// The figures of docs/trials.md ("Figures on the shipped files") (`-- --nocapture` prints them as table rows).
 #[test]
 fn report() {
     for name in FILES {
