@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 const DOCUMENTS: [(&str, usize); 3] = [
     ("docs/figures.md", 40),
     ("README.md", 3),
-    ("docs/trials.md", 20),
+    ("docs/trials.md", 17),
 ];
 
 fn scratch(name: &str) -> PathBuf {
