@@ -134,39 +134,51 @@ fn serde_plain(v: &impl serde::Serialize) -> String {
 }
 
 /// The CSV: one row per plate strike, law and restitution, with the prediction and the measured
-/// impulse for every window, N·s.
+/// impulse for every window, N·s (numbers in Rust's shortest round-trip form; an empty cell where
+/// a window is missing).
 pub fn comparison_csv(r: &TrialReport) -> String {
-    let mut s = String::from(
-        "file,time_s,foot,plate,law,restitution,predicted_forward_n_s,predicted_up_n_s",
-    );
+    let mut header: Vec<String> = [
+        "file",
+        "time_s",
+        "foot",
+        "plate",
+        "law",
+        "restitution",
+        "predicted_forward_n_s",
+        "predicted_up_n_s",
+    ]
+    .map(String::from)
+    .to_vec();
     for w in WINDOWS_MS {
-        let _ = write!(s, ",measured_{w}ms_forward_n_s,measured_{w}ms_up_n_s");
+        header.push(format!("measured_{w}ms_forward_n_s"));
+        header.push(format!("measured_{w}ms_up_n_s"));
     }
-    s.push('\n');
+    let mut out = csv::Writer::from_writer(Vec::new());
+    let _ = out.write_record(&header);
     for k in r.strikes.iter() {
         let Some(m) = &k.measured else { continue };
         for (e, laws) in [(r.restitution, &k.laws), (0.0, &k.laws_inelastic)] {
             for (law, rec) in laws.iter() {
-                let _ = write!(
-                    s,
-                    "{},{},{},{},{law},{e},{},{}",
-                    r.file.display(),
-                    k.time_s,
+                let mut row = vec![
+                    r.file.display().to_string(),
+                    k.time_s.to_string(),
                     serde_plain(&k.foot),
                     k.plate.map_or(String::new(), |p| p.to_string()),
-                    rec.external[0],
-                    rec.external[1]
-                );
+                    law.clone(),
+                    e.to_string(),
+                    rec.external[0].to_string(),
+                    rec.external[1].to_string(),
+                ];
                 for w in WINDOWS_MS {
-                    let v = m.impulse_n_s.get(&format!("{w}ms"));
-                    let _ = match v {
-                        Some(v) => write!(s, ",{},{}", v[0], v[1]),
-                        None => write!(s, ",,"),
-                    };
+                    match m.impulse_n_s.get(&format!("{w}ms")) {
+                        Some(v) => row.extend([v[0].to_string(), v[1].to_string()]),
+                        None => row.extend([String::new(), String::new()]),
+                    }
                 }
-                s.push('\n');
+                let _ = out.write_record(&row);
             }
         }
     }
-    s
+    let bytes = out.into_inner().unwrap_or_default();
+    String::from_utf8(bytes).unwrap_or_default()
 }
