@@ -172,8 +172,16 @@ pub fn read(file: &Path) -> Result<Trial> {
     }
     let raw = params::read(&bytes)
         .ok_or_else(|| parse(file, "C3D parameter section is missing or cut short"))?;
-    let c3d = c3dio::C3d::from_bytes(&bytes)
-        .map_err(|e| parse(file, format!("not a readable C3D file: {e:?}")))?;
+    let c3d = c3dio::C3d::from_bytes(&bytes).map_err(|e| match e {
+        c3dio::C3dParseError::InsufficientBlocks(part) => parse(
+            file,
+            format!(
+                "the file is cut short: its {part} section is incomplete ({} bytes)",
+                bytes.len()
+            ),
+        ),
+        e => parse(file, format!("not a readable C3D file: {e:?}")),
+    })?;
 
     let marker_rate_hz = c3d.points.frame_rate as f64;
     let analog_rate_hz = c3d.analog.rate as f64;
