@@ -721,3 +721,195 @@ fn the_1ms_impulse_is_the_contact_force_times_1ms() {
         );
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// 5. Bad input.
+// ---------------------------------------------------------------------------------------------
+
+/// `heelstrike trial ARGS` must fail cleanly: exit code 1 or 2 (never a panic's 101), no
+/// panic message, stderr naming every one of `parts`.
+fn refuses(dir: &Path, args: &[&str], parts: &[&str]) {
+    let o = heelstrike(dir, args);
+    let err = stderr(&o);
+    let code = o.status.code();
+    assert!(
+        matches!(code, Some(1 | 2)),
+        "{args:?}: exit {code:?}: {err}"
+    );
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    for p in parts {
+        assert!(err.contains(p), "{args:?}: `{p}` not in: {err}");
+    }
+}
+
+#[test]
+fn bad_files_and_arguments_through_the_binary_are_clear_errors() {
+    let dir = temp_dir("bad-files");
+    std::fs::write(dir.join("notes.c3d"), "not motion capture\n").unwrap();
+    let bytes = std::fs::read(data("Walk1.c3d")).unwrap();
+    std::fs::write(dir.join("cut.c3d"), &bytes[..2048]).unwrap();
+    let walk = data("Walk1.c3d");
+    let raw = data("gait-raw.c3d");
+    let (walk, raw) = (walk.to_str().unwrap(), raw.to_str().unwrap());
+    refuses(&dir, &["trial", "notes.c3d"], &["notes.c3d", "not a C3D"]);
+    refuses(&dir, &["trial", "cut.c3d"], &["cut.c3d", "cut short"]);
+    refuses(
+        &dir,
+        &["trial", walk, "--mass", "5000"],
+        &["--mass", "5000"],
+    );
+    refuses(
+        &dir,
+        &["trial", raw, "--cutoff", "30", "--out", "o"],
+        &["gait-raw.c3d", "cutoff_hz", "30", "25"],
+    );
+    assert!(
+        !dir.join("o/trial.json").exists(),
+        "nothing written on an error"
+    );
+}
+
+fn builtin_map() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/markers.toml")).unwrap()
+}
+
+#[test]
+fn a_bad_marker_map_names_the_landmark_labels_or_field() {
+    let dir = temp_dir("bad-map");
+    let walk = data("Walk1.c3d");
+    let walk = walk.to_str().unwrap();
+    let missing = builtin_map().replacen("knee = [\"LKNE\"]", "knee = [\"LKNEX\", \"LFEMEPI\"]", 1);
+    assert_ne!(missing, builtin_map(), "the edit applies");
+    std::fs::write(dir.join("missing.toml"), missing).unwrap();
+    refuses(
+        &dir,
+        &["trial", walk, "--markers", "missing.toml", "--out", "o"],
+        &["Walk1.c3d", "left.knee", "LKNEX", "LFEMEPI"],
+    );
+    let unknown = builtin_map().replacen("[left]\n", "[left]\nelbow = [\"LELB\"]\n", 1);
+    assert_ne!(unknown, builtin_map(), "the edit applies");
+    std::fs::write(dir.join("unknown.toml"), unknown).unwrap();
+    refuses(
+        &dir,
+        &["trial", walk, "--markers", "unknown.toml", "--out", "o"],
+        &["unknown.toml", "elbow"],
+    );
+}
+
+fn settings(mass_kg: Option<f64>) -> TrialSettings {
+    TrialSettings::load(None, None, mass_kg, 0.8, 0.8, 6.0).unwrap()
+}
+
+fn read(name: &str) -> Trial {
+    trial::read(&data(name)).unwrap()
+}
+
+#[test]
+fn a_trial_without_plates_is_a_clear_error() {
+    for name in FILES {
+        let mut t = read(name);
+        t.plates.clear();
+        let e = analyse_trial(t, &settings(Some(70.0)))
+            .err()
+            .expect("an error");
+        let message = e.to_string();
+        assert!(
+            message.contains(name) && message.contains("FORCE_PLATFORM"),
+            "{message}"
+        );
+    }
+}
+
+/// Zeroed plate channels: no plate strike, each plate skipped with its reason, no measured
+/// side at all (so no zero impulse), the strikes from events and heel paths still analysed.
+#[test]
+fn zeroed_plates_give_no_plate_strikes_and_no_zero_impulses() {
+    for name in FILES {
+        let mut t = read(name);
+        let plates = t.plates.len();
+        for p in 0..plates {
+            for c in t.plates[p].channels.clone() {
+                t.analog[c].iter_mut().for_each(|x| *x = 0.0);
+            }
+        }
+        let a = analyse_trial(t, &settings(Some(70.0))).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let r = &a.report;
+        assert!(
+            r.strikes
+                .iter()
+                .all(|s| s.plate.is_none() && s.measured.is_none())
+        );
+        assert!(
+            !r.strikes.is_empty(),
+            "{name}: the events and heel paths remain"
+        );
+        for p in 1..=plates {
+            assert!(
+                r.skipped
+                    .iter()
+                    .any(|s| s.contains(&format!("plate {p}")) && s.contains("no contact")),
+                "{name}: plate {p} not said: {:?}",
+                r.skipped
+            );
+        }
+    }
+}
+
+/// The heel marker emptied over the frames around one plate strike: that strike is skipped
+/// with a reason naming the marker and its own foot; the other plate strike is analysed as
+/// before. (The mass is given: the plates' estimate needs both plate strikes' feet.)
+#[test]
+fn a_marker_gap_at_a_strike_skips_that_strike_naming_the_marker() {
+    let name = "Walk1.c3d";
+    let whole = analyse_trial(read(name), &settings(Some(90.0)))
+        .unwrap()
+        .report;
+    let plate: Vec<_> = whole.strikes.iter().filter(|s| s.plate.is_some()).collect();
+    let (gap, kept) = (plate[0], plate[1]);
+    let label = if gap.foot == Side::Left {
+        "LHEE"
+    } else {
+        "RHEE"
+    };
+    let mut t = read(name);
+    let frame = (gap.time_s * t.marker_rate_hz).round() as usize;
+    let marker = t.markers.iter_mut().find(|m| m.label == label).unwrap();
+    for i in frame - 3..=frame + 3 {
+        marker.positions_m[i] = None;
+    }
+    let r = analyse_trial(t, &settings(Some(90.0)))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .report;
+    assert!(
+        r.strikes
+            .iter()
+            .all(|s| (s.time_s - gap.time_s).abs() > 0.05),
+        "the strike at {:.4} s was analysed through the gap",
+        gap.time_s
+    );
+    let reason = r
+        .skipped
+        .iter()
+        .find(|s| s.contains(&format!("{:.4}", gap.time_s)))
+        .unwrap_or_else(|| panic!("no reason for {:.4}: {:?}", gap.time_s, r.skipped));
+    assert!(reason.contains(label), "the reason names {label}: {reason}");
+    // The foot on the plate is still the one whose heel went missing (the file's event says
+    // so, and the other heel is most of a step from the centre of pressure): one missing heel
+    // marker must not hand the strike to the other foot.
+    let foot = if gap.foot == Side::Left {
+        "left"
+    } else {
+        "right"
+    };
+    assert!(
+        reason.starts_with(&format!("{foot} strike")),
+        "the skipped strike keeps its foot ({foot}): {reason}"
+    );
+    let same = r
+        .strikes
+        .iter()
+        .find(|s| s.plate == kept.plate)
+        .expect("the other plate strike is analysed");
+    assert_eq!(same.time_s, kept.time_s);
+    assert_eq!(same.heel_velocity_m_per_s, kept.heel_velocity_m_per_s);
+}
