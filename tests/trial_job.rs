@@ -913,3 +913,113 @@ fn a_marker_gap_at_a_strike_skips_that_strike_naming_the_marker() {
     assert_eq!(same.time_s, kept.time_s);
     assert_eq!(same.heel_velocity_m_per_s, kept.heel_velocity_m_per_s);
 }
+
+// ---------------------------------------------------------------------------------------------
+// 6. The trial sweep.
+// ---------------------------------------------------------------------------------------------
+
+/// The rows of `summary.csv` by column name.
+fn summary_rows(file: &Path) -> Vec<BTreeMap<String, String>> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|line| {
+            // Quoted fields (the run's note, a failure's message) may hold commas.
+            let mut fields = Vec::new();
+            let (mut field, mut quoted) = (String::new(), false);
+            for c in line.chars() {
+                match c {
+                    '"' => quoted = !quoted,
+                    ',' if !quoted => fields.push(std::mem::take(&mut field)),
+                    _ => field.push(c),
+                }
+            }
+            fields.push(field);
+            header.iter().cloned().zip(fields).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn a_trial_sweep_reports_a_bad_file_and_resumes_the_rest() {
+    let dir = temp_dir("sweep");
+    std::fs::write(dir.join("broken.c3d"), "not motion capture\n").unwrap();
+    let files: Vec<String> = FILES
+        .iter()
+        .map(|n| data(n).display().to_string())
+        .collect();
+    let mut args = vec!["sweep", "--runner", "trial", "--out", "sw", "--trials"];
+    args.extend(files.iter().map(String::as_str));
+    args.push("broken.c3d");
+    let first = heelstrike(&dir, &args);
+    assert_eq!(first.status.code(), Some(4), "{}", stderr(&first));
+    let summary = dir.join("sw/summary.csv");
+    let bytes = std::fs::read(&summary).unwrap();
+    let rows = summary_rows(&summary);
+    let failed: Vec<_> = rows.iter().filter(|r| r["status"] == "failed").collect();
+    assert_eq!(failed.len(), 1, "{rows:?}");
+    assert!(failed[0]["id"].contains("broken"), "{:?}", failed[0]);
+    assert!(
+        failed[0]["cause"].contains("broken.c3d") && failed[0]["cause"].contains("not a C3D"),
+        "{:?}",
+        failed[0]
+    );
+    for name in FILES {
+        let stem = Path::new(name)
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .to_lowercase();
+        let runs: Vec<_> = rows.iter().filter(|r| r["id"].contains(&stem)).collect();
+        assert_eq!(runs.len(), Law::ALL.len(), "{name}: one row per law");
+        let speed = num(&report(name)["speed_m_per_s"]);
+        for r in runs {
+            assert_eq!(r["status"], "completed", "{name}: {r:?}");
+            let swept: f64 = r["speed_m_per_s"].parse().unwrap();
+            assert!(
+                relative(swept, speed, speed) <= 1e-12,
+                "{name}: {swept} vs {speed}"
+            );
+        }
+    }
+    let second = heelstrike(&dir, &args);
+    assert_eq!(second.status.code(), Some(4), "{}", stderr(&second));
+    assert!(stderr(&second).contains("3 resumed"), "{}", stderr(&second));
+    assert_eq!(
+        std::fs::read(&summary).unwrap(),
+        bytes,
+        "summary.csv changed on resume"
+    );
+}
+
+#[test]
+fn trials_without_the_trial_runner_are_an_error_naming_trials() {
+    let dir = temp_dir("sweep-no-runner");
+    let walk = data("Walk1.c3d");
+    let o = heelstrike(
+        &dir,
+        &["sweep", "--trials", walk.to_str().unwrap(), "--out", "sw"],
+    );
+    assert!(matches!(o.status.code(), Some(1 | 2)), "{}", stderr(&o));
+    assert!(stderr(&o).contains("trials") && !stderr(&o).contains("panicked"));
+    assert!(!dir.join("sw/summary.csv").exists());
+}
+
+// ---------------------------------------------------------------------------------------------
+// 7. The built-in trials.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn a_shipped_trial_runs_from_an_empty_folder() {
+    let dir = temp_dir("anywhere");
+    let o = heelstrike(&dir, &["trial", "gaits/trials/gait-pig.c3d", "--out", "D"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let built_in = json(&dir.join("D/trial.json"));
+    let from_disk = report("gait-pig.c3d");
+    assert_eq!(
+        built_in["strikes"], from_disk["strikes"],
+        "the built-in copy is the file"
+    );
+    assert!(dir.join("D/trial.mcap").exists() && dir.join("D/figures").is_dir());
+}
