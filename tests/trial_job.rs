@@ -656,6 +656,9 @@ fn twice_the_mass_doubles_every_impulse() {
             );
         }
     }
+    for dir in [light, heavy] {
+        let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -767,6 +770,7 @@ fn bad_files_and_arguments_through_the_binary_are_clear_errors() {
         !dir.join("o/trial.json").exists(),
         "nothing written on an error"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn builtin_map() -> String {
@@ -794,6 +798,7 @@ fn a_bad_marker_map_names_the_landmark_labels_or_field() {
         &["trial", walk, "--markers", "unknown.toml", "--out", "o"],
         &["unknown.toml", "elbow"],
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn settings(mass_kg: Option<f64>) -> TrialSettings {
@@ -991,6 +996,7 @@ fn a_trial_sweep_reports_a_bad_file_and_resumes_the_rest() {
         bytes,
         "summary.csv changed on resume"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -1004,6 +1010,7 @@ fn trials_without_the_trial_runner_are_an_error_naming_trials() {
     assert!(matches!(o.status.code(), Some(1 | 2)), "{}", stderr(&o));
     assert!(stderr(&o).contains("trials") && !stderr(&o).contains("panicked"));
     assert!(!dir.join("sw/summary.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1022,4 +1029,5 @@ fn a_shipped_trial_runs_from_an_empty_folder() {
         "the built-in copy is the file"
     );
     assert!(dir.join("D/trial.mcap").exists() && dir.join("D/figures").is_dir());
+    let _ = std::fs::remove_dir_all(&dir);
 }
