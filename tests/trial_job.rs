@@ -454,9 +454,10 @@ fn forward(p: [f64; 3], progression: [f64; 3]) -> f64 {
 }
 
 /// Speed two ways: the pelvis's mean forward speed (`speed_m_per_s`) and the mean step length
-/// (forward distance between the two heels at each strike of alternate feet, from the raw
-/// markers) × the cadence. Steady walking makes them equal up to the step-to-step variation of
-/// a short trial (a tenth); both in the range of adult walking.
+/// (forward distance from one foot's landing to the other's: each heel, from the raw markers,
+/// at its own strike) × the cadence. Steady walking makes them equal up to the step-to-step
+/// variation of a short trial (steps differ by a few per cent, so within 5 %); both in the
+/// range of adult walking.
 #[test]
 fn speed_is_step_length_times_cadence_and_plausible() {
     for name in FILES {
@@ -466,14 +467,15 @@ fn speed_is_step_length_times_cadence_and_plausible() {
         let heels = heel_paths(&t);
         let all = strikes(&r);
         let mut steps = Vec::new();
+        // Where a foot lands: its heel at its own strike (the frame nearest the contact).
+        let landing = |s: &Value| {
+            let frame = (num(&s["time_s"]) * t.marker_rate_hz).round() as usize;
+            let foot = if side(&s["foot"]) == Side::Left { 0 } else { 1 };
+            heels[foot][frame].map(|p| forward(p, progression))
+        };
         for w in all.windows(2).filter(|w| w[0]["foot"] != w[1]["foot"]) {
-            let frame = (num(&w[1]["time_s"]) * t.marker_rate_hz).round() as usize;
-            let (front, back) = match side(&w[1]["foot"]) {
-                Side::Left => (heels[0][frame], heels[1][frame]),
-                Side::Right => (heels[1][frame], heels[0][frame]),
-            };
-            if let (Some(f), Some(b)) = (front, back) {
-                steps.push(forward(f, progression) - forward(b, progression));
+            if let (Some(from), Some(to)) = (landing(&w[0]), landing(&w[1])) {
+                steps.push(to - from);
             }
         }
         assert!(!steps.is_empty(), "{name}: no step between strikes");
@@ -488,7 +490,7 @@ fn speed_is_step_length_times_cadence_and_plausible() {
             "{name}: cadence {cadence}"
         );
         assert!(
-            (from_steps - speed).abs() <= 0.1 * speed,
+            (from_steps - speed).abs() <= 0.05 * speed,
             "{name}: pelvis {speed:.3} m/s, steps {step_m:.3} m × {cadence:.1}/min = {from_steps:.3} m/s"
         );
     }
