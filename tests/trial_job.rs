@@ -669,7 +669,8 @@ fn twice_the_mass_doubles_every_impulse() {
 
 /// On `Walk1.c3d` (real heel markers) the heel comes down at 0.09–0.26 m/s over the two frames
 /// before each plate contact (DESIGN.md, from an independent reader); here from the raw heel
-/// marker read by the library, and in `trial.json`.
+/// marker read by the library (backward difference over the last two frames before contact,
+/// forward along the trial's progression), which is also `trial.json`'s value.
 #[test]
 fn the_heel_comes_down_as_an_independent_reading_has_it() {
     let name = "Walk1.c3d";
@@ -683,6 +684,19 @@ fn the_heel_comes_down_as_an_independent_reading_has_it() {
         let (a, b) = (heel[k - 1].unwrap(), heel[k].unwrap());
         let down = -(b[2] - a[2]) * t.marker_rate_hz;
         let reported = -pair(&s["heel_velocity_m_per_s"])[1];
+        // Two routes to the same backward difference: the raw marker here, the fit's there.
+        let progression = [0, 1, 2].map(|k| num(&r["progression"][k]));
+        let ahead = (forward(b, progression) - forward(a, progression)) * t.marker_rate_hz;
+        let v = pair(&s["heel_velocity_m_per_s"]);
+        assert!(
+            (ahead - v[0]).abs() <= 1e-9 * v[0].abs(),
+            "{ahead} vs {}",
+            v[0]
+        );
+        assert!(
+            (down - reported).abs() <= 1e-9 * down,
+            "{down} vs {reported}"
+        );
         for (what, v) in [("raw marker", down), ("trial.json", reported)] {
             assert!(
                 (0.09..=0.26).contains(&v),
