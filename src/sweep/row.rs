@@ -219,10 +219,10 @@ impl SummaryRow {
         let mut r = vec![
             self.id.clone(),
             self.surface.name().to_string(),
-            self.speed_m_per_s.to_string(),
+            cell(finite(self.speed_m_per_s)),
             cell(self.belt_mass_kg),
             self.restitution.to_string(),
-            self.duration_s.to_string(),
+            cell(finite(self.duration_s)),
             self.law.clone(),
             self.status.name().to_string(),
             self.cause.clone(),
@@ -293,10 +293,11 @@ impl SummaryRow {
         Ok(SummaryRow {
             id: record[0].clone(),
             surface,
-            speed_m_per_s: required(2)?,
+            // Empty for a trial whose speed or length is not known (a failed trial run).
+            speed_m_per_s: number(2)?.unwrap_or(f64::NAN),
             belt_mass_kg: number(3)?,
             restitution: required(4)?,
-            duration_s: required(5)?,
+            duration_s: number(5)?.unwrap_or(f64::NAN),
             law: record[6].clone(),
             status,
             cause: record[8].clone(),

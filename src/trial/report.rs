@@ -216,7 +216,13 @@ pub fn analyse_trial(trial: Trial, settings: &TrialSettings) -> Result<TrialAnal
         .map(|k| plate_series(&trial, k))
         .collect();
     let kin = kinematics(&trial, &settings.markers, settings.cutoff_hz)?;
-    let search = find_strikes(&trial, &plates, &foot_paths(&kin), settings.threshold_n);
+    let found = settings.markers.find(&trial)?;
+    let search = find_strikes(
+        &trial,
+        &plates,
+        &foot_paths(&kin, &found),
+        settings.threshold_n,
+    );
     let (mass_kg, mass_source, mass_note) = subject_mass(&trial, &plates, &search, settings)?;
     let (measured_lengths, assumed) = body_lengths(&kin.lengths, file)?;
     let (model, model_name) = match &settings.model {
@@ -343,11 +349,17 @@ fn analyse_strike(
     })
 }
 
-/// The heel and pelvis paths of the strike search, lab frame: the unfiltered heels, and the hip
-/// centres' midpoint put back in the lab from the sagittal plane (the search compares them
-/// along the progression only).
-fn foot_paths(kin: &Kinematics) -> FootPaths {
-    let heel = |side: Side| (0..kin.frames()).map(|i| kin.heel_lab(side, i)).collect();
+/// The heel and pelvis paths of the strike search, lab frame: the unfiltered heels (at a frame
+/// where a heel is missing, that foot's ankle marker: the search asks which foot is on the
+/// centre of pressure), and the hip centres' midpoint put back in the lab from the sagittal
+/// plane (the search compares them along the progression only).
+fn foot_paths(kin: &Kinematics, found: &super::markers::FoundMarkers) -> FootPaths {
+    let heel = |side: Side| {
+        let ankle = &found.side(side).ankle.positions_m;
+        (0..kin.frames())
+            .map(|i| kin.heel_lab(side, i).or(ankle.get(i).copied().flatten()))
+            .collect()
+    };
     let pelvis = (0..kin.frames())
         .map(|i| {
             let (l, r) = (

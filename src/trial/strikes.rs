@@ -237,6 +237,11 @@ pub fn plate_strikes(
     strikes
 }
 
+/// With one heel's position missing, the other foot is taken only if its heel is this close to
+/// the centre of pressure, m: a foot's length (the centre of pressure runs from the heel to the
+/// toes); farther, that heel is the swing foot's and the struck foot cannot be told.
+pub const ONE_HEEL_ON_COP_M: f64 = 0.3;
+
 /// The foot whose heel is nearest the centre of pressure over [`COP_WINDOW_S`] after contact
 /// sample `start`: the mean horizontal distance, over the analog samples where the centre of
 /// pressure is defined, to each heel at the marker frame nearest each sample.
@@ -268,20 +273,27 @@ fn foot_at_contact(
     );
     let (foot, note) = match mean {
         [None, None] => return Err(format!("neither heel has a position {window}")),
-        [Some(r), None] => (
-            Side::Right,
-            format!(
-                "left heel missing {window}: right by default ({:.0} mm from the centre of pressure)",
-                r * 1e3
-            ),
-        ),
-        [None, Some(l)] => (
-            Side::Left,
-            format!(
-                "right heel missing {window}: left by default ({:.0} mm from the centre of pressure)",
-                l * 1e3
-            ),
-        ),
+        [Some(d), None] | [None, Some(d)] => {
+            let (seen, missing) = match mean[0] {
+                Some(_) => (Side::Right, Side::Left),
+                None => (Side::Left, Side::Right),
+            };
+            let (seen_name, missing_name) = (side_name(seen), side_name(missing));
+            if d > ONE_HEEL_ON_COP_M {
+                return Err(format!(
+                    "the {missing_name} heel has no position {window} and the {seen_name} heel \
+                     is {:.0} mm from the centre of pressure, farther than a foot: which foot \
+                     struck cannot be told",
+                    d * 1e3
+                ));
+            }
+            let note = format!(
+                "{missing_name} heel missing {window}: {seen_name}, whose heel is {:.0} mm from \
+                 the centre of pressure",
+                d * 1e3
+            );
+            (seen, note)
+        }
         [Some(r), Some(l)] => {
             let foot = if r <= l { Side::Right } else { Side::Left };
             let note = format!(
