@@ -223,30 +223,8 @@ pub fn analyse_trial(trial: Trial, settings: &TrialSettings) -> Result<TrialAnal
         &foot_paths(&kin, &found),
         settings.threshold_n,
     );
-    let (mass_kg, mass_source, mass_note) = subject_mass(&trial, &plates, &search, settings)?;
-    let (measured_lengths, assumed) = body_lengths(&kin.lengths, file)?;
-    let (model, model_name) = match &settings.model {
-        Some((path, model)) => (
-            model.clone(),
-            format!("{} ({})", model.name, path.display()),
-        ),
-        None => {
-            let what = file.with_extension("c3d: lengths measured on the markers");
-            let model = winter_model_measured(mass_kg, &measured_lengths, &what)?;
-            let name = model.name.clone();
-            (model, name)
-        }
-    };
-    let subject = Subject {
-        mass_kg,
-        mass_source,
-        mass_note,
-        model: model_name,
-        lengths: model_lengths(&model),
-        measured_lengths,
-        lengths_assumed: assumed,
-    };
-    let weight_n = mass_kg * crate::engine::GRAVITY_M_PER_S2;
+    let (subject, model) = subject(&trial, &plates, &kin, &search, settings)?;
+    let weight_n = subject.mass_kg * crate::engine::GRAVITY_M_PER_S2;
     let mut skipped = search.skipped.clone();
     let mut strikes = Vec::new();
     for strike in &search.strikes {
@@ -285,6 +263,41 @@ pub fn analyse_trial(trial: Trial, settings: &TrialSettings) -> Result<TrialAnal
         model,
         report,
     })
+}
+
+/// The subject (mass, lengths) and the body the closed form uses.
+fn subject(
+    trial: &Trial,
+    plates: &[PlateSeries],
+    kin: &Kinematics,
+    search: &StrikeSearch,
+    settings: &TrialSettings,
+) -> Result<(Subject, Model)> {
+    let file = trial.file.as_path();
+    let (mass_kg, mass_source, mass_note) = subject_mass(trial, plates, search, settings)?;
+    let (measured_lengths, assumed) = body_lengths(&kin.lengths, file)?;
+    let (model, model_name) = match &settings.model {
+        Some((path, model)) => (
+            model.clone(),
+            format!("{} ({})", model.name, path.display()),
+        ),
+        None => {
+            let what = file.with_extension("c3d: lengths measured on the markers");
+            let model = winter_model_measured(mass_kg, &measured_lengths, &what)?;
+            let name = model.name.clone();
+            (model, name)
+        }
+    };
+    let subject = Subject {
+        mass_kg,
+        mass_source,
+        mass_note,
+        model: model_name,
+        lengths: model_lengths(&model),
+        measured_lengths,
+        lengths_assumed: assumed,
+    };
+    Ok((subject, model))
 }
 
 /// One strike: posture, heel velocity, closed form, measured side; `Err` = skipped, why.
