@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use std::path::{Component, Path, PathBuf};
 
 /// The default inputs, by path relative to the repository root, with their text as built.
-pub const BUILT_IN: [(&str, &str); 7] = [
+pub const BUILT_IN: [(&str, &str); 8] = [
     ("models/so2008.toml", include_str!("../models/so2008.toml")),
     (
         "gaits/paper_ground.toml",
@@ -30,6 +30,10 @@ pub const BUILT_IN: [(&str, &str); 7] = [
         include_str!("../gaits/reference/winter_normal_gait.csv"),
     ),
     ("models/markers.toml", MARKERS),
+    (
+        "gaits/strike_bounds.toml",
+        include_str!("../gaits/strike_bounds.toml"),
+    ),
 ];
 
 /// The shipped gait trials (binary C3D files), by path relative to the repository root.

@@ -44,6 +44,7 @@ pub mod input;
 pub mod jobs;
 pub mod log;
 pub mod model;
+pub mod optimise;
 pub mod posture;
 pub mod realism;
 pub mod report;

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use heelstrike::error::Result;
+use heelstrike::jobs::optimise::{self, OptimiseOptions};
 use heelstrike::jobs::paper::{self, PaperOptions};
 use heelstrike::jobs::sweep::{self, SweepOptions};
 use heelstrike::jobs::trial::{self, TrialOptions};
@@ -55,6 +56,9 @@ enum Command {
     /// closed form at each from the subject's measured posture and heel velocity, held against
     /// the force plate's measured impulse (docs/trials.md).
     Trial(TrialOptions),
+    /// The heel-strike posture within human bounds that minimises the impulses at chosen sites
+    /// (docs/optimise.md): optimum.json, the analysis at the optimum and figures.
+    Optimise(OptimiseOptions),
 }
 
 fn main() -> ExitCode {
@@ -82,5 +86,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Sweep { options, step } => sweep::run(&options, step.settings()?),
         Command::Merge(o) => heelstrike::jobs::merge(&o),
         Command::Trial(o) => trial::run(&o),
+        Command::Optimise(o) => optimise::run(&o),
     }
 }

@@ -19,6 +19,7 @@ pub mod ellipsoids;
 pub mod font;
 pub mod force_plate;
 pub mod numbers;
+pub mod optimise;
 pub mod palette;
 pub mod render;
 pub mod sites;

@@ -8,6 +8,7 @@
 //!
 //! `heelstrike simulate` calls [`crate::sim::walk`] directly.
 
+pub mod optimise;
 pub mod paper;
 pub mod sweep;
 pub mod trial;
