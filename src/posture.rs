@@ -27,6 +27,13 @@ impl Side {
             Side::Left => Side::Right,
         }
     }
+    /// The name written in files and messages (`right`, `left`), as serde writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Right => "right",
+            Side::Left => "left",
+        }
+    }
     /// Name suffix used in segment and joint names (`_r`, `_l`).
     pub fn suffix(self) -> &'static str {
         match self {

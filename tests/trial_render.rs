@@ -13,7 +13,7 @@ use heelstrike::impulse::Law;
 use heelstrike::log::TrialTopic;
 use heelstrike::log::scene::{LegPoints, StickFigure};
 use heelstrike::log::trial::{
-    DetectedBy, SagittalPlane, StrikeEvent, TrialAngles, TrialLogInput, write_trial_log,
+    SagittalPlane, StrikeEvent, TrialAngles, TrialLogInput, write_trial_log,
 };
 use heelstrike::log::writer::temporary_path;
 use heelstrike::posture::Side;
@@ -211,7 +211,7 @@ fn log_input() -> TrialLogInput {
             .map(|&(foot, plate, time_s)| StrikeEvent {
                 time_s,
                 foot,
-                detected_by: DetectedBy::Plate,
+                detected_by: heelstrike::trial::Detection::Plate,
                 plate: Some(plate),
             })
             .collect(),

@@ -22,7 +22,7 @@ use super::writer::{MESSAGE_ENCODING, SCHEMA_ENCODING, ZSTD_LEVEL, temporary_pat
 use crate::error::{Error, Result};
 use crate::posture::Side;
 use crate::scenario::Surface;
-use crate::trial::{Marker, PlateSeries};
+use crate::trial::{Detection, Marker, PlateSeries};
 use mcap::records::MessageHeader;
 use mcap::{Compression, WriteOptions};
 use serde::{Deserialize, Serialize};
@@ -85,25 +85,13 @@ pub struct TrialAngles {
     pub trunk_lean_deg: f64,
 }
 
-/// What found a heel strike.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum DetectedBy {
-    /// A force plate's vertical force crossing its threshold.
-    Plate,
-    /// The file's events.
-    Event,
-    /// The heel marker.
-    Kinematics,
-}
-
 /// One heel strike.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StrikeEvent {
     /// Time of contact, s from the first stored frame.
     pub time_s: f64,
     pub foot: Side,
-    pub detected_by: DetectedBy,
+    pub detected_by: Detection,
     /// The plate struck (index in the file), `None` off the plates.
     pub plate: Option<usize>,
 }
@@ -175,7 +163,7 @@ pub struct StrikeMessage {
     pub time_s: f64,
     /// `left` or `right`.
     pub foot: String,
-    pub detected_by: DetectedBy,
+    pub detected_by: Detection,
     pub plate: Option<usize>,
 }
 

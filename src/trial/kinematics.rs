@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 use super::c3d::{Marker, Trial};
 use super::filter::{Filter, LowPass};
-use super::markers::{FoundMarkers, MarkerMap, SideMarkers, side_name};
+use super::markers::{FoundMarkers, MarkerMap, SideMarkers};
 use crate::error::{Error, Result};
 use crate::posture::{Posture, Side};
 
@@ -456,7 +456,7 @@ fn joint_centres(
             .collect();
         Ok(Paths { raw, smooth })
     };
-    let name = side_name(side);
+    let name = side.name();
     match centre(hip3, sp.thigh.as_ref(), &sp.knee, knee_offset) {
         Ok(knee) => sp.knee = knee,
         Err(why) => fallbacks.push(format!(
@@ -544,7 +544,7 @@ fn foot_flat_frames(
     fallbacks.push(format!(
         "{} foot: no frame with ankle and toe slower than {FOOT_FLAT_SPEED} m/s; its flat pitch \
          and ankle height are taken over the slowest {n} frames",
-        side_name(side)
+        side.name()
     ));
     by_speed[..n].iter().map(|(i, _)| *i).collect()
 }
@@ -654,7 +654,7 @@ fn heel_from_foot(cx: &FitContext, fit: &mut FootFit, sp: &SidePaths, fallbacks:
     fallbacks.push(format!(
         "{} heel: no heel marker with data; the heel is the point on the sole {:.3} m behind the \
          ankle ({} × the ankle → toe distance along the sole, {:.3} m) and {:.3} m below it ({})",
-        side_name(cx.side),
+        cx.side.name(),
         behind,
         geometry.heel_behind_ankle_per_foot,
         foot,
@@ -886,7 +886,7 @@ fn measured_lengths(
         if !has {
             assumed.push(format!(
                 "heel_behind_ankle_m ({}: the fallback geometry's fraction of the measured foot)",
-                side_name(side)
+                side.name()
             ));
         }
     }
@@ -947,7 +947,7 @@ impl Kinematics {
         let i = self.frame_at(time_s);
         let at = |values: &[Option<f64>], what: &str, side: Option<Side>| {
             values[i].map(f64::to_radians).ok_or_else(|| {
-                let who = side.map_or(String::new(), |s| format!("{} ", side_name(s)));
+                let who = side.map_or(String::new(), |s| format!("{} ", s.name()));
                 format!(
                     "{who}{what} missing at frame {i} ({:.3} s): {}",
                     i as f64 / self.rate_hz,
@@ -974,7 +974,7 @@ impl Kinematics {
         let sides = side.map_or(vec![Side::Left, Side::Right], |s| vec![s]);
         for s in sides {
             let k = self.side(s);
-            let name = side_name(s);
+            let name = s.name();
             let heel = if k.labels[2].is_empty() {
                 "heel (fallback)"
             } else {

@@ -240,7 +240,7 @@ impl MarkerMap {
 
     fn find_side<'a>(&self, trial: &'a Trial, side: Side) -> Result<SideMarkers<'a>> {
         let labels = self.side(side);
-        let name = side_name(side);
+        let name = side.name();
         let required = |landmark: &str, candidates: &[String]| {
             first_with_data(trial, candidates)
                 .ok_or_else(|| self.missing(trial, &format!("{name}.{landmark}"), candidates))
@@ -265,14 +265,6 @@ impl MarkerMap {
             format!("labels tried: [{}]", tried.join(", ")),
             "none of them is in the file with data (absent, or labelled but empty)",
         )
-    }
-}
-
-/// `left` or `right`, as in the map file.
-pub fn side_name(side: Side) -> &'static str {
-    match side {
-        Side::Left => "left",
-        Side::Right => "right",
     }
 }
 

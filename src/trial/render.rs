@@ -13,11 +13,8 @@ use crate::figures::trial::{
 use crate::impulse::Law;
 use crate::log::StickFigure;
 use crate::log::scene::LegPoints;
-use crate::log::trial::{
-    DetectedBy, SagittalPlane, StrikeEvent, TrialAngles, TrialLogInput, write_trial_log,
-};
+use crate::log::trial::{SagittalPlane, StrikeEvent, TrialAngles, TrialLogInput, write_trial_log};
 use crate::posture::Side;
-use crate::trial::Detection;
 use std::path::{Path, PathBuf};
 
 /// The plate traces start this long before contact, ms.
@@ -95,11 +92,7 @@ fn title(a: &TrialAnalysis, s: &TrialStrike) -> String {
     let plate = s
         .plate
         .map_or(String::new(), |p| format!(", plate {}", p + 1));
-    format!(
-        "{name}, {} foot{plate}, {:.3} s",
-        super::markers::side_name(s.foot),
-        s.time_s
-    )
+    format!("{name}, {} foot{plate}, {:.3} s", s.foot.name(), s.time_s)
 }
 
 /// A plate strike's forces around contact and every law's prediction (at e and at 0).
@@ -250,11 +243,6 @@ pub fn write_log(a: &TrialAnalysis, path: &Path) -> Result<PathBuf> {
         Ok(found) => used_markers(&found).into_iter().cloned().collect(),
         Err(_) => Vec::new(),
     };
-    let detected_by = |d: Detection| match d {
-        Detection::Plate => DetectedBy::Plate,
-        Detection::Event => DetectedBy::Event,
-        Detection::Kinematics => DetectedBy::Kinematics,
-    };
     let input = TrialLogInput {
         file: a.report.file.clone(),
         frame_times_s: (0..frames).map(|i| a.trial.frame_time_s(i)).collect(),
@@ -274,7 +262,7 @@ pub fn write_log(a: &TrialAnalysis, path: &Path) -> Result<PathBuf> {
             .map(|s| StrikeEvent {
                 time_s: s.time_s,
                 foot: s.foot,
-                detected_by: detected_by(s.detected_by),
+                detected_by: s.detected_by,
                 plate: s.plate,
             })
             .collect(),

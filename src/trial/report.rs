@@ -232,9 +232,9 @@ pub fn analyse_trial(trial: Trial, settings: &TrialSettings) -> Result<TrialAnal
             Ok(s) => strikes.push(s),
             Err(reason) => skipped.push(format!(
                 "{} strike at {:.4} s ({}): {reason}",
-                side_name(strike.foot),
+                strike.foot.name(),
                 strike.time_s,
-                detection_name(strike.detected_by)
+                strike.detected_by.name()
             )),
         }
     }
@@ -282,7 +282,10 @@ fn subject(
             format!("{} ({})", model.name, path.display()),
         ),
         None => {
-            let what = file.with_extension("c3d: lengths measured on the markers");
+            let what = PathBuf::from(format!(
+                "{} (lengths measured on its markers)",
+                file.display()
+            ));
             let model = winter_model_measured(mass_kg, &measured_lengths, &what)?;
             let name = model.name.clone();
             (model, name)
@@ -522,21 +525,6 @@ fn cadence(strikes: &[Strike]) -> Option<f64> {
         return None;
     }
     Some(60.0 * steps.len() as f64 / steps.iter().sum::<f64>())
-}
-
-fn side_name(side: Side) -> &'static str {
-    match side {
-        Side::Right => "right",
-        Side::Left => "left",
-    }
-}
-
-fn detection_name(d: Detection) -> &'static str {
-    match d {
-        Detection::Plate => "plate",
-        Detection::Event => "event",
-        Detection::Kinematics => "kinematics",
-    }
 }
 
 fn trial_error(file: &Path, field: &str, reason: &str) -> Error {

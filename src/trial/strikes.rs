@@ -71,7 +71,7 @@ pub fn side_index(foot: Side) -> usize {
 }
 
 /// Which source found a strike.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Detection {
     /// A force plate's vertical force crossing [`CONTACT_THRESHOLD_N`].
@@ -80,6 +80,17 @@ pub enum Detection {
     Event,
     /// The heel path (Zeni et al. 2008).
     Kinematics,
+}
+
+impl Detection {
+    /// The name written in `trial.json` (`plate`, `event`, `kinematics`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Detection::Plate => "plate",
+            Detection::Event => "event",
+            Detection::Kinematics => "kinematics",
+        }
+    }
 }
 
 /// One heel strike.
@@ -220,7 +231,7 @@ pub fn plate_strikes(
         if let Some(previous) = strikes.last() {
             notes.push(format!(
                 "second contact on plate {plate}: the {} foot struck it first at {:.4} s",
-                side_name(previous.foot),
+                previous.foot.name(),
                 previous.time_s
             ));
         }
@@ -278,7 +289,7 @@ fn foot_at_contact(
                 Some(_) => (Side::Right, Side::Left),
                 None => (Side::Left, Side::Right),
             };
-            let (seen_name, missing_name) = (side_name(seen), side_name(missing));
+            let (seen_name, missing_name) = (seen.name(), missing.name());
             if d > ONE_HEEL_ON_COP_M {
                 return Err(format!(
                     "the {missing_name} heel has no position {window} and the {seen_name} heel \
@@ -305,13 +316,6 @@ fn foot_at_contact(
         }
     };
     Ok((foot, vec![note]))
-}
-
-fn side_name(foot: Side) -> &'static str {
-    match foot {
-        Side::Right => "right",
-        Side::Left => "left",
-    }
 }
 
 /// The foot of a foot-strike event, or `None` if the event is not a foot strike or names no
@@ -487,14 +491,14 @@ fn merge_into_plates(trial: &Trial, events: Vec<Strike>, search: &mut StrikeSear
         let plate_name = format!(
             "plate {} strike ({}) at {:.4} s",
             plate.plate.map_or(0, |p| p + 1),
-            side_name(plate.foot),
+            plate.foot.name(),
             plate.time_s
         );
         if event.foot != plate.foot {
             search.disagreements.push(format!(
                 "{name} at {:.4} s names the {} foot, {delta_ms:+.1} ms from the {plate_name}",
                 event.time_s,
-                side_name(event.foot)
+                event.foot.name()
             ));
         } else if delta_ms.abs() <= frame_s * 1e3 {
             plate.also_found.push(SourceTime {
@@ -561,8 +565,8 @@ fn merge_kinematics(
             let disagreement = format!(
                 "{} names the {} foot, the plate the {}",
                 describe(plate),
-                side_name(strike.foot),
-                side_name(plate.foot)
+                strike.foot.name(),
+                plate.foot.name()
             );
             search.disagreements.push(disagreement);
             continue;

@@ -69,8 +69,8 @@ fn strikes_table(s: &mut String, r: &TrialReport) {
             s,
             "  {:6.3}  {:5}  {:10}  {:>5}  {:+6.2}, {:+6.2}       {:5.1}  {:5.1}  {:5.1}   {:.2}",
             k.time_s,
-            serde_plain(&k.foot),
-            serde_plain(&k.detected_by),
+            k.foot.name(),
+            k.detected_by.name(),
             k.plate.map_or("-".into(), |p| (p + 1).to_string()),
             k.heel_velocity_m_per_s[0],
             k.heel_velocity_m_per_s[1],
@@ -89,7 +89,7 @@ fn plate_table(s: &mut String, r: &TrialReport, k: &TrialStrike) {
         s,
         "\n  plate {} · {} heel at {:.4} s: measured impulse on the subject (N·s)",
         k.plate.map_or(0, |p| p + 1),
-        serde_plain(&k.foot),
+        k.foot.name(),
         k.time_s
     );
     let _ = write!(s, "    window      ");
@@ -125,14 +125,6 @@ fn plate_table(s: &mut String, r: &TrialReport, k: &TrialStrike) {
     }
 }
 
-/// The name serde writes for a unit enum value (`left`, `plate`, …).
-fn serde_plain(v: &impl serde::Serialize) -> String {
-    serde_json::to_value(v)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default()
-}
-
 /// The CSV: one row per plate strike, law and restitution, with the prediction and the measured
 /// impulse for every window, N·s (numbers in Rust's shortest round-trip form; an empty cell where
 /// a window is missing).
@@ -162,7 +154,7 @@ pub fn comparison_csv(r: &TrialReport) -> String {
                 let mut row = vec![
                     r.file.display().to_string(),
                     k.time_s.to_string(),
-                    serde_plain(&k.foot),
+                    k.foot.name().to_string(),
                     k.plate.map_or(String::new(), |p| p.to_string()),
                     law.clone(),
                     e.to_string(),
