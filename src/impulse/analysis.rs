@@ -172,8 +172,27 @@ pub struct LawOutcome {
     pub internal: [Vector2<f64>; 7],
 }
 
-/// One law's external and internal impulses (the hot path: no allocation beyond Δq̇).
+/// One law's external and internal impulses on the fixed-size route (the hot path: no
+/// allocation beyond Δq̇).
 pub fn evaluate_law(
+    system: &ImpactSystem,
+    law: Law,
+    v_rel: Vector2<f64>,
+    restitution: f64,
+    friction: f64,
+) -> LawOutcome {
+    let (external, velocity_jump, internal) =
+        system.fast.evaluate(law, v_rel, restitution, friction);
+    LawOutcome {
+        external,
+        velocity_jump,
+        internal,
+    }
+}
+
+/// [`evaluate_law`] on the system's dynamic-size matrices (the reference route, with
+/// [`ImpactSystem::reference`]).
+pub fn evaluate_law_reference(
     system: &ImpactSystem,
     law: Law,
     v_rel: Vector2<f64>,

@@ -180,15 +180,15 @@ fn belt_body(surface: Surface) -> Option<TreeBody> {
 
 /// One segment of the chain: its joint's anchors (parent frame, own frame; m) and relative angle
 /// (rad).
-struct Link {
-    role: Role,
-    parent_anchor: Vector2<f64>,
-    child_anchor: Vector2<f64>,
-    angle: f64,
+pub(crate) struct Link {
+    pub(crate) role: Role,
+    pub(crate) parent_anchor: Vector2<f64>,
+    pub(crate) child_anchor: Vector2<f64>,
+    pub(crate) angle: f64,
 }
 
 /// The seven segments from the support foot (pinned at its ball) to the front foot.
-fn links(model: &Model, posture: &Posture) -> [Link; 7] {
+pub(crate) fn links(model: &Model, posture: &Posture) -> [Link; 7] {
     let a = posture.segment_angles();
     let origin = Vector2::zeros();
     let lt = model.thigh.length_m;

@@ -1,19 +1,24 @@
 //! Impulse measure (eq 25) and the belted impulse ellipsoids (eq 24).
 
-use nalgebra::{DMatrix, Matrix2, Vector2};
+use nalgebra::{Matrix2, Vector2};
 
-/// Eq (25) for one joint: w = sqrt(det(SⱼᵀSⱼ)) = |det Sⱼ| for a 2 × 2 block (dimensionless).
+/// Eq (25) for one joint: w = sqrt(det(SⱼᵀSⱼ)) = |det Sⱼ| for a 2 × 2 block (dimensionless),
+/// computed as |det Sⱼ|: the square root of det(SⱼᵀSⱼ) loses digits when Sⱼ is nearly singular.
 pub fn joint_measure(s: &Matrix2<f64>) -> f64 {
-    (s.transpose() * s).determinant().max(0.0).sqrt()
+    s.determinant().abs()
 }
 
 /// Eq (25) for the whole stack of joints: w = sqrt(det(SᵀS)) with S the (2·joints × 2) stack.
 pub fn stack_measure(blocks: &[Matrix2<f64>]) -> f64 {
-    let mut s = DMatrix::<f64>::zeros(2 * blocks.len(), 2);
-    for (j, b) in blocks.iter().enumerate() {
-        s.fixed_view_mut::<2, 2>(2 * j, 0).copy_from(b);
+    // SᵀS = Σⱼ SⱼᵀSⱼ, summed row by row of the stack.
+    let mut sts = Matrix2::zeros();
+    for b in blocks {
+        for row in 0..2 {
+            let r = b.row(row);
+            sts += r.transpose() * r;
+        }
     }
-    (s.transpose() * &s).determinant().max(0.0).sqrt()
+    sts.determinant().max(0.0).sqrt()
 }
 
 /// Eq (24): boundary of the belted ellipsoid of the external impulse for a unit normal task

@@ -3,10 +3,11 @@
 //! Everything here depends on the configuration only, not on the contact law.
 
 use super::chain::{PinnedChain, Role};
+use super::fast::{ChainSystem, FastSystem};
 use crate::model::Model;
 use crate::posture::Posture;
 use crate::scenario::Surface;
-use crate::tree::Tree;
+use crate::tree::{Tree, perp};
 use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
 
 /// Configuration-dependent matrices of a heel strike.
@@ -31,11 +32,67 @@ pub struct ImpactSystem {
     pub angular_jacobian: [DMatrix<f64>; 7],
     /// The paper's S matrix, eq (22), by joint (`JOINTS` order): internal impulse = S_j · heel impulse.
     pub internal_map: [Matrix2<f64>; 7],
+    /// The same system on fixed-size matrices, which [`super::evaluate_law`] and
+    /// [`super::analyse`] use.
+    pub fast: FastSystem,
 }
 
 impl ImpactSystem {
-    /// Assembles the system for a closed posture.
+    /// Assembles the system for a closed posture on the fixed-size route ([`FastSystem`]); the
+    /// dynamic-size fields are copies of its matrices.
     pub fn new(model: &Model, posture: &Posture, surface: Surface) -> ImpactSystem {
+        let fast = FastSystem::new(model, posture, surface);
+        let chain = PinnedChain::new(model, posture, surface);
+        match &fast {
+            FastSystem::Joints(s) => ImpactSystem::copied(chain, s, fast),
+            FastSystem::Belted(s) => ImpactSystem::copied(chain, s, fast),
+        }
+    }
+
+    /// The dynamic-size fields from a fixed-size system.
+    fn copied<const N: usize>(
+        chain: PinnedChain,
+        s: &ChainSystem<N>,
+        fast: FastSystem,
+    ) -> ImpactSystem {
+        let dynamic = |rows, columns, data: &[f64]| DMatrix::from_column_slice(rows, columns, data);
+        let com_jacobian = std::array::from_fn(|i| {
+            let mut jac = DMatrix::zeros(2, N);
+            if N == 8 {
+                jac[(0, 0)] = 1.0;
+            }
+            for j in 0..=i {
+                let column = perp(s.com[i] - s.anchor[j]);
+                jac.fixed_view_mut::<2, 1>(0, N - 7 + j).copy_from(&column);
+            }
+            jac
+        });
+        let angular_jacobian = std::array::from_fn(|i| {
+            DMatrix::from_fn(1, N, |_, c| {
+                if c + 7 >= N && c + 7 - N <= i {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+        });
+        ImpactSystem {
+            chain,
+            mass_matrix: dynamic(N, N, s.mass_matrix.as_slice()),
+            heel_jacobian: dynamic(2, N, s.heel_jacobian.as_slice()),
+            heel_jacobian_world: dynamic(2, N, s.heel_jacobian_world.as_slice()),
+            mobility: dynamic(N, 2, s.mobility.as_slice()),
+            delassus: s.delassus,
+            com_jacobian,
+            angular_jacobian,
+            internal_map: s.internal_map,
+            fast,
+        }
+    }
+
+    /// Assembles the system on the dynamic-size route through the kinematic tree (the reference
+    /// the fixed-size route is tested against); `fast` is still the fixed-size system.
+    pub fn reference(model: &Model, posture: &Posture, surface: Surface) -> ImpactSystem {
         let chain = PinnedChain::new(model, posture, surface);
         let tree = &chain.tree;
         let k = &chain.kinematics;
@@ -75,6 +132,7 @@ impl ImpactSystem {
             com_jacobian,
             angular_jacobian,
             internal_map,
+            fast: FastSystem::new(model, posture, surface),
         }
     }
 
@@ -93,6 +151,11 @@ impl ImpactSystem {
     /// belt) the belt at its set speed: q̇ = M_h⁻¹ J_hᵀ (J_h M_h⁻¹ J_hᵀ)⁻¹ v_rel over the human
     /// coordinates.
     pub fn pre_impact_velocity(&self, v_rel: Vector2<f64>) -> DVector<f64> {
+        self.fast.pre_impact_velocity(v_rel)
+    }
+
+    /// [`ImpactSystem::pre_impact_velocity`] on the dynamic-size matrices (the reference route).
+    pub fn pre_impact_velocity_reference(&self, v_rel: Vector2<f64>) -> DVector<f64> {
         let n = self.dof();
         let human: Vec<usize> = (0..n).filter(|&i| Some(i) != self.chain.belt).collect();
         let m_h = self.mass_matrix.select_rows(&human).select_columns(&human);
