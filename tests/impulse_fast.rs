@@ -4,7 +4,8 @@
 //! ground, the driven belt and inertial belts from light to heavy.
 //!
 //! Every output the analysis reports is compared: K, S (eq 22), the external impulse and its
-//! regime, the internal impulses by both routes (S and Newton–Euler), the velocity jump, the
+//! regime, the internal impulses by both routes (S and Newton–Euler), M, the heel Jacobians (the
+//! heel's velocity after), the COM and angular Jacobians, the velocity jump, the
 //! pre-impact velocity, the energies before and after, the impulse measures (eq 25) and the
 //! moment residuals. Tolerance: 1e-12 relative to the size of the output compared (the largest
 //! entry of the same matrix or vector set: a component that is small by cancellation, such as the
@@ -109,6 +110,16 @@ fn compare_system(worst: &mut Worst, fast: &ImpactSystem, reference: &ImpactSyst
         "mass_matrix",
         fast.mass_matrix.as_slice(),
         reference.mass_matrix.as_slice(),
+    );
+    worst.pairs(
+        "heel_jacobian",
+        fast.heel_jacobian.as_slice(),
+        reference.heel_jacobian.as_slice(),
+    );
+    worst.pairs(
+        "heel_jacobian_world",
+        fast.heel_jacobian_world.as_slice(),
+        reference.heel_jacobian_world.as_slice(),
     );
     worst.pairs(
         "mobility",

@@ -3,7 +3,6 @@
 //! JSON that `heelstrike impulse --json` writes.
 
 use super::chain::{JOINTS, Role};
-use super::internal::{moment_residuals, newton_euler_internal};
 use super::laws::{ExternalImpulse, Law, Regime, external_impulse};
 use super::measure::{heel_ellipsoid, joint_measure, stack_measure};
 use super::site::Site;
@@ -261,21 +260,13 @@ impl Checks {
     /// Takes one law's residuals into the maxima: eq (4)'s momentum balance, the S-matrix route
     /// against Newton–Euler, and each segment's angular impulse–momentum balance.
     fn include(&mut self, system: &ImpactSystem, out: &LawOutcome) {
-        let f = out.external.vector;
-        let jt_f = system.heel_jacobian.transpose() * f;
-        let residual = &system.mass_matrix * &out.velocity_jump - &jt_f;
-        self.momentum_residual = self
-            .momentum_residual
-            .max(residual.amax() / jt_f.amax().max(f64::MIN_POSITIVE));
-        let ne = newton_euler_internal(system, &out.velocity_jump, f);
-        let scale = f.amax().max(f64::MIN_POSITIVE);
-        for (a, b) in out.internal.iter().zip(&ne) {
-            self.internal_routes_difference =
-                self.internal_routes_difference.max((a - b).amax() / scale);
-        }
-        for r in moment_residuals(system, &out.velocity_jump, f, &out.internal) {
-            self.joint_moment_residual = self.joint_moment_residual.max(r.abs());
-        }
+        let [momentum, routes, moment] =
+            system
+                .fast
+                .self_checks(out.external, &out.velocity_jump, out.internal);
+        self.momentum_residual = self.momentum_residual.max(momentum);
+        self.internal_routes_difference = self.internal_routes_difference.max(routes);
+        self.joint_moment_residual = self.joint_moment_residual.max(moment);
     }
 }
 

@@ -280,6 +280,28 @@ impl<const N: usize> ChainSystem<N> {
         })
     }
 
+    /// The analysis's self-checks of one law: eq (4)'s residual max |M Δq̇ − Jᵀ F̃| / max |Jᵀ F̃|,
+    /// the S route against Newton–Euler max |ΔF̃_int| / max |F̃_ext|, and the largest angular
+    /// impulse–momentum residual, N·m·s.
+    pub fn self_checks(&self, out: &ChainOutcome<N>) -> [f64; 3] {
+        let f = out.external.vector;
+        let jt_f = self.heel_jacobian.transpose() * f;
+        let residual = self.mass_matrix * out.velocity_jump - jt_f;
+        let momentum = residual.amax() / jt_f.amax().max(f64::MIN_POSITIVE);
+        let ne = self.newton_euler(&out.velocity_jump, f);
+        let scale = f.amax().max(f64::MIN_POSITIVE);
+        let routes = out
+            .internal
+            .iter()
+            .zip(&ne)
+            .fold(0.0_f64, |w, (a, b)| w.max((a - b).amax() / scale));
+        let moment = self
+            .moment_residuals(&out.velocity_jump, f, &out.internal)
+            .iter()
+            .fold(0.0_f64, |w, r| w.max(r.abs()));
+        [momentum, routes, moment]
+    }
+
     /// The minimum-kinetic-energy pre-impact joint velocity with heel velocity `v_rel` relative to
     /// the surface, the support ball at rest and the belt at its set speed (surface frame), as
     /// [`super::ImpactSystem::pre_impact_velocity`].
@@ -457,6 +479,20 @@ impl FastSystem {
             let dqd = DVector::from_column_slice(out.velocity_jump.as_slice());
             (out.external, dqd, out.internal)
         })
+    }
+
+    /// [`ChainSystem::self_checks`] of one law's outcome (`velocity_jump` of this system's size).
+    pub fn self_checks(
+        &self,
+        external: ExternalImpulse,
+        velocity_jump: &DVector<f64>,
+        internal: [Vector2<f64>; 7],
+    ) -> [f64; 3] {
+        on_chain!(self, s => s.self_checks(&ChainOutcome {
+            external,
+            velocity_jump: SVector::from_column_slice(velocity_jump.as_slice()),
+            internal,
+        }))
     }
 
     /// Pre-impact joint velocity, surface frame, as a dynamic vector.
