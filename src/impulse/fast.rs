@@ -465,6 +465,21 @@ impl FastSystem {
         })
     }
 
+    /// One law's external impulse and S-route internal impulses (`JOINTS` order), N·s; no
+    /// allocation (what a search over postures evaluates).
+    pub fn impulses(
+        &self,
+        law: Law,
+        v_rel: Vector2<f64>,
+        e: f64,
+        mu: f64,
+    ) -> (ExternalImpulse, [Vector2<f64>; 7]) {
+        on_chain!(self, s => {
+            let out = s.evaluate(law, v_rel, e, mu);
+            (out.external, out.internal)
+        })
+    }
+
     /// One law's external impulse, velocity jump (as a dynamic vector) and S-route internal
     /// impulses.
     pub fn evaluate(

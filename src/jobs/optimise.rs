@@ -4,6 +4,7 @@
 use super::{check_out_folder, write_json};
 use crate::error::{Error, Result};
 use crate::optimise::spec;
+use crate::optimise::subjects::{self, beside_trials};
 use crate::optimise::{
     DEFAULT_BOUNDS, Objective, OptimumReport, Problem, SearchSettings, StrikeBounds, report,
     search,
@@ -63,6 +64,10 @@ pub struct OptimiseOptions {
     /// Belt mass of the inertial belt of `--surfaces` when the scenario gives none, kg.
     #[arg(long, default_value_t = 20.0, value_parser = crate::input::belt_mass_arg)]
     pub belt_mass: f64,
+    /// C3D trials whose plate strikes are placed beside the optimum (trials.json); the shipped
+    /// ones are gaits/trials/*.c3d.
+    #[arg(long, num_args = 1..)]
+    pub trials: Vec<PathBuf>,
     /// Output folder.
     #[arg(long, default_value = "output/optimise")]
     pub out: PathBuf,
@@ -107,6 +112,10 @@ impl OptimiseOptions {
         }
         if self.surfaces {
             c += &format!(" --surfaces --belt-mass {}", self.belt_mass);
+        }
+        if !self.trials.is_empty() {
+            let files: Vec<String> = self.trials.iter().map(|f| f.display().to_string()).collect();
+            c += &format!(" --trials {}", files.join(" "));
         }
         c + &format!(" --out {}", self.out.display())
     }
@@ -198,6 +207,13 @@ pub fn run(o: &OptimiseOptions) -> Result<()> {
         let file = o.out.join("surfaces.json");
         write_json(&file, &surfaces(o, &scenario)?)?;
         files.push(file);
+    }
+    if !o.trials.is_empty() {
+        let subjects = beside_trials(&problem, &o.trials, &o.settings())?;
+        let file = o.out.join("trials.json");
+        write_json(&file, &subjects)?;
+        files.push(file);
+        print!("{}", subjects::table(&subjects, &report.objective.unit));
     }
     eprintln!(
         "optimise: {} {} → {} {} ({} evaluations, {:.3} s; projected gradient {:.1e} relative)",

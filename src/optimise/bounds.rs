@@ -21,6 +21,9 @@ pub struct StrikeBounds {
     pub file: PathBuf,
     /// [lower, upper] per angle, rad.
     pub rad: [[f64; 2]; 7],
+    /// [lower, upper] of the heel's approach speed −v_y relative to the surface, m/s; applied
+    /// when the walking speed is held (the heel velocity then changes with the posture).
+    pub heel_approach_m_per_s: [f64; 2],
 }
 
 #[derive(Debug, Deserialize)]
@@ -49,6 +52,8 @@ struct BoundsFile {
     #[serde(default, rename = "description")]
     _description: String,
     bounds: BoundsTable,
+    #[serde(deserialize_with = "crate::input::pair")]
+    heel_approach_m_per_s: [f64; 2],
 }
 
 impl StrikeBounds {
@@ -71,9 +76,20 @@ impl StrikeBounds {
         for (which, range) in PostureAngle::ALL.into_iter().zip(deg) {
             check_range(file, model, which, range)?;
         }
+        let [lo, hi] = raw.heel_approach_m_per_s;
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi) {
+            return Err(Error::invalid(
+                file,
+                "heel_approach_m_per_s",
+                format!("[{lo}, {hi}]"),
+                "must be [lower, upper] m/s, finite, with 0 < lower < upper (the heel approaches \
+                 the surface)",
+            ));
+        }
         Ok(StrikeBounds {
             file: file.to_path_buf(),
             rad: deg.map(|[lo, hi]| [lo.to_radians(), hi.to_radians()]),
+            heel_approach_m_per_s: [lo, hi],
         })
     }
 

@@ -7,7 +7,8 @@
 //! - [`spec`]: the command-line words (sites, angles, law, keep) and the checked problem;
 //! - [`search`]: seeded particle swarms from several seeds, each best point refined;
 //! - [`refine`]: projected Newton with active constraints, and the first-order (KKT) check;
-//! - [`report`]: `optimum.json`.
+//! - [`report`]: `optimum.json`;
+//! - [`subjects`]: the measured subjects' strikes (C3D trials) beside the optimum.
 //!
 //! The global search is argmin's `ParticleSwarm`: argmin is a maintained, general optimisation
 //! framework whose solvers take a seeded generator and bounds, and which runs on plain `Vec<f64>`
@@ -21,6 +22,7 @@ pub mod refine;
 pub mod report;
 pub mod search;
 pub mod spec;
+pub mod subjects;
 
 pub use bounds::{DEFAULT_BOUNDS, StrikeBounds};
 pub use problem::{Keep, Measure, Objective, Problem};

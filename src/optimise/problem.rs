@@ -5,9 +5,8 @@
 
 use super::bounds::StrikeBounds;
 use crate::error::{Error, Result};
-use crate::impulse::measure::joint_measure;
-use crate::impulse::{ImpactSystem, Law, Site, evaluate_law};
-use crate::posture::{Posture, PostureAngle, close_posture, outside_joint_range};
+use crate::impulse::{FastSystem, Law, Site};
+use crate::posture::{Posture, PostureAngle, PosturePoints, close_posture, outside_joint_range};
 use crate::scenario::Scenario;
 use nalgebra::Vector2;
 
@@ -53,43 +52,61 @@ pub struct Objective {
 pub enum Keep {
     /// The scenario's heel velocity relative to the surface, as given.
     HeelVelocity,
-    /// The velocity of a walker whose hip moves forward at `speed_m_per_s` (relative to the
-    /// surface) while the front leg turns rigidly about the hip at `leg_rate_rad_per_s`
-    /// (CCW +): v_heel = (v − ω r_y, ω r_x), r = heel − hip. Both are fitted to the scenario's
-    /// heel velocity at its own posture.
+    /// The heel velocity of a walker at `speed_m_per_s` (docs/optimise.md): the hip vaults over
+    /// the support leg, on a circle about the support ball, with forward velocity
+    /// `speed_m_per_s` (so v_hip = v · (1, −x_h / y_h), hip at (x_h, y_h) from the ball), and
+    /// the front leg turns rigidly about the hip at `leg_rate_rad_per_s` (CCW +):
+    /// v_heel = v_hip + ω ẑ × (heel − hip). Both are fitted to the scenario's heel velocity at
+    /// its own posture, then held while the posture changes.
     WalkingSpeed {
         speed_m_per_s: f64,
         leg_rate_rad_per_s: f64,
     },
 }
 
-/// Smallest forward reach of the heel ahead of the hip, m, for which [`Keep::WalkingSpeed`] can
-/// be fitted (the leg rate is v_y / r_x).
-pub const MIN_HEEL_REACH_M: f64 = 0.01;
+/// The hip's height above the support ball below which [`Keep::WalkingSpeed`] is refused, m.
+pub const MIN_HIP_HEIGHT_M: f64 = 0.1;
+
+/// The walker's heel velocity relative to the surface at posture points `p` (see
+/// [`Keep::WalkingSpeed`]), m/s.
+pub fn walker_heel_velocity(p: &PosturePoints, speed: f64, leg_rate: f64) -> Vector2<f64> {
+    let hip = p.hip - p.support_ball;
+    let r = p.front_heel - p.hip;
+    let v_hip = Vector2::new(speed, -speed * hip.x / hip.y);
+    v_hip + leg_rate * Vector2::new(-r.y, r.x)
+}
 
 impl Keep {
-    /// The walker fitted to `scenario` (see [`Keep::WalkingSpeed`]); an error if the heel is not
-    /// ahead of the hip by at least [`MIN_HEEL_REACH_M`].
+    /// The walker fitted to `scenario` (see [`Keep::WalkingSpeed`]): the 2×2 linear solve of
+    /// v_heel = (v − ω r_y, −v x_h / y_h + ω r_x) for (v, ω); an error if the hip is not above
+    /// the support ball or the solve is singular.
     pub fn walking_speed(scenario: &Scenario) -> Result<Keep> {
         let p = scenario.posture.points(&scenario.model);
+        let hip = p.hip - p.support_ball;
         let r = p.front_heel - p.hip;
         let v = scenario.relative_heel_velocity();
-        if r.x < MIN_HEEL_REACH_M {
-            return Err(Error::Argument {
-                argument: "keep".into(),
-                value: "walking_speed".into(),
-                reason: format!(
-                    "the front heel is {:.4} m ahead of the hip in {}; the leg's rate about the \
-                     hip cannot be fitted (needs at least {MIN_HEEL_REACH_M} m)",
-                    r.x,
-                    scenario.file.display()
-                ),
-            });
+        let refuse = |why: String| Error::Argument {
+            argument: "keep".into(),
+            value: "walking_speed".into(),
+            reason: format!("{why} in {}", scenario.file.display()),
+        };
+        if hip.y < MIN_HIP_HEIGHT_M {
+            return Err(refuse(format!(
+                "the hip is {:.3} m above the support ball (needs at least {MIN_HIP_HEIGHT_M} m)",
+                hip.y
+            )));
         }
-        let rate = v.y / r.x;
+        let slope = hip.x / hip.y;
+        let a = nalgebra::Matrix2::new(1.0, -r.y, -slope, r.x);
+        let solved = a.lu().solve(&v).filter(|_| a.determinant().abs() > 1e-6);
+        let Some(fit) = solved else {
+            return Err(refuse(
+                "the walker's speed and leg rate cannot be fitted to the heel velocity".into(),
+            ));
+        };
         Ok(Keep::WalkingSpeed {
-            speed_m_per_s: v.x + rate * r.y,
-            leg_rate_rad_per_s: rate,
+            speed_m_per_s: fit.x,
+            leg_rate_rad_per_s: fit.y,
         })
     }
 
@@ -185,7 +202,7 @@ impl Problem {
     }
 
     /// The posture's problems beyond closure: a point below the surface, a joint outside the
-    /// model's range, an angle outside the bounds, a heel not approaching the surface.
+    /// model's range, a varied angle outside the bounds, a heel not approaching the surface.
     pub fn check(&self, p: &Posture) -> std::result::Result<(), Infeasible> {
         let model = &self.scenario.model;
         if let Err(problem) = close_posture(model, *p, None) {
@@ -214,7 +231,7 @@ impl Problem {
             });
         }
         let mut worst: Option<Infeasible> = None;
-        for which in PostureAngle::ALL {
+        for which in self.varied() {
             let mut q = *p;
             let value = *q.angle_mut(which);
             let [lo, hi] = self.bounds.of(which);
@@ -242,12 +259,25 @@ impl Problem {
                 violation: 1e-3,
             });
         }
-        let v = self.relative_heel_velocity(p);
-        if v.y >= 0.0 {
+        let approach = -self.relative_heel_velocity(p).y;
+        if approach <= 0.0 {
             return Err(Infeasible {
-                reason: format!("the heel does not approach the surface (v_y = {:.4} m/s)", v.y),
-                violation: v.y + 1e-3,
+                reason: format!("the heel does not approach the surface (v_y = {:.4} m/s)", -approach),
+                violation: 1e-3 - approach,
             });
+        }
+        if let Keep::WalkingSpeed { .. } = self.keep {
+            let [lo, hi] = self.bounds.heel_approach_m_per_s;
+            if approach < lo || approach > hi {
+                return Err(Infeasible {
+                    reason: format!(
+                        "the walker's heel approaches at {approach:.4} m/s, outside \
+                         heel_approach_m_per_s [{lo}, {hi}] ({})",
+                        self.bounds.file.display()
+                    ),
+                    violation: (lo - approach).max(approach - hi),
+                });
+            }
         }
         Ok(())
     }
@@ -259,14 +289,11 @@ impl Problem {
             Keep::WalkingSpeed {
                 speed_m_per_s,
                 leg_rate_rad_per_s,
-            } => {
-                let points = p.points(&self.scenario.model);
-                let r = points.front_heel - points.hip;
-                Vector2::new(
-                    speed_m_per_s - leg_rate_rad_per_s * r.y,
-                    leg_rate_rad_per_s * r.x,
-                )
-            }
+            } => walker_heel_velocity(
+                &p.points(&self.scenario.model),
+                speed_m_per_s,
+                leg_rate_rad_per_s,
+            ),
         }
     }
 
@@ -284,23 +311,22 @@ impl Problem {
     /// front heel's measure is 1 by definition (the external impulse is itself).
     pub fn site_values(&self, p: &Posture) -> [f64; 8] {
         let s = &self.scenario;
-        let system = ImpactSystem::new(&s.model, p, s.surface);
+        let system = FastSystem::new(&s.model, p, s.surface);
         match self.objective.measure {
             Measure::Impulse => {
                 let v = self.relative_heel_velocity(p);
-                let out = evaluate_law(&system, self.objective.law, v, s.restitution, s.friction);
+                let (external, internal) =
+                    system.impulses(self.objective.law, v, s.restitution, s.friction);
                 let mut values = [0.0; 8];
-                values[0] = out.external.vector.norm();
-                for (slot, f) in values[1..].iter_mut().zip(&out.internal) {
+                values[0] = external.vector.norm();
+                for (slot, f) in values[1..].iter_mut().zip(&internal) {
                     *slot = f.norm();
                 }
                 values
             }
             Measure::ImpulseMeasure => {
                 let mut values = [1.0; 8];
-                for (slot, s_j) in values[1..].iter_mut().zip(&system.internal_map) {
-                    *slot = joint_measure(s_j);
-                }
+                values[1..].copy_from_slice(&system.measures().joints);
                 values
             }
         }
@@ -312,6 +338,12 @@ impl Problem {
         let p = self.posture_at(x)?;
         self.check(&p)?;
         Ok((p, self.value_of(&p)))
+    }
+
+    /// The varied angles: the free ones, then the solved one (the others keep the scenario's
+    /// values and are not held to the bounds).
+    pub fn varied(&self) -> impl Iterator<Item = PostureAngle> + '_ {
+        self.free.iter().copied().chain(std::iter::once(self.solved))
     }
 
     /// The free angles' [lower, upper] bounds, rad.

@@ -6,7 +6,7 @@
 //! Karush–Kuhn–Tucker condition: the gradient, less the active constraints' gradients times
 //! their multipliers (≥ 0), projected onto the box, relative to the objective.
 
-use super::problem::Problem;
+use super::problem::{Keep, Problem};
 use crate::posture::{Posture, PostureAngle};
 use nalgebra::{DMatrix, DVector};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -31,6 +31,10 @@ pub enum Constraint {
     SolvedAboveLower,
     /// The solved angle below its upper bound, rad.
     SolvedBelowUpper,
+    /// The walker's heel approach speed above its lower bound, m/s (walking speed held).
+    ApproachAboveLower,
+    /// The walker's heel approach speed below its upper bound, m/s (walking speed held).
+    ApproachBelowUpper,
 }
 
 impl Constraint {
@@ -48,6 +52,15 @@ impl Constraint {
                 .map_or(f64::INFINITY, |(_, v)| v.y),
             Constraint::SolvedAboveLower => solved - lo,
             Constraint::SolvedBelowUpper => hi - solved,
+            Constraint::ApproachAboveLower | Constraint::ApproachBelowUpper => {
+                let approach = -problem.relative_heel_velocity(p).y;
+                let [lo, hi] = problem.bounds.heel_approach_m_per_s;
+                if self == Constraint::ApproachAboveLower {
+                    approach - lo
+                } else {
+                    hi - approach
+                }
+            }
         }
     }
 
@@ -58,6 +71,8 @@ impl Constraint {
             Constraint::Height(name) => format!("{name} on the surface"),
             Constraint::SolvedAboveLower => format!("{solved} at its lower bound"),
             Constraint::SolvedBelowUpper => format!("{solved} at its upper bound"),
+            Constraint::ApproachAboveLower => "heel approach at its lower bound".into(),
+            Constraint::ApproachBelowUpper => "heel approach at its upper bound".into(),
         }
     }
 }
@@ -65,12 +80,19 @@ impl Constraint {
 /// The constraints met with equality (within [`ACTIVE_TOLERANCE`]) at `p`.
 pub fn active_constraints(problem: &Problem, p: &Posture) -> Vec<Constraint> {
     let points = p.points(&problem.scenario.model).named();
+    let approach = match problem.keep {
+        Keep::HeelVelocity => vec![],
+        Keep::WalkingSpeed { .. } => {
+            vec![Constraint::ApproachAboveLower, Constraint::ApproachBelowUpper]
+        }
+    };
     points
         .iter()
         .map(|(n, _)| *n)
         .filter(|n| *n != "support_ball" && *n != "front_heel")
         .map(Constraint::Height)
         .chain([Constraint::SolvedAboveLower, Constraint::SolvedBelowUpper])
+        .chain(approach)
         .filter(|c| c.value(problem, p) < ACTIVE_TOLERANCE)
         .collect()
 }

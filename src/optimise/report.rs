@@ -194,9 +194,9 @@ pub fn report(
         keep: problem.keep.name().into(),
         walking_speed_m_per_s: speed,
         leg_rate_rad_per_s: rate,
-        varied: varied(problem).map(|a| angle_name(a).to_string()).collect(),
+        varied: problem.varied().map(|a| angle_name(a).to_string()).collect(),
         solved: angle_name(problem.solved).into(),
-        bounds_deg: varied(problem)
+        bounds_deg: problem.varied()
             .map(|a| {
                 let [lo, hi] = problem.bounds.of(a);
                 (a.field().to_string(), [lo.to_degrees(), hi.to_degrees()])
@@ -221,14 +221,6 @@ pub fn report(
     }
 }
 
-/// The varied angles: the free ones, then the solved one.
-fn varied(problem: &Problem) -> impl Iterator<Item = PostureAngle> + '_ {
-    problem
-        .free
-        .iter()
-        .copied()
-        .chain(std::iter::once(problem.solved))
-}
 
 fn objective_echo(problem: &Problem) -> ObjectiveEcho {
     let o = &problem.objective;
