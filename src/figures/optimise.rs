@@ -8,9 +8,9 @@ use super::palette;
 use super::render::{DrawResult, Figure, render};
 use super::stick::{draw_body, draw_surface, equal_aspect, y_range};
 use crate::error::Result;
+use crate::optimise::Problem;
 use crate::optimise::report::OptimumReport;
 use crate::optimise::spec::angle_name;
-use crate::optimise::Problem;
 use crate::posture::{PostureAngle, PosturePoints};
 use crate::scenario::Surface;
 use plotters::coord::Shift;
@@ -103,9 +103,8 @@ impl ContourFigure {
             }
         }
         let axes = [problem.free[i], problem.free[j]];
-        let deg = |p: &std::collections::BTreeMap<String, f64>| {
-            [p[axes[0].field()], p[axes[1].field()]]
-        };
+        let deg =
+            |p: &std::collections::BTreeMap<String, f64>| [p[axes[0].field()], p[axes[1].field()]];
         Some(ContourFigure {
             axes,
             ranges: [i, j].map(|k| bounds[k].map(f64::to_degrees)),
@@ -146,7 +145,10 @@ impl Figure for ContourFigure {
         let mut n = Numbers::default();
         for (k, a) in self.axes.iter().enumerate() {
             n.put(format!("start_deg.{}", angle_name(*a)), self.start_deg[k]);
-            n.put(format!("optimum_deg.{}", angle_name(*a)), self.optimum_deg[k]);
+            n.put(
+                format!("optimum_deg.{}", angle_name(*a)),
+                self.optimum_deg[k],
+            );
         }
         let (lo, hi) = self.value_range();
         n.put("map_min", lo);
@@ -193,11 +195,19 @@ impl Figure for ContourFigure {
         let [sx, sy] = self.start_deg;
         let [ox, oy] = self.optimum_deg;
         chart
-            .draw_series(std::iter::once(Circle::new((sx, sy), 8, BLACK.stroke_width(3))))?
+            .draw_series(std::iter::once(Circle::new(
+                (sx, sy),
+                8,
+                BLACK.stroke_width(3),
+            )))?
             .label("start (the scenario's posture)")
             .legend(|(x, y)| Circle::new((x + 10, y), 6, BLACK.stroke_width(3)));
         chart
-            .draw_series(std::iter::once(Cross::new((ox, oy), 9, RED.stroke_width(4))))?
+            .draw_series(std::iter::once(Cross::new(
+                (ox, oy),
+                9,
+                RED.stroke_width(4),
+            )))?
             .label("optimum")
             .legend(|(x, y)| Cross::new((x + 10, y), 6, RED.stroke_width(3)));
         super::render::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
@@ -222,7 +232,11 @@ impl StickFigures {
         StickFigures {
             panels: [
                 ("start".into(), start.points(model), report.start.value),
-                ("optimum".into(), optimum.points(model), report.optimum.value),
+                (
+                    "optimum".into(),
+                    optimum.points(model),
+                    report.optimum.value,
+                ),
             ],
             surface: problem.scenario.surface,
             belt_velocity_x: problem.scenario.belt_velocity.x,

@@ -6,8 +6,7 @@ use crate::error::{Error, Result};
 use crate::optimise::spec;
 use crate::optimise::subjects::{self, beside_trials};
 use crate::optimise::{
-    DEFAULT_BOUNDS, Objective, OptimumReport, Problem, SearchSettings, StrikeBounds, report,
-    search,
+    DEFAULT_BOUNDS, Objective, OptimumReport, Problem, SearchSettings, StrikeBounds, report, search,
 };
 use crate::scenario::{Scenario, SurfaceKind, default_restitution};
 use nalgebra::Vector2;
@@ -114,7 +113,11 @@ impl OptimiseOptions {
             c += &format!(" --surfaces --belt-mass {}", self.belt_mass);
         }
         if !self.trials.is_empty() {
-            let files: Vec<String> = self.trials.iter().map(|f| f.display().to_string()).collect();
+            let files: Vec<String> = self
+                .trials
+                .iter()
+                .map(|f| f.display().to_string())
+                .collect();
             c += &format!(" --trials {}", files.join(" "));
         }
         c + &format!(" --out {}", self.out.display())
@@ -197,7 +200,10 @@ pub fn run(o: &OptimiseOptions) -> Result<()> {
         file: o.out.clone(),
         source,
     })?;
-    let mut files = vec![o.out.join("optimum.json"), o.out.join("optimum_impulse.json")];
+    let mut files = vec![
+        o.out.join("optimum.json"),
+        o.out.join("optimum_impulse.json"),
+    ];
     write_json(&files[0], &report)?;
     write_json(&files[1], &report.analysis)?;
     files.extend(crate::figures::optimise::optimum_figures(

@@ -137,7 +137,10 @@ fn check_range(file: &Path, model: &Model, which: PostureAngle, [lo, hi]: [f64; 
         ));
     }
     let (allowed, whose) = match model_range(model, which) {
-        Some(range) => (range, format!("the model's joint range (model {})", model.name)),
+        Some(range) => (
+            range,
+            format!("the model's joint range (model {})", model.name),
+        ),
         None => (
             [-TRUNK_LEAN_LIMIT_DEG, TRUNK_LEAN_LIMIT_DEG],
             "the closing solve's range".to_string(),
@@ -148,10 +151,7 @@ fn check_range(file: &Path, model: &Model, which: PostureAngle, [lo, hi]: [f64; 
             file,
             field,
             value,
-            format!(
-                "outside {whose} [{}°, {}°]",
-                allowed[0], allowed[1]
-            ),
+            format!("outside {whose} [{}°, {}°]", allowed[0], allowed[1]),
         ));
     }
     Ok(())

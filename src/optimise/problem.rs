@@ -223,7 +223,10 @@ impl Problem {
             .into_iter()
             .filter(|(n, _)| *n != "support_ball" && *n != "front_heel")
             .map(|(n, q)| (n, -q.y))
-            .fold(("", f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+            .fold(
+                ("", f64::NEG_INFINITY),
+                |a, b| if b.1 > a.1 { b } else { a },
+            );
         if depth > DEPTH_TOLERANCE_M {
             return Err(Infeasible {
                 reason: format!("{deepest} is {depth:.3e} m below the surface"),
@@ -262,7 +265,10 @@ impl Problem {
         let approach = -self.relative_heel_velocity(p).y;
         if approach <= 0.0 {
             return Err(Infeasible {
-                reason: format!("the heel does not approach the surface (v_y = {:.4} m/s)", -approach),
+                reason: format!(
+                    "the heel does not approach the surface (v_y = {:.4} m/s)",
+                    -approach
+                ),
                 violation: 1e-3 - approach,
             });
         }
@@ -343,7 +349,10 @@ impl Problem {
     /// The varied angles: the free ones, then the solved one (the others keep the scenario's
     /// values and are not held to the bounds).
     pub fn varied(&self) -> impl Iterator<Item = PostureAngle> + '_ {
-        self.free.iter().copied().chain(std::iter::once(self.solved))
+        self.free
+            .iter()
+            .copied()
+            .chain(std::iter::once(self.solved))
     }
 
     /// The free angles' [lower, upper] bounds, rad.

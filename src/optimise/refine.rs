@@ -83,7 +83,10 @@ pub fn active_constraints(problem: &Problem, p: &Posture) -> Vec<Constraint> {
     let approach = match problem.keep {
         Keep::HeelVelocity => vec![],
         Keep::WalkingSpeed { .. } => {
-            vec![Constraint::ApproachAboveLower, Constraint::ApproachBelowUpper]
+            vec![
+                Constraint::ApproachAboveLower,
+                Constraint::ApproachBelowUpper,
+            ]
         }
     };
     points
@@ -174,7 +177,11 @@ fn gradient_of(f: &dyn Fn(&[f64]) -> Option<f64>, x: &[f64], along: &[usize]) ->
 }
 
 /// The Hessian of `f` over the coordinates `free` of `x` by second differences.
-fn hessian_of(f: &dyn Fn(&[f64]) -> Option<f64>, x: &[f64], free: &[usize]) -> Option<DMatrix<f64>> {
+fn hessian_of(
+    f: &dyn Fn(&[f64]) -> Option<f64>,
+    x: &[f64],
+    free: &[usize],
+) -> Option<DMatrix<f64>> {
     let h = HESSIAN_STEP_RAD;
     let n = free.len();
     let mut m = DMatrix::zeros(n, n);
@@ -228,7 +235,10 @@ fn newton_box(
             .and_then(|h| h.cholesky())
             .map(|c| -c.solve(&g_free));
         let step = newton.unwrap_or_else(|| -&g_free * (0.01 / largest));
-        evaluations.fetch_add(4 * free.len() * free.len() + 2 * movable.len(), Ordering::Relaxed);
+        evaluations.fetch_add(
+            4 * free.len() * free.len() + 2 * movable.len(),
+            Ordering::Relaxed,
+        );
         let mut t = 1.0;
         let mut improved = false;
         while t > 1e-12 {
@@ -284,9 +294,8 @@ pub fn refine(
         let Some(&c) = active_constraints(problem, &p).first() else {
             break;
         };
-        let near_bound = |i: usize, x: &[f64]| {
-            x[i] < bounds[i][0] + SNAP_RAD || x[i] > bounds[i][1] - SNAP_RAD
-        };
+        let near_bound =
+            |i: usize, x: &[f64]| x[i] < bounds[i][0] + SNAP_RAD || x[i] > bounds[i][1] - SNAP_RAD;
         let slope = constraint_gradient(problem, c, &x);
         let Some(d) = (0..x.len())
             .filter(|&i| !near_bound(i, &x))
@@ -301,7 +310,11 @@ pub fn refine(
         };
         let mut snapped = x.clone();
         for i in (0..x.len()).filter(|&i| i != d && near_bound(i, &x)) {
-            snapped[i] = if x[i] < bounds[i][0] + SNAP_RAD { bounds[i][0] } else { bounds[i][1] };
+            snapped[i] = if x[i] < bounds[i][0] + SNAP_RAD {
+                bounds[i][0]
+            } else {
+                bounds[i][1]
+            };
         }
         let start = match tied.feasible(&snapped) {
             Some((y, v)) if v <= value * (1.0 + SNAP_WORSENING) => (y, v),
@@ -377,7 +390,11 @@ pub fn first_order(problem: &Problem, x: &[f64], value: f64) -> Result<FirstOrde
         .iter()
         .filter(|&&i| pushes_out(x[i], residual[i], bounds[i]))
         .map(|&i| {
-            let side = if x[i] <= bounds[i][0] + ON_BOUND_RAD { "lower" } else { "upper" };
+            let side = if x[i] <= bounds[i][0] + ON_BOUND_RAD {
+                "lower"
+            } else {
+                "upper"
+            };
             (problem.free[i], side)
         })
         .collect();

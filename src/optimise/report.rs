@@ -194,9 +194,13 @@ pub fn report(
         keep: problem.keep.name().into(),
         walking_speed_m_per_s: speed,
         leg_rate_rad_per_s: rate,
-        varied: problem.varied().map(|a| angle_name(a).to_string()).collect(),
+        varied: problem
+            .varied()
+            .map(|a| angle_name(a).to_string())
+            .collect(),
         solved: angle_name(problem.solved).into(),
-        bounds_deg: problem.varied()
+        bounds_deg: problem
+            .varied()
             .map(|a| {
                 let [lo, hi] = problem.bounds.of(a);
                 (a.field().to_string(), [lo.to_degrees(), hi.to_degrees()])
@@ -220,7 +224,6 @@ pub fn report(
         analysis: analyse(&problem.scenario_at(&result.posture)),
     }
 }
-
 
 fn objective_echo(problem: &Problem) -> ObjectiveEcho {
     let o = &problem.objective;

@@ -114,8 +114,8 @@ pub fn search(problem: &Problem, settings: &SearchSettings) -> Result<SearchResu
     let (posture, _) = problem
         .feasible_value(&x)
         .map_err(|why| no_feasible(problem, settings, Some(why.reason)))?;
-    let first_order = first_order(problem, &x, value)
-        .map_err(|why| no_feasible(problem, settings, Some(why)))?;
+    let first_order =
+        first_order(problem, &x, value).map_err(|why| no_feasible(problem, settings, Some(why)))?;
     Ok(SearchResult {
         x,
         posture,
@@ -146,4 +146,3 @@ fn no_feasible(problem: &Problem, settings: &SearchSettings, reason: Option<Stri
         ),
     }
 }
-

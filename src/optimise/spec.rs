@@ -188,7 +188,10 @@ pub fn problem(
         return Err(argument(
             "vary",
             &shown,
-            format!("name at least one angle besides the solved `{}`", angle_name(solved)),
+            format!(
+                "name at least one angle besides the solved `{}`",
+                angle_name(solved)
+            ),
         ));
     }
     Ok(Problem {

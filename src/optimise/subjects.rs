@@ -131,7 +131,11 @@ fn place(
             .collect(),
         outside_bounds: varied
             .iter()
-            .filter(|&&w| !subject.bounds.contains(w, deg(&closed, w).to_radians(), 1e-12))
+            .filter(|&&w| {
+                !subject
+                    .bounds
+                    .contains(w, deg(&closed, w).to_radians(), 1e-12)
+            })
             .map(|&w| (angle_name(w).to_string(), deg(&closed, w)))
             .collect(),
         projected_gradient_relative: result.first_order.projected_relative,
@@ -164,7 +168,10 @@ pub fn table(report: &SubjectsReport, unit: &str) -> String {
         );
     }
     for k in &report.skipped {
-        s += &format!("skipped {} {} {:.4} s: {}\n", k.file, k.foot, k.time_s, k.reason);
+        s += &format!(
+            "skipped {} {} {:.4} s: {}\n",
+            k.file, k.foot, k.time_s, k.reason
+        );
     }
     s
 }
