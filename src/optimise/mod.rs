@@ -7,7 +7,7 @@
 //! - [`spec`]: the command-line words (sites, angles, law, keep) and the checked problem;
 //! - [`search`]: seeded particle swarms from several seeds, each best point refined;
 //! - [`refine`]: projected Newton with active constraints, and the first-order (KKT) check;
-//! - [`report`]: `optimum.json`;
+//! - [`report`]: the document written to `optimum.json`;
 //! - [`subjects`]: the measured subjects' strikes (C3D trials) beside the optimum.
 //!
 //! The global search is argmin's `ParticleSwarm`: argmin is a maintained, general optimisation

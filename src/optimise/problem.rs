@@ -262,6 +262,12 @@ impl Problem {
                 violation: 1e-3,
             });
         }
+        self.check_approach(p)
+    }
+
+    /// The heel approaching the surface, within the bounds' approach speeds when the walking
+    /// speed is held.
+    fn check_approach(&self, p: &Posture) -> std::result::Result<(), Infeasible> {
         let approach = -self.relative_heel_velocity(p).y;
         if approach <= 0.0 {
             return Err(Infeasible {
