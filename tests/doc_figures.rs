@@ -13,10 +13,11 @@ use heelstrike::sweep::paper::walking_comparison;
 use std::path::{Path, PathBuf};
 
 /// The documents that cite figures, with the fewest citations each must hold.
-const DOCUMENTS: [(&str, usize); 3] = [
+const DOCUMENTS: [(&str, usize); 4] = [
     ("docs/figures.md", 40),
     ("README.md", 3),
     ("docs/trials.md", 17),
+    ("docs/optimise.md", 30),
 ];
 
 fn scratch(name: &str) -> PathBuf {
@@ -43,6 +44,74 @@ fn regenerate(out: &Path) -> FiguresJson {
     walk_figures(&walking, weight, &figures).expect("walk figures");
     let mut all = numbers::read(&figures).expect("figures.json");
     all.extend(trial_numbers(&out.join("trials")));
+    all.extend(optimise_numbers(&out.join("optimise")));
+    all
+}
+
+/// Every numeric leaf of `value` under its dotted path (list items by index).
+fn flatten(value: &serde_json::Value, path: String, into: &mut numbers::Numbers) {
+    let join = |k: &str| {
+        if path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match value {
+        serde_json::Value::Number(n) => into.put(path, n.as_f64().expect("a number")),
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                flatten(v, join(k), into);
+            }
+        }
+        serde_json::Value::Array(items) => {
+            for (k, v) in items.iter().enumerate() {
+                flatten(v, join(&k.to_string()), into);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The numbers docs/optimise.md quotes, as `heelstrike optimise` writes them: the default
+/// problem with `--surfaces` and the shipped trials (`optimise_optimum`, `optimise_surfaces`,
+/// `optimise_trials`), and the walker (`--keep walking_speed`, `optimise_walker`).
+fn optimise_numbers(out: &Path) -> FiguresJson {
+    use heelstrike::jobs::optimise::{OptimiseOptions, run};
+    let read = |file: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(file).expect("optimiser output"))
+            .expect("json")
+    };
+    let default = OptimiseOptions {
+        surfaces: true,
+        trials: heelstrike::builtin::SHIPPED_TRIALS
+            .map(PathBuf::from)
+            .to_vec(),
+        out: out.join("default"),
+        ..OptimiseOptions::default()
+    };
+    let walker = OptimiseOptions {
+        keep: "walking_speed".into(),
+        out: out.join("walker"),
+        ..OptimiseOptions::default()
+    };
+    run(&default).expect("the default optimisation");
+    run(&walker).expect("the walker's optimisation");
+    let mut all = FiguresJson::new();
+    for (stem, file) in [
+        ("optimise_optimum", out.join("default/optimum.json")),
+        ("optimise_surfaces", out.join("default/surfaces.json")),
+        ("optimise_trials", out.join("default/trials.json")),
+        ("optimise_walker", out.join("walker/optimum.json")),
+    ] {
+        let mut doc = read(&file);
+        if let Some(map) = doc.as_object_mut() {
+            map.remove("analysis");
+        }
+        let mut n = numbers::Numbers::default();
+        flatten(&doc, String::new(), &mut n);
+        all.insert(stem.to_string(), n);
+    }
     all
 }
 
