@@ -54,6 +54,9 @@ pub enum Error {
     /// A log file could not be written or finished.
     #[error("{file}: log: {reason}")]
     Log { file: PathBuf, reason: String },
+    /// An impact that cannot be resolved as given: what is wrong with it.
+    #[error("impact: {what}: {reason}")]
+    Impact { what: String, reason: String },
     /// The engine could not set up or run what was asked.
     #[error("engine: {0}")]
     Engine(String),

@@ -6,6 +6,8 @@
 //! - [`laws`]: the external heel impulse under each contact law (eqs 10, 12, 13 and consistent ones);
 //! - [`internal`]: internal impulses by impulsive Newton–Euler, and moment residuals;
 //! - [`measure`]: impulse measure (eq 25) and belted ellipsoids (eq 24);
+//! - [`unilateral`]: a floating body with unilateral contacts and joint limits (the engine's
+//!   support), its impact resolved as the engine resolves it;
 //! - [`analysis`]: all of it for one scenario, as the `impulse` command reports it.
 
 pub mod analysis;
@@ -16,6 +18,7 @@ pub mod laws;
 pub mod measure;
 pub mod site;
 pub mod system;
+pub mod unilateral;
 
 pub use analysis::{Analysis, analyse, evaluate_law, evaluate_law_reference};
 pub use chain::{JOINTS, PinnedChain, Role};

@@ -1,0 +1,386 @@
+//! The inelastic frictional impact of all constraints together, as a small complementarity
+//! problem solved exactly by enumerating its modes.
+//!
+//! Conditions (rows of [`super::constraint`], v⁺ = v + W λ): a unilateral contact has
+//! 0 ≤ λ_n ⊥ v_n⁺ ≥ 0 and Coulomb friction with maximal dissipation, |λ_t| ≤ μ λ_n with λ_t = ∓μ λ_n
+//! when v_t⁺ ≷ 0; a pin has v⁺ = 0; a limit has 0 ≤ λ ⊥ v⁺ ≥ 0. A mode fixes each contact
+//! (separate, stick, slide either way, pinned) and each limit (free, active); its equalities are
+//! one linear solve, its inequalities are then checked. Modes are tried in order of a preference
+//! rank (what the pre-impact velocities suggest first), so the usual impact is found at the first
+//! or second try, and every mode is tried before "no mode fits" is reported.
+
+use super::constraint::{Contact, Hold, MAX_CONTACTS, MAX_LIMITS, MAX_ROWS, RowVector, Rows};
+use nalgebra::SMatrix;
+
+/// Relative tolerance of the inequality checks, of the stage's impulse and velocity scales.
+pub const TOLERANCE: f64 = 1e-9;
+
+/// What a contact does in the inelastic stage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactMode {
+    /// No impulse; the point leaves the surface (or stays at rest on it with zero impulse).
+    Separate,
+    /// The point stops (normal and tangential relative velocity zero), inside the cone.
+    Stick,
+    /// The point stops in the normal direction and slips towards +x; friction −μ λ_n.
+    SlideForward,
+    /// The point stops in the normal direction and slips towards −x; friction +μ λ_n.
+    SlideBackward,
+    /// Frictionless (μ = 0): the point stops in the normal direction.
+    Frictionless,
+    /// A bilateral pin: the point stops.
+    Pinned,
+}
+
+/// What a joint limit does in the inelastic stage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LimitMode {
+    /// No impulse; the joint leaves its stop.
+    Free,
+    /// The joint stops at its stop.
+    Active,
+}
+
+/// One mode of every contact and limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Mode {
+    pub contacts: [ContactMode; MAX_CONTACTS],
+    pub limits: [LimitMode; MAX_LIMITS],
+}
+
+/// The solution of one inelastic stage.
+#[derive(Debug, Clone, Copy)]
+pub struct Solution {
+    /// Row impulses, N·s (N·m·s for limits).
+    pub impulse: RowVector,
+    /// Row velocities after the stage.
+    pub velocity: RowVector,
+    /// The mode found.
+    pub mode: Mode,
+    /// Largest complementarity residual (natural map, in each row's impulse unit).
+    pub residual: f64,
+    /// Modes tried, the one found included.
+    pub tried: usize,
+}
+
+/// One constraint's option in a mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Choice {
+    Contact(ContactMode),
+    Limit(LimitMode),
+}
+
+const COMPONENTS: usize = MAX_CONTACTS + MAX_LIMITS;
+
+/// Each constraint's choices, most likely first, from the row velocities `v` before the stage.
+fn choices(contacts: &[Contact], limits: usize, v: &RowVector) -> [([Choice; 4], usize); COMPONENTS] {
+    use ContactMode::*;
+    let mut out = [([Choice::Contact(Separate); 4], 0); COMPONENTS];
+    for (c, contact) in contacts.iter().enumerate() {
+        let approaching = v[2 * c] <= 0.0;
+        // Friction opposes the slip before the impact first.
+        let (first, second) = if v[2 * c + 1] > 0.0 {
+            (SlideForward, SlideBackward)
+        } else {
+            (SlideBackward, SlideForward)
+        };
+        let list: &[ContactMode] = match (contact.hold, contact.friction > 0.0, approaching) {
+            (Hold::Pinned, _, _) => &[Pinned],
+            (_, true, true) => &[Stick, first, second, Separate],
+            (_, true, false) => &[Separate, Stick, first, second],
+            (_, false, true) => &[Frictionless, Separate],
+            (_, false, false) => &[Separate, Frictionless],
+        };
+        for (k, &m) in list.iter().enumerate() {
+            out[c].0[k] = Choice::Contact(m);
+        }
+        out[c].1 = list.len();
+    }
+    for l in 0..limits {
+        let row = 2 * contacts.len() + l;
+        let list = if v[row] <= 0.0 {
+            [LimitMode::Active, LimitMode::Free]
+        } else {
+            [LimitMode::Free, LimitMode::Active]
+        };
+        out[contacts.len() + l] = (
+            [
+                Choice::Limit(list[0]),
+                Choice::Limit(list[1]),
+                Choice::Limit(list[1]),
+                Choice::Limit(list[1]),
+            ],
+            2,
+        );
+    }
+    out
+}
+
+/// The inelastic stage from row velocities `v`: the first mode, in preference order, whose
+/// solution meets every condition; `None` if none does (with the number of modes tried).
+pub fn inelastic(rows: &Rows, contacts: &[Contact], v: &RowVector) -> Result<Solution, usize> {
+    let n = rows.contacts + rows.limits;
+    let options = choices(contacts, rows.limits, v);
+    let scales = Scales::of(rows, v);
+    let max_total: usize = options[..n].iter().map(|o| o.1 - 1).sum();
+    let mut tried = 0;
+    for total in 0..=max_total {
+        let mut rank = [0usize; COMPONENTS];
+        loop {
+            if rank[..n].iter().sum::<usize>() == total {
+                tried += 1;
+                let picks: [Choice; COMPONENTS] = std::array::from_fn(|k| options[k].0[rank[k]]);
+                let mode = mode_of(&picks, rows);
+                if let Some(mut s) = candidate(rows, contacts, v, &mode, &scales) {
+                    s.tried = tried;
+                    return Ok(s);
+                }
+            }
+            if !advance(&mut rank[..n], &options[..n]) {
+                break;
+            }
+        }
+    }
+    Err(tried)
+}
+
+/// Next rank vector in mixed radix; false after the last.
+fn advance(rank: &mut [usize], options: &[([Choice; 4], usize)]) -> bool {
+    for (r, o) in rank.iter_mut().zip(options) {
+        *r += 1;
+        if *r < o.1 {
+            return true;
+        }
+        *r = 0;
+    }
+    false
+}
+
+fn mode_of(picks: &[Choice; COMPONENTS], rows: &Rows) -> Mode {
+    let mut mode = Mode {
+        contacts: [ContactMode::Separate; MAX_CONTACTS],
+        limits: [LimitMode::Free; MAX_LIMITS],
+    };
+    for (c, pick) in picks[..rows.contacts].iter().enumerate() {
+        if let Choice::Contact(m) = pick {
+            mode.contacts[c] = *m;
+        }
+    }
+    for (l, pick) in picks[rows.contacts..rows.contacts + rows.limits].iter().enumerate() {
+        if let Choice::Limit(m) = pick {
+            mode.limits[l] = *m;
+        }
+    }
+    mode
+}
+
+/// Impulse and velocity scales of a stage, for the relative tolerances.
+struct Scales {
+    impulse: f64,
+    velocity: f64,
+}
+
+impl Scales {
+    fn of(rows: &Rows, v: &RowVector) -> Scales {
+        let (mut impulse, mut velocity) = (0.0_f64, 0.0_f64);
+        for r in 0..rows.used() {
+            velocity = velocity.max(v[r].abs());
+            impulse = impulse.max(v[r].abs() / rows.delassus[(r, r)]);
+        }
+        Scales { impulse, velocity }
+    }
+}
+
+/// An unknown of a mode: its equation row, and its impulse as coefficients on rows a and b.
+#[derive(Clone, Copy)]
+struct Unknown {
+    equation: usize,
+    a: usize,
+    b: usize,
+    coefficient_b: f64,
+}
+
+/// The unknowns of a mode (at most [`MAX_ROWS`]).
+fn unknowns(rows: &Rows, contacts: &[Contact], mode: &Mode) -> ([Unknown; MAX_ROWS], usize) {
+    let none = Unknown {
+        equation: 0,
+        a: 0,
+        b: 0,
+        coefficient_b: 0.0,
+    };
+    let mut list = [none; MAX_ROWS];
+    let mut k = 0;
+    let mut push = |equation, b, coefficient_b| {
+        list[k] = Unknown {
+            equation,
+            a: equation,
+            b,
+            coefficient_b,
+        };
+        k += 1;
+    };
+    for (c, contact) in contacts.iter().enumerate() {
+        let (n, t) = (2 * c, 2 * c + 1);
+        match mode.contacts[c] {
+            ContactMode::Separate => {}
+            ContactMode::Stick | ContactMode::Pinned => {
+                push(n, n, 0.0);
+                push(t, t, 0.0);
+            }
+            ContactMode::SlideForward => push(n, t, -contact.friction),
+            ContactMode::SlideBackward => push(n, t, contact.friction),
+            ContactMode::Frictionless => push(n, n, 0.0),
+        }
+    }
+    for l in 0..rows.limits {
+        if mode.limits[l] == LimitMode::Active {
+            let row = 2 * rows.contacts + l;
+            push(row, row, 0.0);
+        }
+    }
+    (list, k)
+}
+
+/// Solves a mode's equalities and checks its inequalities.
+fn candidate(
+    rows: &Rows,
+    contacts: &[Contact],
+    v: &RowVector,
+    mode: &Mode,
+    scales: &Scales,
+) -> Option<Solution> {
+    let (list, k) = unknowns(rows, contacts, mode);
+    let w = &rows.delassus;
+    let mut a = SMatrix::<f64, MAX_ROWS, MAX_ROWS>::zeros();
+    let mut rhs = RowVector::zeros();
+    for (e, ue) in list[..k].iter().enumerate() {
+        rhs[e] = -v[ue.equation];
+        for (u, uu) in list[..k].iter().enumerate() {
+            let mut value = w[(ue.equation, uu.a)];
+            if uu.b != uu.a {
+                value += uu.coefficient_b * w[(ue.equation, uu.b)];
+            }
+            a[(e, u)] = value;
+        }
+    }
+    let x = solve_dense(&mut a, &mut rhs, k)?;
+    let mut impulse = RowVector::zeros();
+    for (u, uu) in list[..k].iter().enumerate() {
+        impulse[uu.a] += x[u];
+        if uu.b != uu.a {
+            impulse[uu.b] += uu.coefficient_b * x[u];
+        }
+    }
+    let velocity = v + rows.response(&impulse);
+    let tol_p = TOLERANCE * scales.impulse.max(impulse.amax());
+    let tol_v = TOLERANCE * scales.velocity.max(velocity.rows(0, rows.used()).amax());
+    if !admissible(rows, contacts, mode, &impulse, &velocity, tol_p, tol_v) {
+        return None;
+    }
+    Some(Solution {
+        impulse,
+        velocity,
+        mode: *mode,
+        residual: residual(rows, contacts, &impulse, &velocity),
+        tried: 0,
+    })
+}
+
+/// The inequalities of a mode, within the tolerances.
+fn admissible(
+    rows: &Rows,
+    contacts: &[Contact],
+    mode: &Mode,
+    impulse: &RowVector,
+    velocity: &RowVector,
+    tol_p: f64,
+    tol_v: f64,
+) -> bool {
+    let contacts_ok = contacts.iter().enumerate().all(|(c, contact)| {
+        let (n, t) = (2 * c, 2 * c + 1);
+        let pushes = impulse[n] >= -tol_p;
+        match mode.contacts[c] {
+            ContactMode::Separate => velocity[n] >= -tol_v,
+            ContactMode::Stick => {
+                pushes && impulse[t].abs() <= contact.friction * impulse[n] + tol_p
+            }
+            ContactMode::SlideForward => pushes && velocity[t] >= -tol_v,
+            ContactMode::SlideBackward => pushes && velocity[t] <= tol_v,
+            ContactMode::Frictionless => pushes,
+            ContactMode::Pinned => true,
+        }
+    });
+    let limits_ok = (0..rows.limits).all(|l| {
+        let row = 2 * rows.contacts + l;
+        match mode.limits[l] {
+            LimitMode::Free => velocity[row] >= -tol_v,
+            LimitMode::Active => impulse[row] >= -tol_p,
+        }
+    });
+    contacts_ok && limits_ok
+}
+
+/// Largest natural-map residual of the complementarity conditions, in impulse units:
+/// |λ − max(0, λ − v/W_rr)| for normals and limits, |λ_t − clamp(λ_t − v_t/W_tt, ±μ λ_n)| for
+/// friction, |v|/W_rr for pinned rows. Zero exactly when every condition holds.
+pub fn residual(rows: &Rows, contacts: &[Contact], impulse: &RowVector, velocity: &RowVector) -> f64 {
+    let w = |r: usize| rows.delassus[(r, r)];
+    let unilateral = |r: usize| (impulse[r] - (impulse[r] - velocity[r] / w(r)).max(0.0)).abs();
+    let mut worst = 0.0_f64;
+    for (c, contact) in contacts.iter().enumerate() {
+        let (n, t) = (2 * c, 2 * c + 1);
+        let r = match contact.hold {
+            Hold::Pinned => (velocity[n] / w(n)).abs().max((velocity[t] / w(t)).abs()),
+            Hold::Unilateral => {
+                let bound = contact.friction * impulse[n].max(0.0);
+                let projected = (impulse[t] - velocity[t] / w(t)).clamp(-bound, bound);
+                unilateral(n).max((impulse[t] - projected).abs())
+            }
+        };
+        worst = worst.max(r);
+    }
+    for l in 0..rows.limits {
+        worst = worst.max(unilateral(2 * rows.contacts + l));
+    }
+    worst
+}
+
+/// Solves the leading k × k block of `a` x = `rhs` by Gaussian elimination with partial
+/// pivoting; `None` when a pivot is negligible (a mode with dependent rows).
+pub(super) fn solve_dense(
+    a: &mut SMatrix<f64, MAX_ROWS, MAX_ROWS>,
+    rhs: &mut RowVector,
+    k: usize,
+) -> Option<RowVector> {
+    let scale = (0..k)
+        .flat_map(|i| (0..k).map(move |j| (i, j)))
+        .fold(0.0_f64, |m, (i, j)| m.max(a[(i, j)].abs()));
+    for col in 0..k {
+        let pivot = (col..k)
+            .max_by(|&i, &j| a[(i, col)].abs().total_cmp(&a[(j, col)].abs()))
+            .unwrap_or(col);
+        if a[(pivot, col)].abs() <= 1e-12 * scale {
+            return None;
+        }
+        if pivot != col {
+            a.swap_rows(pivot, col);
+            rhs.swap_rows(pivot, col);
+        }
+        for i in col + 1..k {
+            let f = a[(i, col)] / a[(col, col)];
+            for j in col..k {
+                a[(i, j)] -= f * a[(col, j)];
+            }
+            rhs[i] -= f * rhs[col];
+        }
+    }
+    let mut x = RowVector::zeros();
+    for i in (0..k).rev() {
+        let mut s = rhs[i];
+        for j in i + 1..k {
+            s -= a[(i, j)] * x[j];
+        }
+        x[i] = s / a[(i, i)];
+    }
+    Some(x)
+}
