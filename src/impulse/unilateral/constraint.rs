@@ -6,7 +6,7 @@
 //! surface (m/s); a limit row's is the joint rate away from its stop (rad/s), so every unilateral
 //! row must end non-negative and every unilateral impulse (N·s, N·m·s) is non-negative.
 
-use super::body::{Coordinates, DOF, FloatingBody, FloatingJoint, BELT_X};
+use super::body::{BELT_X, Coordinates, DOF, FloatingBody, FloatingJoint};
 use crate::impulse::Role;
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -48,7 +48,13 @@ pub struct Contact {
 
 impl Contact {
     /// A unilateral contact with friction μ and restitution e.
-    pub fn unilateral(segment: Role, point_local: Vector2<f64>, mu: f64, e: f64, new: bool) -> Self {
+    pub fn unilateral(
+        segment: Role,
+        point_local: Vector2<f64>,
+        mu: f64,
+        e: f64,
+        new: bool,
+    ) -> Self {
         Contact {
             segment,
             point_local,

@@ -73,7 +73,11 @@ enum Choice {
 const COMPONENTS: usize = MAX_CONTACTS + MAX_LIMITS;
 
 /// Each constraint's choices, most likely first, from the row velocities `v` before the stage.
-fn choices(contacts: &[Contact], limits: usize, v: &RowVector) -> [([Choice; 4], usize); COMPONENTS] {
+fn choices(
+    contacts: &[Contact],
+    limits: usize,
+    v: &RowVector,
+) -> [([Choice; 4], usize); COMPONENTS] {
     use ContactMode::*;
     let mut out = [([Choice::Contact(Separate); 4], 0); COMPONENTS];
     for (c, contact) in contacts.iter().enumerate() {
@@ -97,18 +101,14 @@ fn choices(contacts: &[Contact], limits: usize, v: &RowVector) -> [([Choice; 4],
         out[c].1 = list.len();
     }
     for l in 0..limits {
-        let row = 2 * contacts.len() + l;
-        let list = if v[row] <= 0.0 {
-            [LimitMode::Active, LimitMode::Free]
-        } else {
-            [LimitMode::Free, LimitMode::Active]
-        };
+        // Free first even when approaching: where the LCP has several solutions (sliding
+        // friction can couple a limit to itself) the limit acts only if the impact needs it.
         out[contacts.len() + l] = (
             [
-                Choice::Limit(list[0]),
-                Choice::Limit(list[1]),
-                Choice::Limit(list[1]),
-                Choice::Limit(list[1]),
+                Choice::Limit(LimitMode::Free),
+                Choice::Limit(LimitMode::Active),
+                Choice::Limit(LimitMode::Active),
+                Choice::Limit(LimitMode::Active),
             ],
             2,
         );
@@ -166,7 +166,10 @@ fn mode_of(picks: &[Choice; COMPONENTS], rows: &Rows) -> Mode {
             mode.contacts[c] = *m;
         }
     }
-    for (l, pick) in picks[rows.contacts..rows.contacts + rows.limits].iter().enumerate() {
+    for (l, pick) in picks[rows.contacts..rows.contacts + rows.limits]
+        .iter()
+        .enumerate()
+    {
         if let Choice::Limit(m) = pick {
             mode.limits[l] = *m;
         }
@@ -323,7 +326,12 @@ fn admissible(
 /// Largest natural-map residual of the complementarity conditions, in impulse units:
 /// |λ − max(0, λ − v/W_rr)| for normals and limits, |λ_t − clamp(λ_t − v_t/W_tt, ±μ λ_n)| for
 /// friction, |v|/W_rr for pinned rows. Zero exactly when every condition holds.
-pub fn residual(rows: &Rows, contacts: &[Contact], impulse: &RowVector, velocity: &RowVector) -> f64 {
+pub fn residual(
+    rows: &Rows,
+    contacts: &[Contact],
+    impulse: &RowVector,
+    velocity: &RowVector,
+) -> f64 {
     let w = |r: usize| rows.delassus[(r, r)];
     let unilateral = |r: usize| (impulse[r] - (impulse[r] - velocity[r] / w(r)).max(0.0)).abs();
     let mut worst = 0.0_f64;

@@ -80,6 +80,8 @@ pub struct ContactImpulse {
     /// The settle stage's impulse.
     pub settle: Vector2<f64>,
     pub velocity_before: Vector2<f64>,
+    /// After the inelastic stage.
+    pub velocity_inelastic: Vector2<f64>,
     pub velocity_after: Vector2<f64>,
     /// The inelastic stage's mode of this contact.
     pub mode: ContactMode,
@@ -94,6 +96,8 @@ pub struct LimitImpulse {
     pub inelastic: f64,
     pub settle: f64,
     pub rate_before: f64,
+    /// After the inelastic stage.
+    pub rate_inelastic: f64,
     pub rate_after: f64,
     /// The inelastic stage's mode of this limit.
     pub mode: LimitMode,
@@ -260,7 +264,12 @@ fn held_reaction(rows: &Rows, pinned: &[usize], n: usize) -> (f64, RowVector) {
     }
     match lcp::solve_dense(&mut a, &mut rhs, pinned.len()) {
         Some(y) => {
-            let k = w[(n, n)] + pinned.iter().enumerate().map(|(i, &p)| w[(n, p)] * y[i]).sum::<f64>();
+            let k = w[(n, n)]
+                + pinned
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &p)| w[(n, p)] * y[i])
+                    .sum::<f64>();
             (k, y)
         }
         None => (w[(n, n)], RowVector::zeros()),
@@ -270,10 +279,13 @@ fn held_reaction(rows: &Rows, pinned: &[usize], n: usize) -> (f64, RowVector) {
 /// Whether the restitution pass left a unilateral row approaching or a pin moving.
 fn needs_settling(rows: &Rows, contacts: &[Contact], v0: &RowVector, v2: &RowVector) -> bool {
     let tol = TOLERANCE * v0.rows(0, rows.used()).amax();
-    let contact_moves = contacts.iter().enumerate().any(|(c, contact)| match contact.hold {
-        Hold::Unilateral => v2[2 * c] < -tol,
-        Hold::Pinned => v2[2 * c].abs() > tol || v2[2 * c + 1].abs() > tol,
-    });
+    let contact_moves = contacts
+        .iter()
+        .enumerate()
+        .any(|(c, contact)| match contact.hold {
+            Hold::Unilateral => v2[2 * c] < -tol,
+            Hold::Pinned => v2[2 * c].abs() > tol || v2[2 * c + 1].abs() > tol,
+        });
     contact_moves || (0..rows.limits).any(|l| v2[2 * rows.contacts + l] < -tol)
 }
 
@@ -303,10 +315,16 @@ fn validate(
         }
         if contact.hold == Hold::Unilateral {
             if !(contact.friction.is_finite() && contact.friction >= 0.0) {
-                return bad(what, format!("friction {} must be finite and ≥ 0", contact.friction));
+                return bad(
+                    what,
+                    format!("friction {} must be finite and ≥ 0", contact.friction),
+                );
             }
             if !(0.0..=1.0).contains(&contact.restitution) {
-                return bad(what, format!("restitution {} must lie in [0, 1]", contact.restitution));
+                return bad(
+                    what,
+                    format!("restitution {} must lie in [0, 1]", contact.restitution),
+                );
             }
         }
     }
@@ -314,7 +332,10 @@ fn validate(
         if limits[..l].iter().any(|other| other.joint == limit.joint) {
             return bad(
                 format!("limit {l}"),
-                format!("{} is listed twice: a joint is at one stop", limit.joint.name()),
+                format!(
+                    "{} is listed twice: a joint is at one stop",
+                    limit.joint.name()
+                ),
             );
         }
     }
@@ -339,10 +360,16 @@ fn validate_state(state: &FloatingState, options: &Options) -> Result<()> {
         p.support_ankle,
     ];
     if !angles.iter().all(|a| a.is_finite()) || !state.trunk_com.iter().all(|x| x.is_finite()) {
-        return bad("state", "the posture or the trunk position is not finite".into());
+        return bad(
+            "state",
+            "the posture or the trunk position is not finite".into(),
+        );
     }
     if !state.velocity.iter().all(|x| x.is_finite()) {
-        return bad("state", format!("the velocity {} is not finite", state.velocity.transpose()));
+        return bad(
+            "state",
+            format!("the velocity {} is not finite", state.velocity.transpose()),
+        );
     }
     let belted = matches!(options.surface, Surface::BeltInertial { .. });
     if !belted && state.velocity[BELT_X] != 0.0 {
@@ -356,7 +383,10 @@ fn validate_state(state: &FloatingState, options: &Options) -> Result<()> {
         );
     }
     if !options.belt_speed_m_per_s.is_finite() {
-        return bad("options", format!("belt speed {} m/s", options.belt_speed_m_per_s));
+        return bad(
+            "options",
+            format!("belt speed {} m/s", options.belt_speed_m_per_s),
+        );
     }
     Ok(())
 }
@@ -386,6 +416,7 @@ fn assemble(
         restitution: restitution.impulse[2 * c],
         settle: pair(&settle_impulse, c),
         velocity_before: pair(&v0, c),
+        velocity_inelastic: pair(&inelastic.velocity, c),
         velocity_after: pair(&v_after, c),
         mode: inelastic.mode.contacts[c],
     });
@@ -400,6 +431,7 @@ fn assemble(
             inelastic: inelastic.impulse[r],
             settle: settle_impulse[r],
             rate_before: v0[r],
+            rate_inelastic: inelastic.velocity[r],
             rate_after: v_after[r],
             mode: inelastic.mode.limits[l],
         }
