@@ -13,12 +13,21 @@
 //! - `law_full/<name>`: the same plus the Newton–Euler route and the impulse measures
 //!   (every joint and the stack) on an assembled `ImpactSystem`;
 //! - `analyse`: the whole analysis of the scenario (all laws, both routes, energies, measures,
-//!   ellipsoids, report maps), and `heel_ellipsoid` (eq 24, 72 points) on its own.
+//!   ellipsoids, report maps), and `heel_ellipsoid` (eq 24, 72 points) on its own;
+//! - `unilateral/<case>`: the `unilateral` law from the floating state (the default posture with
+//!   the chain's pre-impact velocity field): floating body and inertia matrix, constraint rows and
+//!   Delassus matrix, the inelastic modes, the restitution pass (and settle stage), the outputs.
+//!   `pinned`: heel and a pinned support ball (the `engine` law's case); `heel_ball`: heel and a
+//!   unilateral support ball (which lifts); `walking`: heel, support ball and support heel, and
+//!   the support knee on its hyperextension stop.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use heelstrike::impulse::internal::newton_euler_internal;
 use heelstrike::impulse::measure::{heel_ellipsoid, joint_measure, stack_measure};
-use heelstrike::impulse::{FastSystem, ImpactSystem, Law, analyse, evaluate_law};
+use heelstrike::impulse::unilateral::{
+    Contact, FloatingJoint, FloatingState, Limit, Options, Stop, unilateral,
+};
+use heelstrike::impulse::{FastSystem, ImpactSystem, Law, Role, analyse, evaluate_law};
 use heelstrike::scenario::Scenario;
 use std::hint::black_box;
 use std::path::Path;
@@ -49,8 +58,41 @@ fn strikes(c: &mut Criterion, s: &Scenario) {
     });
 }
 
+fn unilateral_cases(c: &mut Criterion, s: &Scenario) {
+    let v = s.relative_heel_velocity();
+    let (e, mu) = (s.restitution, s.friction);
+    let m = &s.model;
+    let system = FastSystem::new(m, &s.posture, s.surface);
+    let qd = system.pre_impact_velocity(v);
+    let state = FloatingState::pinned(m, &s.posture, qd.as_slice()).expect("chain rates");
+    let heel = Contact::unilateral(Role::FrontFoot, m.heel_local(), mu, e, true);
+    let ball = Contact::unilateral(Role::SupportFoot, m.ball_local(), mu, e, false);
+    let support_heel = Contact::unilateral(Role::SupportFoot, m.heel_local(), mu, e, false);
+    let pin = Contact::pinned(Role::SupportFoot, m.ball_local());
+    let knee = Limit {
+        joint: FloatingJoint::SupportKnee,
+        stop: Stop::Upper,
+    };
+    let cases: [(&str, Vec<Contact>, Vec<Limit>); 3] = [
+        ("pinned", vec![heel, pin], vec![]),
+        ("heel_ball", vec![heel, ball], vec![]),
+        ("walking", vec![heel, ball, support_heel], vec![knee]),
+    ];
+    let options = Options::on(s.surface);
+    let mut group = c.benchmark_group("unilateral");
+    for (name, contacts, limits) in &cases {
+        group.bench_function(*name, |b| {
+            b.iter(|| {
+                unilateral(m, black_box(&state), contacts, limits, &options).expect("resolves")
+            })
+        });
+    }
+    group.finish();
+}
+
 fn benches(c: &mut Criterion) {
     let s = scenario();
+    unilateral_cases(c, &s);
     let v = s.relative_heel_velocity();
     let (e, mu) = (s.restitution, s.friction);
 

@@ -11,7 +11,7 @@ use crate::model::{Model, SegmentKind};
 use crate::posture::Posture;
 use crate::scenario::Surface;
 use crate::tree::{perp, rotation};
-use nalgebra::{Cholesky, Const, RowSVector, SMatrix, SVector, Vector2};
+use nalgebra::{RowSVector, SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates of the floating body (belt coordinate included).
 pub const DOF: usize = 10;
@@ -180,7 +180,85 @@ pub struct FloatingBody {
     /// Inertia matrix M (kg, kg·m, kg·m²; the belt's mass on an inertial belt, else an inert 1).
     pub mass_matrix: SMatrix<f64, DOF, DOF>,
     /// Cholesky factor of M.
-    pub factor: Cholesky<f64, Const<DOF>>,
+    pub factor: Factor,
+}
+
+/// The Cholesky factor L of a [`DOF`] × [`DOF`] positive definite matrix (M = L Lᵀ), on plain
+/// arrays: at this size nalgebra's generic factor and solve cost several times more.
+#[derive(Debug, Clone)]
+pub struct Factor {
+    /// L by rows (lower triangle), and 1 / L_ii.
+    lower: [[f64; DOF]; DOF],
+    inverse_diagonal: [f64; DOF],
+}
+
+impl Factor {
+    /// The factor of `m`, `None` unless `m` is positive definite.
+    pub fn new(m: &SMatrix<f64, DOF, DOF>) -> Option<Factor> {
+        let mut l = [[0.0; DOF]; DOF];
+        let mut inverse_diagonal = [0.0; DOF];
+        for j in 0..DOF {
+            let (done, rest) = l.split_at_mut(j);
+            let row_j = &mut rest[0];
+            let d = m[(j, j)] - dot(&row_j[..j], &row_j[..j]);
+            if !(d > 0.0) {
+                return None;
+            }
+            let d = d.sqrt();
+            row_j[j] = d;
+            inverse_diagonal[j] = 1.0 / d;
+            let row_j = *row_j;
+            for (i, row_i) in rest.iter_mut().enumerate().skip(1) {
+                row_i[j] = (m[(i + j, j)] - dot(&row_i[..j], &row_j[..j])) * inverse_diagonal[j];
+            }
+            let _ = done;
+        }
+        Some(Factor {
+            lower: l,
+            inverse_diagonal,
+        })
+    }
+
+    /// x with M x = b.
+    pub fn solve(&self, b: &Coordinates) -> Coordinates {
+        let mut x = [0.0; DOF];
+        x.copy_from_slice(b.as_slice());
+        for i in 0..DOF {
+            x[i] = (x[i] - dot(&self.lower[i][..i], &x[..i])) * self.inverse_diagonal[i];
+        }
+        // Lᵀ x = y by columns of Lᵀ, i.e. rows of L.
+        for i in (0..DOF).rev() {
+            x[i] *= self.inverse_diagonal[i];
+            let xi = x[i];
+            for (xk, lik) in x[..i].iter_mut().zip(&self.lower[i][..i]) {
+                *xk -= lik * xi;
+            }
+        }
+        Coordinates::from_column_slice(&x)
+    }
+}
+
+impl Factor {
+    /// L⁻¹ bᵣ for each of `b`'s rows (all rows at once, interleaved).
+    pub fn forward_rows<const R: usize>(
+        &self,
+        b: &[Coordinates; R],
+        used: usize,
+    ) -> [Coordinates; R] {
+        let mut g = [Coordinates::zeros(); R];
+        for i in 0..DOF {
+            let row = &self.lower[i][..i];
+            for (gr, br) in g[..used].iter_mut().zip(b) {
+                let s = br[i] - dot(row, &gr.as_slice()[..i]);
+                gr[i] = s * self.inverse_diagonal[i];
+            }
+        }
+        g
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 impl FloatingBody {
@@ -220,10 +298,13 @@ impl FloatingBody {
             inertia: inertial.map(|i| i.inertia),
             belted: matches!(surface, Surface::BeltInertial { .. }),
             mass_matrix: SMatrix::identity(),
-            factor: Cholesky::new(SMatrix::identity()).expect("the identity is positive definite"),
+            factor: Factor {
+                lower: [[0.0; DOF]; DOF],
+                inverse_diagonal: [1.0; DOF],
+            },
         };
         body.mass_matrix = body.assemble_mass_matrix(surface.belt_mass_kg().unwrap_or(1.0));
-        body.factor = Cholesky::new(body.mass_matrix).ok_or_else(|| Error::Impact {
+        body.factor = Factor::new(&body.mass_matrix).ok_or_else(|| Error::Impact {
             what: "floating body".into(),
             reason: "the inertia matrix is not positive definite".into(),
         })?;
@@ -259,14 +340,30 @@ impl FloatingBody {
         j
     }
 
-    /// M = Σᵢ mᵢ J_Cᵢᵀ J_Cᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, plus `belt_mass_kg` on the belt coordinate.
+    /// M = Σᵢ mᵢ J_Cᵢᵀ J_Cᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ over each segment's non-zero columns (the trunk's
+    /// three and the joints on its path), plus `belt_mass_kg` on the belt coordinate.
     fn assemble_mass_matrix(&self, belt_mass_kg: f64) -> SMatrix<f64, DOF, DOF> {
         let mut m = SMatrix::<f64, DOF, DOF>::zeros();
+        let trunk = self.com[Role::Trunk as usize];
         for role in Role::ALL {
             let i = role as usize;
-            let jc = self.point_jacobian(role, self.com[i]);
-            let jw = Self::angular_jacobian(role);
-            m += self.mass[i] * jc.transpose() * jc + self.inertia[i] * jw.transpose() * jw;
+            let c = self.com[i];
+            // (column, COM velocity per unit rate, angular velocity per unit rate)
+            let mut columns = [(0, Vector2::zeros(), 0.0); 6];
+            columns[0] = (TRUNK_X, Vector2::x(), 0.0);
+            columns[1] = (TRUNK_Y, Vector2::y(), 0.0);
+            columns[2] = (TRUNK_ANGLE, perp(c - trunk), 1.0);
+            let joints = path(role);
+            for (k, joint) in joints.iter().enumerate() {
+                let pivot = self.origin[joint.child() as usize];
+                columns[3 + k] = (joint.coordinate(), perp(c - pivot), 1.0);
+            }
+            let columns = &columns[..3 + joints.len()];
+            for &(a, va, wa) in columns {
+                for &(b, vb, wb) in columns {
+                    m[(a, b)] += self.mass[i] * va.dot(&vb) + self.inertia[i] * wa * wb;
+                }
+            }
         }
         m[(BELT_X, BELT_X)] = belt_mass_kg;
         m

@@ -6,7 +6,7 @@
 //! surface (m/s); a limit row's is the joint rate away from its stop (rad/s), so every unilateral
 //! row must end non-negative and every unilateral impulse (N·s, N·m·s) is non-negative.
 
-use super::body::{BELT_X, Coordinates, DOF, FloatingBody, FloatingJoint};
+use super::body::{BELT_X, Coordinates, Factor, FloatingBody, FloatingJoint};
 use crate::impulse::Role;
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -112,26 +112,27 @@ impl Limit {
     }
 }
 
-/// Jacobian, mobility and Delassus matrix of an impact's constraint rows.
+/// Jacobian, mobility and Delassus matrix of an impact's constraint rows (plain arrays for the
+/// rows: only the used ones are computed).
 #[derive(Debug, Clone)]
-pub struct Rows {
+pub struct Rows<'a> {
     /// Number of contacts and limits; rows in use: 2·contacts + limits.
     pub contacts: usize,
     pub limits: usize,
-    /// Relative-velocity Jacobian (rows beyond the used ones are zero).
-    pub jacobian: SMatrix<f64, MAX_ROWS, DOF>,
-    /// M⁻¹ Jᵀ: velocity jump per unit row impulse.
-    pub mobility: SMatrix<f64, DOF, MAX_ROWS>,
+    /// Relative-velocity Jacobian, by row (rows beyond the used ones are zero).
+    pub jacobian: [Coordinates; MAX_ROWS],
+    /// The body's factor, for velocity jumps M⁻¹ Jᵀ λ.
+    factor: &'a Factor,
     /// W = J M⁻¹ Jᵀ (1/kg, 1/(kg·m), 1/(kg·m²)).
     pub delassus: SMatrix<f64, MAX_ROWS, MAX_ROWS>,
     /// World position of each contact point, m.
     pub points: [Vector2<f64>; MAX_CONTACTS],
 }
 
-impl Rows {
+impl<'a> Rows<'a> {
     /// The rows of `contacts` and `limits` on `body` (lengths already checked).
-    pub fn new(body: &FloatingBody, contacts: &[Contact], limits: &[Limit]) -> Rows {
-        let mut jacobian = SMatrix::<f64, MAX_ROWS, DOF>::zeros();
+    pub fn new(body: &'a FloatingBody, contacts: &[Contact], limits: &[Limit]) -> Rows<'a> {
+        let mut jacobian = [Coordinates::zeros(); MAX_ROWS];
         let mut points = [Vector2::zeros(); MAX_CONTACTS];
         for (c, contact) in contacts.iter().enumerate() {
             let p = body.point(contact.segment, contact.point_local);
@@ -141,22 +142,19 @@ impl Rows {
                 // The belt's surface under the point moves with the belt's x.
                 j[(0, BELT_X)] = -1.0;
             }
-            jacobian.set_row(2 * c, &j.row(1));
-            jacobian.set_row(2 * c + 1, &j.row(0));
+            jacobian[2 * c] = j.row(1).transpose();
+            jacobian[2 * c + 1] = j.row(0).transpose();
         }
         for (l, limit) in limits.iter().enumerate() {
-            jacobian[(2 * contacts.len() + l, limit.joint.coordinate())] = limit.sign();
+            jacobian[2 * contacts.len() + l][limit.joint.coordinate()] = limit.sign();
         }
         let used = 2 * contacts.len() + limits.len();
-        let mut mobility = SMatrix::<f64, DOF, MAX_ROWS>::zeros();
-        for r in 0..used {
-            let column: Coordinates = body.factor.solve(&jacobian.row(r).transpose());
-            mobility.set_column(r, &column);
-        }
+        // W = Gᵀ G with G = L⁻¹ Jᵀ (M = L Lᵀ): one forward substitution per row.
+        let g = body.factor.forward_rows(&jacobian, used);
         let mut delassus = SMatrix::<f64, MAX_ROWS, MAX_ROWS>::zeros();
         for r in 0..used {
             for s in r..used {
-                let w = jacobian.row(r).dot(&mobility.column(s).transpose());
+                let w = g[r].dot(&g[s]);
                 delassus[(r, s)] = w;
                 delassus[(s, r)] = w;
             }
@@ -165,7 +163,7 @@ impl Rows {
             contacts: contacts.len(),
             limits: limits.len(),
             jacobian,
-            mobility,
+            factor: &body.factor,
             delassus,
             points,
         }
@@ -178,16 +176,28 @@ impl Rows {
 
     /// Row velocities of a generalised velocity (surface frame).
     pub fn velocity(&self, qd: &Coordinates) -> RowVector {
-        self.jacobian * qd
+        let mut v = RowVector::zeros();
+        for r in 0..self.used() {
+            v[r] = self.jacobian[r].dot(qd);
+        }
+        v
     }
 
     /// Row velocity change of row impulses: W λ.
     pub fn response(&self, impulse: &RowVector) -> RowVector {
-        self.delassus * impulse
+        let used = self.used();
+        let mut v = RowVector::zeros();
+        for r in 0..used {
+            v[r] = (0..used).map(|s| self.delassus[(r, s)] * impulse[s]).sum();
+        }
+        v
     }
 
     /// Generalised velocity jump of row impulses: M⁻¹ Jᵀ λ.
     pub fn jump(&self, impulse: &RowVector) -> Coordinates {
-        self.mobility * impulse
+        let generalised: Coordinates = (0..self.used())
+            .map(|r| self.jacobian[r] * impulse[r])
+            .sum();
+        self.factor.solve(&generalised)
     }
 }

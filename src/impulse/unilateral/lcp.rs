@@ -116,14 +116,36 @@ fn choices(
     out
 }
 
-/// The inelastic stage from row velocities `v`: the first mode, in preference order, whose
-/// solution meets every condition; `None` if none does (with the number of modes tried).
-pub fn inelastic(rows: &Rows, contacts: &[Contact], v: &RowVector) -> Result<Solution, usize> {
+/// Most guesses of the pivoting search before the full enumeration.
+const PIVOTS: usize = 8;
+
+/// The inelastic stage from row velocities `v`: a pivoting search from the likely mode first
+/// (each failed candidate's violations give the next guess), then, if it cycles or runs out, every
+/// mode in preference order; the first solution that meets every condition, or the number of
+/// modes tried when none does.
+pub fn inelastic(rows: &Rows<'_>, contacts: &[Contact], v: &RowVector) -> Result<Solution, usize> {
     let n = rows.contacts + rows.limits;
     let options = choices(contacts, rows.limits, v);
     let scales = Scales::of(rows, v);
-    let max_total: usize = options[..n].iter().map(|o| o.1 - 1).sum();
+    let first: [Choice; COMPONENTS] = std::array::from_fn(|k| options[k].0[0]);
+    let mut mode = mode_of(&first, rows);
+    let mut seen = [mode; PIVOTS];
     let mut tried = 0;
+    for step in 0..PIVOTS {
+        tried += 1;
+        let Some(c) = candidate(rows, contacts, v, &mode, &scales) else {
+            break;
+        };
+        if c.admissible {
+            return Ok(c.solution(tried));
+        }
+        seen[step] = mode;
+        mode = corrected(rows, contacts, &mode, &c);
+        if seen[..=step].contains(&mode) {
+            break;
+        }
+    }
+    let max_total: usize = options[..n].iter().map(|o| o.1 - 1).sum();
     for total in 0..=max_total {
         let mut rank = [0usize; COMPONENTS];
         loop {
@@ -131,9 +153,10 @@ pub fn inelastic(rows: &Rows, contacts: &[Contact], v: &RowVector) -> Result<Sol
                 tried += 1;
                 let picks: [Choice; COMPONENTS] = std::array::from_fn(|k| options[k].0[rank[k]]);
                 let mode = mode_of(&picks, rows);
-                if let Some(mut s) = candidate(rows, contacts, v, &mode, &scales) {
-                    s.tried = tried;
-                    return Ok(s);
+                if let Some(c) = candidate(rows, contacts, v, &mode, &scales)
+                    && c.admissible
+                {
+                    return Ok(c.solution(tried));
                 }
             }
             if !advance(&mut rank[..n], &options[..n]) {
@@ -142,6 +165,48 @@ pub fn inelastic(rows: &Rows, contacts: &[Contact], v: &RowVector) -> Result<Sol
         }
     }
     Err(tried)
+}
+
+/// The next guess from a failed candidate: a contact that would approach is stopped, a stuck one
+/// that pulls or leaves the cone slides the way its friction pushed, a sliding one that pulls is
+/// released, one whose slip reverses sticks; a limit that would be crossed acts, one that pulls
+/// is released.
+fn corrected(rows: &Rows<'_>, contacts: &[Contact], mode: &Mode, c: &Candidate) -> Mode {
+    use ContactMode::*;
+    let (p, u, tol_p, tol_v) = (&c.impulse, &c.velocity, c.tol_p, c.tol_v);
+    let mut next = *mode;
+    for (k, contact) in contacts.iter().enumerate() {
+        let (n, t) = (2 * k, 2 * k + 1);
+        let active = if contact.friction > 0.0 {
+            Stick
+        } else {
+            Frictionless
+        };
+        next.contacts[k] = match mode.contacts[k] {
+            Separate if u[n] < -tol_v => active,
+            // A stuck contact that pulls or leaves the cone slides the way its friction pushed.
+            Stick if p[t].abs() > contact.friction * p[n] + tol_p => {
+                if p[t] > 0.0 {
+                    SlideBackward
+                } else {
+                    SlideForward
+                }
+            }
+            SlideForward | SlideBackward | Frictionless if p[n] < -tol_p => Separate,
+            SlideForward if u[t] < -tol_v => Stick,
+            SlideBackward if u[t] > tol_v => Stick,
+            same => same,
+        };
+    }
+    for l in 0..rows.limits {
+        let r = 2 * rows.contacts + l;
+        next.limits[l] = match mode.limits[l] {
+            LimitMode::Free if u[r] < -tol_v => LimitMode::Active,
+            LimitMode::Active if p[r] < -tol_p => LimitMode::Free,
+            same => same,
+        };
+    }
+    next
 }
 
 /// Next rank vector in mixed radix; false after the last.
@@ -156,7 +221,7 @@ fn advance(rank: &mut [usize], options: &[([Choice; 4], usize)]) -> bool {
     false
 }
 
-fn mode_of(picks: &[Choice; COMPONENTS], rows: &Rows) -> Mode {
+fn mode_of(picks: &[Choice; COMPONENTS], rows: &Rows<'_>) -> Mode {
     let mut mode = Mode {
         contacts: [ContactMode::Separate; MAX_CONTACTS],
         limits: [LimitMode::Free; MAX_LIMITS],
@@ -184,7 +249,7 @@ struct Scales {
 }
 
 impl Scales {
-    fn of(rows: &Rows, v: &RowVector) -> Scales {
+    fn of(rows: &Rows<'_>, v: &RowVector) -> Scales {
         let (mut impulse, mut velocity) = (0.0_f64, 0.0_f64);
         for r in 0..rows.used() {
             velocity = velocity.max(v[r].abs());
@@ -204,7 +269,7 @@ struct Unknown {
 }
 
 /// The unknowns of a mode (at most [`MAX_ROWS`]).
-fn unknowns(rows: &Rows, contacts: &[Contact], mode: &Mode) -> ([Unknown; MAX_ROWS], usize) {
+fn unknowns(rows: &Rows<'_>, contacts: &[Contact], mode: &Mode) -> ([Unknown; MAX_ROWS], usize) {
     let none = Unknown {
         equation: 0,
         a: 0,
@@ -244,14 +309,38 @@ fn unknowns(rows: &Rows, contacts: &[Contact], mode: &Mode) -> ([Unknown; MAX_RO
     (list, k)
 }
 
-/// Solves a mode's equalities and checks its inequalities.
+/// One mode's solution of its equalities, with its tolerances and whether it meets the
+/// inequalities.
+struct Candidate {
+    impulse: RowVector,
+    velocity: RowVector,
+    mode: Mode,
+    tol_p: f64,
+    tol_v: f64,
+    admissible: bool,
+    residual: f64,
+}
+
+impl Candidate {
+    fn solution(&self, tried: usize) -> Solution {
+        Solution {
+            impulse: self.impulse,
+            velocity: self.velocity,
+            mode: self.mode,
+            residual: self.residual,
+            tried,
+        }
+    }
+}
+
+/// Solves a mode's equalities and checks its inequalities; `None` for a singular mode.
 fn candidate(
-    rows: &Rows,
+    rows: &Rows<'_>,
     contacts: &[Contact],
     v: &RowVector,
     mode: &Mode,
     scales: &Scales,
-) -> Option<Solution> {
+) -> Option<Candidate> {
     let (list, k) = unknowns(rows, contacts, mode);
     let w = &rows.delassus;
     let mut a = SMatrix::<f64, MAX_ROWS, MAX_ROWS>::zeros();
@@ -274,24 +363,38 @@ fn candidate(
             impulse[uu.b] += uu.coefficient_b * x[u];
         }
     }
-    let velocity = v + rows.response(&impulse);
-    let tol_p = TOLERANCE * scales.impulse.max(impulse.amax());
-    let tol_v = TOLERANCE * scales.velocity.max(velocity.rows(0, rows.used()).amax());
-    if !admissible(rows, contacts, mode, &impulse, &velocity, tol_p, tol_v) {
-        return None;
+    let used = rows.used();
+    let mut velocity = *v;
+    for r in 0..used {
+        for uu in &list[..k] {
+            velocity[r] += w[(r, uu.a)] * impulse[uu.a];
+            if uu.b != uu.a {
+                velocity[r] += w[(r, uu.b)] * impulse[uu.b];
+            }
+        }
     }
-    Some(Solution {
+    let tol_p = TOLERANCE * scales.impulse.max(impulse.amax());
+    let tol_v = TOLERANCE * scales.velocity.max(velocity.rows(0, used).amax());
+    let admissible = admissible(rows, contacts, mode, &impulse, &velocity, tol_p, tol_v);
+    let residual = if admissible {
+        residual(rows, contacts, &impulse, &velocity)
+    } else {
+        f64::INFINITY
+    };
+    Some(Candidate {
         impulse,
         velocity,
         mode: *mode,
-        residual: residual(rows, contacts, &impulse, &velocity),
-        tried: 0,
+        tol_p,
+        tol_v,
+        admissible,
+        residual,
     })
 }
 
 /// The inequalities of a mode, within the tolerances.
 fn admissible(
-    rows: &Rows,
+    rows: &Rows<'_>,
     contacts: &[Contact],
     mode: &Mode,
     impulse: &RowVector,
@@ -327,7 +430,7 @@ fn admissible(
 /// |λ − max(0, λ − v/W_rr)| for normals and limits, |λ_t − clamp(λ_t − v_t/W_tt, ±μ λ_n)| for
 /// friction, |v|/W_rr for pinned rows. Zero exactly when every condition holds.
 pub fn residual(
-    rows: &Rows,
+    rows: &Rows<'_>,
     contacts: &[Contact],
     impulse: &RowVector,
     velocity: &RowVector,

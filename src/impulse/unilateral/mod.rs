@@ -211,7 +211,7 @@ fn no_mode(stage: &str, tried: usize) -> Error {
 /// impulse in the inelastic stage, in order, the normal impulse that brings its normal velocity
 /// to −e·v_n⁻ (unilateral contacts and limits passive; held pins react), its total kept ≥ 0.
 fn restitution_pass(
-    rows: &Rows,
+    rows: &Rows<'_>,
     contacts: &[Contact],
     v0: &RowVector,
     inelastic: &RowVector,
@@ -228,7 +228,6 @@ fn restitution_pass(
             }
         }
     }
-    let w = &rows.delassus;
     let mut added = RowVector::zeros();
     for (c, contact) in contacts.iter().enumerate() {
         let n = 2 * c;
@@ -236,7 +235,7 @@ fn restitution_pass(
             continue;
         }
         let target = -contact.restitution * v0[n];
-        let current = v0[n] + (w * (inelastic + added))[n];
+        let current = v0[n] + rows.response(&(inelastic + added))[n];
         let (k_eff, reaction) = held_reaction(rows, &pinned[..held], n);
         let delta = ((target - current) / k_eff).max(-(inelastic[n] + added[n]));
         added[n] += delta;
@@ -249,7 +248,7 @@ fn restitution_pass(
 
 /// The effective inverse mass of row `n` with the `pinned` rows held, W_nn + W_nP y, and the
 /// pins' impulses per unit impulse at `n`, y = −W_PP⁻¹ W_Pn.
-fn held_reaction(rows: &Rows, pinned: &[usize], n: usize) -> (f64, RowVector) {
+fn held_reaction(rows: &Rows<'_>, pinned: &[usize], n: usize) -> (f64, RowVector) {
     let w = &rows.delassus;
     if pinned.is_empty() {
         return (w[(n, n)], RowVector::zeros());
@@ -277,7 +276,7 @@ fn held_reaction(rows: &Rows, pinned: &[usize], n: usize) -> (f64, RowVector) {
 }
 
 /// Whether the restitution pass left a unilateral row approaching or a pin moving.
-fn needs_settling(rows: &Rows, contacts: &[Contact], v0: &RowVector, v2: &RowVector) -> bool {
+fn needs_settling(rows: &Rows<'_>, contacts: &[Contact], v0: &RowVector, v2: &RowVector) -> bool {
     let tol = TOLERANCE * v0.rows(0, rows.used()).amax();
     let contact_moves = contacts
         .iter()
@@ -309,20 +308,20 @@ fn validate(
         );
     }
     for (c, contact) in contacts.iter().enumerate() {
-        let what = format!("contact {c} ({})", contact.segment.name());
+        let what = || format!("contact {c} ({})", contact.segment.name());
         if !(contact.point_local.x.is_finite() && contact.point_local.y.is_finite()) {
-            return bad(what, "the point is not finite".into());
+            return bad(what(), "the point is not finite".into());
         }
         if contact.hold == Hold::Unilateral {
             if !(contact.friction.is_finite() && contact.friction >= 0.0) {
                 return bad(
-                    what,
+                    what(),
                     format!("friction {} must be finite and ≥ 0", contact.friction),
                 );
             }
             if !(0.0..=1.0).contains(&contact.restitution) {
                 return bad(
-                    what,
+                    what(),
                     format!("restitution {} must lie in [0, 1]", contact.restitution),
                 );
             }
@@ -395,7 +394,7 @@ fn validate_state(state: &FloatingState, options: &Options) -> Result<()> {
 #[allow(clippy::too_many_arguments)]
 fn assemble(
     body: &FloatingBody,
-    rows: &Rows,
+    rows: &Rows<'_>,
     contacts: &[Contact],
     limits: &[Limit],
     state: &FloatingState,
