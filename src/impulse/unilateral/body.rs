@@ -198,10 +198,10 @@ impl Factor {
         let mut l = [[0.0; DOF]; DOF];
         let mut inverse_diagonal = [0.0; DOF];
         for j in 0..DOF {
-            let (done, rest) = l.split_at_mut(j);
+            let rest = &mut l[j..];
             let row_j = &mut rest[0];
             let d = m[(j, j)] - dot(&row_j[..j], &row_j[..j]);
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 return None;
             }
             let d = d.sqrt();
@@ -211,7 +211,6 @@ impl Factor {
             for (i, row_i) in rest.iter_mut().enumerate().skip(1) {
                 row_i[j] = (m[(i + j, j)] - dot(&row_i[..j], &row_j[..j])) * inverse_diagonal[j];
             }
-            let _ = done;
         }
         Some(Factor {
             lower: l,
