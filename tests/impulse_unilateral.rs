@@ -16,12 +16,15 @@
 //! - limiting cases: a heel alone (free-floating body) is `Law::Engine` on the floating body's
 //!   own 2×2 heel Delassus matrix; μ = 0 gives no tangential impulse; e = 0 no restitution;
 //!   a limit that the impact does not push into changes nothing; a driven belt is Galilean;
+//! - the inelastic stage's two solvers: the pivoting search and the full enumeration agree where
+//!   the problem has one solution (μ = 0), and each solution meets every condition otherwise;
 //! - bad input is an error, never a panic.
 
 use heelstrike::error::Error;
 use heelstrike::impulse::laws::external_impulse;
 use heelstrike::impulse::unilateral::body::{FloatingBody, TRUNK_ANGLE, TRUNK_X};
 use heelstrike::impulse::unilateral::constraint::Rows;
+use heelstrike::impulse::unilateral::lcp;
 use heelstrike::impulse::unilateral::{
     Contact, ContactMode, Coordinates, FloatingJoint, FloatingState, Limit, Options,
     PinsInRestitution, Stop, Unilateral, unilateral,
@@ -768,4 +771,31 @@ fn bad_input_is_an_error() {
     // No contacts: nothing happens.
     let none = run(&[], &[], &state, &ground).expect("free flight");
     assert_eq!(none.velocity_jump, Coordinates::zeros());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The two solvers of the inelastic stage: without friction the problem has one solution
+    /// (W is positive definite), so the pivoting search and the enumeration agree; with friction
+    /// each returns a solution meeting every condition.
+    #[test]
+    fn pivoting_and_enumeration_agree(case in case_strategy(), frictionless in any::<bool>()) {
+        let model = model();
+        let case = if frictionless { Case { mu: [0.0; 3], ..case } } else { case };
+        let contacts = contacts_of(&model, &case);
+        let state = FloatingState { posture: case.posture, trunk_com: Vector2::new(0.1, 0.9), velocity: case.velocity };
+        let body = FloatingBody::new(&model, &state, Surface::Ground).expect("body");
+        let rows = Rows::new(&body, &contacts, &case.limits);
+        let v = rows.velocity(&state.velocity);
+        let all = lcp::enumerate(&rows, &contacts, &v).expect("some mode fits");
+        let scale = all.impulse.amax().max(1e-9);
+        prop_assert!(all.residual <= 1e-8 * scale, "enumeration residual {}", all.residual);
+        if let Ok(pivot) = lcp::pivoting(&rows, &contacts, &v) {
+            prop_assert!(pivot.residual <= 1e-8 * scale, "pivoting residual {}", pivot.residual);
+            if frictionless {
+                prop_assert!((pivot.impulse - all.impulse).amax() <= 1e-8 * scale, "{} vs {}", pivot.impulse, all.impulse);
+            }
+        }
+    }
 }

@@ -119,33 +119,53 @@ fn choices(
 /// Most guesses of the pivoting search before the full enumeration.
 const PIVOTS: usize = 8;
 
-/// The inelastic stage from row velocities `v`: a pivoting search from the likely mode first
-/// (each failed candidate's violations give the next guess), then, if it cycles or runs out, every
-/// mode in preference order; the first solution that meets every condition, or the number of
-/// modes tried when none does.
+/// The inelastic stage from row velocities `v`: the pivoting search ([`pivoting`]), then, if it
+/// cycles or runs out, every mode in preference order ([`enumerate`]); the first solution that
+/// meets every condition, or the number of modes tried when none does.
 pub fn inelastic(rows: &Rows<'_>, contacts: &[Contact], v: &RowVector) -> Result<Solution, usize> {
-    let n = rows.contacts + rows.limits;
+    match pivoting(rows, contacts, v) {
+        Ok(s) => Ok(s),
+        Err(pivots) => enumerate(rows, contacts, v)
+            .map_err(|n| n + pivots)
+            .map(|mut s| {
+                s.tried += pivots;
+                s
+            }),
+    }
+}
+
+/// Guess and correct: from the likely mode, each failed candidate's violations give the next
+/// guess ([`PIVOTS`] at most, stopping on a repeat); the solves made when nothing fits.
+pub fn pivoting(rows: &Rows<'_>, contacts: &[Contact], v: &RowVector) -> Result<Solution, usize> {
     let options = choices(contacts, rows.limits, v);
     let scales = Scales::of(rows, v);
     let first: [Choice; COMPONENTS] = std::array::from_fn(|k| options[k].0[0]);
     let mut mode = mode_of(&first, rows);
     let mut seen = [mode; PIVOTS];
-    let mut tried = 0;
     for step in 0..PIVOTS {
-        tried += 1;
         let Some(c) = candidate(rows, contacts, v, &mode, &scales) else {
-            break;
+            return Err(step + 1);
         };
         if c.admissible {
-            return Ok(c.solution(tried));
+            return Ok(c.solution(step + 1));
         }
         seen[step] = mode;
         mode = corrected(rows, contacts, &mode, &c);
         if seen[..=step].contains(&mode) {
-            break;
+            return Err(step + 1);
         }
     }
+    Err(PIVOTS)
+}
+
+/// Every mode in order of the summed preference rank of its choices: the first that fits, or
+/// the number tried.
+pub fn enumerate(rows: &Rows<'_>, contacts: &[Contact], v: &RowVector) -> Result<Solution, usize> {
+    let n = rows.contacts + rows.limits;
+    let options = choices(contacts, rows.limits, v);
+    let scales = Scales::of(rows, v);
     let max_total: usize = options[..n].iter().map(|o| o.1 - 1).sum();
+    let mut tried = 0;
     for total in 0..=max_total {
         let mut rank = [0usize; COMPONENTS];
         loop {
