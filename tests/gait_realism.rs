@@ -10,7 +10,8 @@ use heelstrike::sim::{Status, walk};
 use std::path::Path;
 
 /// The realism targets on the ground at 1.2 and 1.4 m/s for `gaits/walk_realism.toml`:
-/// over a 10 s walk from rest (9 right-heel cycles, the start included) every joint's mean cycle
+/// over a 14 s walk from rest (8 or more right-heel cycles after the summary's start-up of 4 s)
+/// every joint's mean cycle
 /// is within 7° RMS of Winter's with a correlation of at least 0.85, and the first vertical-GRF
 /// peak of a stance lies at 1.0–1.3 body weights, with two humps in every stance.
 #[test]
@@ -20,7 +21,7 @@ fn the_realism_gait_follows_winters_curves_at_1_2_and_1_4_m_per_s() {
             Path::new("gaits/walk_realism.toml"),
             Path::new("models/so2008.toml"),
             Surface::Ground,
-            10.0,
+            14.0,
         );
         a.speed_m_per_s = Some(speed);
         let outcome = walk(&walk_options(&a).expect("options"), None).expect("runs");

@@ -44,7 +44,15 @@ fn documented_columns() -> Vec<String> {
         c.push(format!("{site}_mean_n_s"));
         c.push(format!("{site}_std_n_s"));
     }
-    c.push("heel_error_max_fraction".into());
+    for name in [
+        "heel_error_max_fraction",
+        "start_up_strikes",
+        "external_right_median_n_s",
+        "external_left_median_n_s",
+        "external_asymmetry_fraction",
+    ] {
+        c.push(name.into());
+    }
     c
 }
 

@@ -2,6 +2,7 @@
 //! not a failure) and each run folder holds the walk's own records.
 
 use heelstrike::scenario::Surface;
+use heelstrike::sim::summary::StartUp;
 use heelstrike::sweep::walking::WalkRunner;
 use heelstrike::sweep::{Progress, SurfaceKind, SweepGrid, run_sweep};
 use std::path::Path;
@@ -13,7 +14,8 @@ fn walking_runs_land_in_the_summary_with_their_status() {
         surfaces: vec![SurfaceKind::Ground, SurfaceKind::BeltKinematic],
         belt_masses_kg: vec![],
         restitutions: None,
-        duration_s: 1.0,
+        // Past the start-up (StartUp::DEFAULT: 4 s), so that settled strikes are summarised.
+        duration_s: 6.0,
         trials: Vec::new(),
     };
     let dir = std::env::temp_dir().join(format!("heelstrike-sweep-walk-{}", std::process::id()));
@@ -41,12 +43,16 @@ fn walking_runs_land_in_the_summary_with_their_status() {
         let run = dir.join("runs").join(&spec.id);
         assert!(run.join("run.json").exists() && run.join("strikes.jsonl").exists());
         // The `measured` row is the engine's own: its mean heel impulse and support-knee impulse
-        // are the means over the run's heel strikes of the records' engine values.
+        // are the means over the run's settled heel strikes of the records' engine values.
+        let settled = |r: &serde_json::Value| {
+            let index = r["index"].as_u64().unwrap() as usize;
+            StartUp::DEFAULT.is_settled(index, r["time_s"].as_f64().unwrap())
+        };
         let text = std::fs::read_to_string(run.join("strikes.jsonl")).unwrap();
         let records: Vec<serde_json::Value> = text
             .lines()
             .map(|l| serde_json::from_str(l).unwrap())
-            .filter(|r: &serde_json::Value| r["first_contact"] != "ball")
+            .filter(|r: &serde_json::Value| r["first_contact"] != "ball" && settled(r))
             .collect();
         if records.is_empty() {
             continue;

@@ -6,6 +6,7 @@ use super::strike::{AGREEMENT_TOLERANCE, Disagreement, StrikeRecord};
 use super::walk::{WalkData, WalkOptions};
 use crate::engine::{SegmentId, World};
 use crate::impulse::JOINTS;
+use crate::posture::{PostureAngle, Side};
 use crate::realism::{Agreement, GrfShape, Reference, agreement, grf_shape, normalise};
 use crate::scenario::Surface;
 use serde::Serialize;
@@ -106,12 +107,18 @@ pub struct RunSummary {
     /// impulse, per site, a fraction.
     #[serde(rename = "internal_error_median_fraction")]
     pub internal_error_median: BTreeMap<String, f64>,
+    /// Steps per minute over the settled strikes (both legs, first to last settled strike);
+    /// NaN (`null`) with fewer than two.
     pub cadence_steps_per_min: f64,
+    /// The start-up rule, and the settled strikes' statistics per side.
+    pub settled: Settled,
     /// Largest |torque| applied at any hip, knee and ankle over the run (explicit torque plus
     /// any implicit damper's), N·m: within the gait's limits unless a damper added to them.
     pub peak_joint_torque_n_m: PeakTorque,
+    /// Over the right-heel cycles that begin at a settled strike.
     pub realism: Option<Realism>,
-    /// Vertical ground reaction under the right foot over its stances, in body weights.
+    /// Vertical ground reaction under the right foot over its stances that begin at a settled
+    /// strike, in body weights.
     pub vertical_grf: Option<GrfShape>,
     pub settings: RunSettings,
 }
@@ -146,14 +153,16 @@ impl RunSummary {
             _ => f64::NAN,
         };
         let world = d.com_track.last().map(|(_, x)| x - d.com0_x).unwrap_or(0.0);
-        let all_strikes: usize = d.strike_times.iter().map(Vec::len).sum();
-        let cadence = if simulated_s > 0.0 {
-            60.0 * all_strikes as f64 / simulated_s
-        } else {
-            0.0
-        };
         let strikes = &d.strikes;
-        let mut all: Vec<f64> = d.strike_times.iter().flatten().copied().collect();
+        let samples: Vec<StrikeSample> = strikes.iter().map(StrikeSample::of).collect();
+        let settled = Settled::of(&samples, StartUp::DEFAULT);
+        // The controller's accepted strike times come one step after the pre-impact state of
+        // the same strike: every one from the first settled record's time on is settled.
+        let from = settled.settled_from_s.unwrap_or(f64::INFINITY);
+        let after =
+            |times: &[f64]| -> Vec<f64> { times.iter().copied().filter(|&t| t >= from).collect() };
+        let right = after(&d.strike_times[0]);
+        let mut all: Vec<f64> = d.strike_times.iter().flat_map(|t| after(t)).collect();
         all.sort_by(f64::total_cmp);
         let weight = o.model.total_mass() * crate::engine::settings::GRAVITY_M_PER_S2;
         RunSummary {
@@ -172,11 +181,177 @@ impl RunSummary {
                 .filter_map(|s| s.disagreement(o.friction))
                 .collect(),
             internal_error_median: internal_error_median(strikes),
-            cadence_steps_per_min: cadence,
+            cadence_steps_per_min: cadence(&all),
+            settled,
             peak_joint_torque_n_m: d.peak_torque,
-            realism: realism(&d.reference, &d.samples, &d.strike_times[0]),
-            vertical_grf: grf_shape(&d.right_grf, &d.strike_times[0], &all, weight),
+            realism: realism(&d.reference, &d.samples, &right),
+            vertical_grf: grf_shape(&d.right_grf, &right, &all, weight),
             settings: RunSettings::of(d, o),
+        }
+    }
+}
+
+/// Steps per minute from sorted strike times of both legs, s: 60 × intervals ÷ their span
+/// (NaN with fewer than two strikes).
+pub fn cadence(sorted_times: &[f64]) -> f64 {
+    match (sorted_times.first(), sorted_times.last()) {
+        (Some(a), Some(b)) if b > a => 60.0 * (sorted_times.len() - 1) as f64 / (b - a),
+        _ => f64::NAN,
+    }
+}
+
+/// When a walk's start-up ends: strikes before `min_time_s`, and the first `min_strikes`
+/// strikes in any case, are start-up; every later strike is settled.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StartUp {
+    /// s.
+    pub min_time_s: f64,
+    pub min_strikes: usize,
+}
+
+impl StartUp {
+    /// The rule of every walk summary: the first 4 s and at least the first 4 strikes (two per
+    /// leg); from rest the default gait's strikes settle within about 4 s at 0.8–1.6 m/s
+    /// (docs/walking.md, "Settled strikes").
+    pub const DEFAULT: StartUp = StartUp {
+        min_time_s: 4.0,
+        min_strikes: 4,
+    };
+
+    /// Whether strike number `index` (from 0) at `time_s` is settled.
+    pub fn is_settled(&self, index: usize, time_s: f64) -> bool {
+        index >= self.min_strikes && time_s >= self.min_time_s
+    }
+}
+
+/// What the settled statistics need of one strike.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrikeSample {
+    /// Index of the strike in the run (from 0).
+    pub index: usize,
+    /// Pre-impact time, s.
+    pub time_s: f64,
+    pub foot: Side,
+    /// Whether the heel landed (alone or with the ball).
+    pub heel_first: bool,
+    /// Magnitude of the engine's heel contact impulse over the impact window, N·s.
+    pub heel_impulse_n_s: f64,
+    /// Striking heel velocity relative to the surface [forward, vertical], m/s.
+    pub heel_velocity_m_per_s: [f64; 2],
+    /// Striking knee flexion at contact, degrees.
+    pub knee_deg: f64,
+}
+
+impl StrikeSample {
+    /// The sample of a walk's strike record.
+    pub fn of(s: &StrikeRecord) -> StrikeSample {
+        let [x, y] = s.engine_heel_impulse;
+        StrikeSample {
+            index: s.index,
+            time_s: s.time_s,
+            foot: s.foot,
+            heel_first: s.first_contact.is_heel_strike(),
+            heel_impulse_n_s: x.hypot(y),
+            heel_velocity_m_per_s: s.heel_velocity_m_per_s,
+            knee_deg: s
+                .posture_deg
+                .get(PostureAngle::FrontKnee.field())
+                .copied()
+                .unwrap_or(f64::NAN),
+        }
+    }
+}
+
+/// Medians over one group of settled strikes (NaN, `null` in JSON, for none). Heel impulse,
+/// velocity and knee are over the heel-first strikes only.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SideStats {
+    pub strikes: usize,
+    pub heel_first: usize,
+    pub heel_impulse_median_n_s: f64,
+    /// [forward, vertical], relative to the surface, m/s.
+    pub heel_velocity_median_m_per_s: [f64; 2],
+    /// Knee flexion of the striking leg, degrees.
+    pub knee_at_contact_median_deg: f64,
+}
+
+/// Left and right median heel impulses further apart than this fraction of their mean are
+/// asymmetric (issue 14's 5 %).
+pub const ASYMMETRY_LIMIT_FRACTION: f64 = 0.05;
+
+/// The settled strikes' statistics: the start-up excluded, each side apart and both together.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Settled {
+    pub start_up: StartUp,
+    /// Strikes left out as start-up.
+    pub start_up_strikes: usize,
+    /// Pre-impact time of the first settled strike, s; `None` when none settled.
+    pub settled_from_s: Option<f64>,
+    pub both: SideStats,
+    pub right: SideStats,
+    pub left: SideStats,
+    /// |right − left| ÷ their mean, of the median heel impulses, a fraction.
+    pub heel_impulse_asymmetry_fraction: f64,
+    /// The asymmetry is above [`ASYMMETRY_LIMIT_FRACTION`].
+    pub asymmetric: bool,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.retain(|x| x.is_finite());
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+impl SideStats {
+    /// The medians of `strikes`.
+    pub fn of(strikes: &[&StrikeSample]) -> SideStats {
+        let heel: Vec<&&StrikeSample> = strikes.iter().filter(|s| s.heel_first).collect();
+        let m = |f: &dyn Fn(&StrikeSample) -> f64| median(heel.iter().map(|s| f(s)).collect());
+        SideStats {
+            strikes: strikes.len(),
+            heel_first: heel.len(),
+            heel_impulse_median_n_s: m(&|s| s.heel_impulse_n_s),
+            heel_velocity_median_m_per_s: [
+                m(&|s| s.heel_velocity_m_per_s[0]),
+                m(&|s| s.heel_velocity_m_per_s[1]),
+            ],
+            knee_at_contact_median_deg: m(&|s| s.knee_deg),
+        }
+    }
+}
+
+impl Settled {
+    /// The statistics of the strikes of `strikes` that `rule` counts as settled.
+    pub fn of(strikes: &[StrikeSample], rule: StartUp) -> Settled {
+        let settled: Vec<&StrikeSample> = strikes
+            .iter()
+            .filter(|s| rule.is_settled(s.index, s.time_s))
+            .collect();
+        let side = |foot: Side| {
+            let s: Vec<&StrikeSample> =
+                settled.iter().copied().filter(|s| s.foot == foot).collect();
+            SideStats::of(&s)
+        };
+        let (right, left) = (side(Side::Right), side(Side::Left));
+        let (r, l) = (right.heel_impulse_median_n_s, left.heel_impulse_median_n_s);
+        let asymmetry = (r - l).abs() / (0.5 * (r + l));
+        Settled {
+            start_up: rule,
+            start_up_strikes: strikes.len() - settled.len(),
+            settled_from_s: settled.iter().map(|s| s.time_s).reduce(f64::min),
+            both: SideStats::of(&settled),
+            right,
+            left,
+            heel_impulse_asymmetry_fraction: asymmetry,
+            asymmetric: asymmetry > ASYMMETRY_LIMIT_FRACTION,
         }
     }
 }
@@ -301,6 +476,7 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
     for (cause, n) in causes {
         out += &format!("  {n} outside 2 %: {cause}\n");
     }
+    out += &settled_report(&s.settled);
     if let Some(g) = &s.vertical_grf {
         out += &format!(
             "  vertical GRF (right stances, 10 ms means): first peak {:.2} BW, valley {:.2}, \
@@ -318,6 +494,39 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
                 if r.cycles == 1 { "" } else { "s" }
             );
         }
+    }
+    out
+}
+
+/// The settled strikes' lines of [`walk_report`]: the start-up, then both legs together, or
+/// each leg when they are asymmetric.
+fn settled_report(s: &Settled) -> String {
+    let rule = s.start_up;
+    let mut out = format!(
+        "  settled strikes: {} after a start-up of {} (the first {} s and at least {} strikes)\n",
+        s.both.strikes, s.start_up_strikes, rule.min_time_s, rule.min_strikes
+    );
+    let line = |name: &str, g: &SideStats| {
+        format!(
+            "  {name}: heel impulse {:.2} N·s, heel velocity ({:+.2}, {:+.2}) m/s, knee {:.1}° \
+             at contact (medians over {} heel-first of {})\n",
+            g.heel_impulse_median_n_s,
+            g.heel_velocity_median_m_per_s[0],
+            g.heel_velocity_median_m_per_s[1],
+            g.knee_at_contact_median_deg,
+            g.heel_first,
+            g.strikes
+        )
+    };
+    if s.asymmetric {
+        out += &format!(
+            "  ASYMMETRIC: left and right median heel impulses {:.0} % apart\n",
+            100.0 * s.heel_impulse_asymmetry_fraction
+        );
+        out += &line("right", &s.right);
+        out += &line("left", &s.left);
+    } else {
+        out += &line("both legs", &s.both);
     }
     out
 }

@@ -99,6 +99,7 @@ impl Runner for ClosedFormRunner {
                     external_tangential: Stat::single(r.external.tangential),
                     joints: JOINTS.map(|j| Stat::single(r.internal[j].magnitude)),
                     heel_error_max_fraction: None,
+                    sides: None,
                 }
             })
             .collect();

@@ -142,7 +142,10 @@ impl Line {
         };
         Line {
             status: row.status.name(),
-            strikes: row.strikes.map(|n| n.to_string()).unwrap_or_default(),
+            strikes: row
+                .strikes
+                .map(|n| format!("{n}{}", if row.asymmetric() { "*" } else { "" }))
+                .unwrap_or_default(),
             external: row.external.map(|s| s.mean),
             knee: joint(Site::SupportKnee),
             ankle: joint(Site::SupportAnkle),
@@ -234,7 +237,8 @@ fn comparison_table(rows: &[SummaryRow], report: &SweepReport, summary: &Path) -
     let _ = writeln!(
         t,
         "Walking, {PAPER_WALK_S} s per run, every heel strike analysed; impulse magnitudes in N*s, \
-         means over a run's heel strikes; speed in m/s"
+         means over a run's settled heel strikes (after its start-up, start_up_strikes in \
+         summary.csv); speed in m/s"
     );
     t += &table_header();
     let show = |x: Option<f64>| x.map_or("-".into(), |x| format!("{x:.3}"));
@@ -289,6 +293,7 @@ state; engine: the engine's own (heel contact impulse; joints from the segments'
 T/G: treadmill / ground at the same speed (1.00 on the ground)
 max err: the largest over a run's heel strikes of |engine heel impulse - law's| / |law's|, in % \
 (heel_error_max_fraction in summary.csv, a fraction)
+*: left and right median heel impulses more than 5 % apart (external_asymmetry_fraction)
 ";
 
 #[cfg(test)]

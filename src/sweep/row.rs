@@ -85,7 +85,17 @@ pub struct SummaryRow {
     /// Largest over the run's heel strikes of |engine heel impulse − law's| / |law's|, a
     /// fraction (0.01 = 1 %; column `heel_error_max_fraction`).
     pub heel_error_max_fraction: Option<f64>,
+    /// A walk's strikes left out as start-up (column `start_up_strikes`).
+    pub start_up_strikes: Option<usize>,
+    /// Median external impulse magnitude over the right and the left heel strikes, N·s
+    /// (columns `external_right_median_n_s`, `external_left_median_n_s`).
+    pub external_right_median: Option<f64>,
+    pub external_left_median: Option<f64>,
 }
+
+/// Left and right median heel impulses further apart than this fraction of their mean mark a
+/// row asymmetric (issue 14's 5 %).
+pub const ASYMMETRY_LIMIT_FRACTION: f64 = 0.05;
 
 /// Whether a column holds text or numbers (empty = missing, `null` in JSON).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -123,7 +133,15 @@ pub fn columns() -> Vec<(String, ColumnKind)> {
         cols.push((format!("{name}_mean_n_s"), Number));
         cols.push((format!("{name}_std_n_s"), Number));
     }
-    cols.push(("heel_error_max_fraction".to_string(), Number));
+    for name in [
+        "heel_error_max_fraction",
+        "start_up_strikes",
+        "external_right_median_n_s",
+        "external_left_median_n_s",
+        "external_asymmetry_fraction",
+    ] {
+        cols.push((name.to_string(), Number));
+    }
     cols
 }
 
@@ -168,7 +186,24 @@ impl SummaryRow {
             external_tangential: None,
             joints: [None; JOINTS.len()],
             heel_error_max_fraction: None,
+            start_up_strikes: None,
+            external_right_median: None,
+            external_left_median: None,
         }
+    }
+
+    /// |right − left| ÷ their mean of the median heel impulses, a fraction (column
+    /// `external_asymmetry_fraction`); `None` unless both sides are known.
+    pub fn external_asymmetry_fraction(&self) -> Option<f64> {
+        let (r, l) = (self.external_right_median?, self.external_left_median?);
+        finite((r - l).abs() / (0.5 * (r + l)))
+    }
+
+    /// Whether the left and right median heel impulses are more than
+    /// [`ASYMMETRY_LIMIT_FRACTION`] apart.
+    pub fn asymmetric(&self) -> bool {
+        self.external_asymmetry_fraction()
+            .is_some_and(|a| a > ASYMMETRY_LIMIT_FRACTION)
     }
 
     /// The rows of one run's outcome: one per law, or one with an empty law if it has none.
@@ -203,6 +238,9 @@ impl SummaryRow {
                 external_tangential: finite_stat(l.external_tangential),
                 joints: l.joints.map(finite_stat),
                 heel_error_max_fraction: l.heel_error_max_fraction.and_then(finite),
+                start_up_strikes: l.sides.map(|s| s.start_up_strikes),
+                external_right_median: l.sides.and_then(|s| finite(s.right_median_n_s)),
+                external_left_median: l.sides.and_then(|s| finite(s.left_median_n_s)),
                 ..base.clone()
             })
             .collect()
@@ -241,6 +279,14 @@ impl SummaryRow {
             r.push(cell(s.map(|s| s.std)));
         }
         r.push(cell(self.heel_error_max_fraction));
+        r.push(
+            self.start_up_strikes
+                .map(|s| s.to_string())
+                .unwrap_or_default(),
+        );
+        r.push(cell(self.external_right_median));
+        r.push(cell(self.external_left_median));
+        r.push(cell(self.external_asymmetry_fraction()));
         r
     }
 
@@ -277,15 +323,17 @@ impl SummaryRow {
         let surface =
             SurfaceKind::from_name(&record[1]).ok_or_else(|| bad(1, "unknown surface"))?;
         let status = RowStatus::from_name(&record[7]).ok_or_else(|| bad(7, "unknown status"))?;
-        let strikes = if record[10].is_empty() {
-            None
-        } else {
-            Some(
-                record[10]
-                    .parse::<usize>()
-                    .map_err(|_| bad(10, "not a count"))?,
-            )
+        let count = |i: usize| -> Result<Option<usize>> {
+            if record[i].is_empty() {
+                return Ok(None);
+            }
+            record[i]
+                .parse::<usize>()
+                .map(Some)
+                .map_err(|_| bad(i, "not a count"))
         };
+        let strikes = count(10)?;
+        let error = 17 + 2 * JOINTS.len();
         let mut joints = [None; JOINTS.len()];
         for (j, slot) in joints.iter_mut().enumerate() {
             *slot = stat(17 + 2 * j)?;
@@ -307,7 +355,10 @@ impl SummaryRow {
             external_normal: stat(13)?,
             external_tangential: stat(15)?,
             joints,
-            heel_error_max_fraction: number(17 + 2 * JOINTS.len())?,
+            heel_error_max_fraction: number(error)?,
+            start_up_strikes: count(error + 1)?,
+            external_right_median: number(error + 2)?,
+            external_left_median: number(error + 3)?,
         })
     }
 }

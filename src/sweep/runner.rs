@@ -60,6 +60,19 @@ pub struct LawSummary {
     /// Largest over the run's heel strikes of |engine heel impulse − this law's| / |this law's|,
     /// a fraction (0.01 = 1 %); `None` where no engine ran.
     pub heel_error_max_fraction: Option<f64>,
+    /// Left and right apart, for walks (settled strikes only); `None` elsewhere.
+    pub sides: Option<SideSplit>,
+}
+
+/// A walk's start-up and its settled strikes' median external heel impulse per side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SideSplit {
+    /// Strikes of the run left out as start-up (`sim::summary::StartUp::DEFAULT`).
+    pub start_up_strikes: usize,
+    /// Median over the right and the left heel strikes of the impulse magnitude, N·s (NaN for
+    /// none).
+    pub right_median_n_s: f64,
+    pub left_median_n_s: f64,
 }
 
 /// How a run ended.

@@ -101,6 +101,7 @@ fn law_summaries(r: &TrialReport) -> Vec<LawSummary> {
                 external_tangential: stat(&|r| r.external[0]),
                 joints: JOINTS.map(|j| stat(&|r| r.internal[j])),
                 heel_error_max_fraction: None,
+                sides: None,
             }
         })
         .collect()

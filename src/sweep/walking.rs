@@ -3,16 +3,19 @@
 
 use super::grid::RunSpec;
 use super::runner::{
-    CODE_VERSION, LawSummary, RunOutcome, RunStatus, Runner, Stat, describe_input,
+    CODE_VERSION, LawSummary, RunOutcome, RunStatus, Runner, SideSplit, Stat, describe_input,
 };
 use crate::error::Result;
 use crate::impulse::{JOINTS, Law};
+use crate::posture::Side;
 use crate::sim::setup::{StepSettings, WalkArgs, walk_options};
+use crate::sim::summary::StartUp;
 use crate::sim::{FirstContact, Status, StrikeRecord, walk};
 use std::path::{Path, PathBuf};
 
-/// Walks every run with one gait and body. Only heel strikes (first contact `heel` or `both`)
-/// are summarised; toe strikes are counted in `run.json` but not here.
+/// Walks every run with one gait and body. Only settled heel strikes (first contact `heel` or
+/// `both`, after the start-up of [`StartUp::DEFAULT`]) are summarised; start-up and toe strikes
+/// are counted in `run.json` but not here.
 #[derive(Debug, Clone)]
 pub struct WalkRunner {
     pub gait: PathBuf,
@@ -72,13 +75,43 @@ pub fn is_heel_strike(first_contact: &str) -> bool {
 /// internal impulses from the segments' momentum changes).
 pub const MEASURED: &str = "measured";
 
-/// Per-law summary of heel strikes: mean and spread of the impulse magnitudes, and the largest
-/// relative difference between the engine's heel impulse and the law's; then a [`MEASURED`] row
-/// with the engine's own.
-pub fn summarise(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
-    let mut rows = summarise_laws(strikes, laws);
-    if let Some(measured) = summarise_engine(strikes) {
+/// Per-law summary of the settled heel strikes (`start_up` left out): mean and spread of the
+/// impulse magnitudes, each side's median, and the largest relative difference between the
+/// engine's heel impulse and the law's; then a [`MEASURED`] row with the engine's own.
+pub fn summarise(strikes: &[StrikeRecord], laws: &[Law], start_up: StartUp) -> Vec<LawSummary> {
+    let settled: Vec<StrikeRecord> = strikes
+        .iter()
+        .filter(|s| start_up.is_settled(s.index, s.time_s))
+        .cloned()
+        .collect();
+    let left_out = strikes.len() - settled.len();
+    let mut rows = summarise_laws(&settled, laws);
+    if let Some(measured) = summarise_engine(&settled) {
         rows.push(measured);
+    }
+    for row in &mut rows {
+        let magnitude = |s: &StrikeRecord| match row.law.as_str() {
+            MEASURED => Some(nalgebra::Vector2::from(s.engine_heel_impulse).norm()),
+            law => s.laws.get(law).map(|r| r.magnitude),
+        };
+        let median = |foot: Side| {
+            let mut v: Vec<f64> = settled
+                .iter()
+                .filter(|s| s.foot == foot && s.first_contact.is_heel_strike())
+                .filter_map(magnitude)
+                .collect();
+            v.sort_by(f64::total_cmp);
+            match v.len() {
+                0 => f64::NAN,
+                n if n % 2 == 1 => v[n / 2],
+                n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+            }
+        };
+        row.sides = Some(SideSplit {
+            start_up_strikes: left_out,
+            right_median_n_s: median(Side::Right),
+            left_median_n_s: median(Side::Left),
+        });
     }
     rows
 }
@@ -99,6 +132,7 @@ fn summarise_engine(strikes: &[StrikeRecord]) -> Option<LawSummary> {
         external_tangential: stat(&|s| s.engine_heel_impulse[0])?,
         joints: JOINTS.map(|j| stat(&|s| s.engine_internal[j]).unwrap_or(Stat::single(f64::NAN))),
         heel_error_max_fraction: None,
+        sides: None,
     })
 }
 
@@ -136,6 +170,7 @@ fn summarise_laws(strikes: &[StrikeRecord], laws: &[Law]) -> Vec<LawSummary> {
                 external_tangential: stat(&|r| r.external[0])?,
                 joints: JOINTS.map(|j| stat(&|r| r.internal[j]).unwrap_or(Stat::single(f64::NAN))),
                 heel_error_max_fraction: Some(error),
+                sides: None,
             })
         })
         .collect()
@@ -216,7 +251,7 @@ impl Runner for WalkRunner {
         };
         Ok(RunOutcome {
             status,
-            laws: summarise(&outcome.strikes, &options.laws),
+            laws: summarise(&outcome.strikes, &options.laws, StartUp::DEFAULT),
             note: String::new(),
             measured: None,
         })

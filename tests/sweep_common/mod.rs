@@ -122,6 +122,7 @@ impl Runner for StandIn {
                 external_tangential: Stat::of(&samples(spec, l, 9)).unwrap(),
                 joints: std::array::from_fn(|j| Stat::of(&samples(spec, l, j)).unwrap()),
                 heel_error_max_fraction: (l == 1).then_some(0.01 * spec.speed_m_per_s),
+                sides: None,
             })
             .collect();
         let status = if self.fall.as_deref() == Some(spec.id.as_str()) {
