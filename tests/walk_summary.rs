@@ -19,7 +19,7 @@ fn strike(index: usize, impulse: f64, heel: [f64; 2], knee: f64) -> StrikeSample
     StrikeSample {
         index,
         time_s: 0.45 * (index + 1) as f64,
-        foot: if index % 2 == 0 {
+        foot: if index.is_multiple_of(2) {
             Side::Right
         } else {
             Side::Left
@@ -33,9 +33,9 @@ fn strike(index: usize, impulse: f64, heel: [f64; 2], knee: f64) -> StrikeSample
 
 /// 30 strikes; the right heel takes `right` N·s, the left `left` N·s once settled.
 fn steady(right: f64, left: f64) -> Vec<StrikeSample> {
-    (0..30)
+    (0..30_usize)
         .map(|i| {
-            let j = if i % 2 == 0 { right } else { left };
+            let j = if i.is_multiple_of(2) { right } else { left };
             strike(i, j, [0.6, -0.2], 5.0)
         })
         .collect()

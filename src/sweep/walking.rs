@@ -103,7 +103,7 @@ pub fn summarise(strikes: &[StrikeRecord], laws: &[Law], start_up: StartUp) -> V
             v.sort_by(f64::total_cmp);
             match v.len() {
                 0 => f64::NAN,
-                n if n % 2 == 1 => v[n / 2],
+                n if !n.is_multiple_of(2) => v[n / 2],
                 n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
             }
         };
