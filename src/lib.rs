@@ -53,5 +53,6 @@ pub mod study;
 pub mod sweep;
 pub mod tree;
 pub mod trial;
+pub mod tune;
 
 pub use error::{Error, Result};

@@ -5,6 +5,7 @@ use heelstrike::error::Result;
 use heelstrike::jobs::paper::{self, PaperOptions};
 use heelstrike::jobs::sweep::{self, SweepOptions};
 use heelstrike::jobs::trial::{self, TrialOptions};
+use heelstrike::jobs::tune::{self, TuneOptions};
 use heelstrike::jobs::{
     CrosscheckOptions, FiguresOptions, ImpulseOptions, MergeOptions, WinterModelOptions,
 };
@@ -55,6 +56,9 @@ enum Command {
     /// closed form at each from the subject's measured posture and heel velocity, held against
     /// the force plate's measured impulse (docs/trials.md).
     Trial(TrialOptions),
+    /// A seeded, reproducible CMA-ES search of gait parameters; the objective (parameters with
+    /// bounds, scenarios, weighted targets) is the recipe file (docs/walking.md, "Tuning").
+    Tune(TuneOptions),
 }
 
 fn main() -> ExitCode {
@@ -82,5 +86,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Sweep { options, step } => sweep::run(&options, step.settings()?),
         Command::Merge(o) => heelstrike::jobs::merge(&o),
         Command::Trial(o) => trial::run(&o),
+        Command::Tune(o) => tune::run(&o),
     }
 }

@@ -11,6 +11,7 @@
 pub mod paper;
 pub mod sweep;
 pub mod trial;
+pub mod tune;
 
 use crate::crosscheck::{CrossCheckOptions, crosscheck_table};
 use crate::engine::SupportHold;

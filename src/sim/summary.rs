@@ -446,7 +446,7 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
     };
     let mut out = format!(
         "{} on {} at {:.2} m/s for {:.1} s: {status}\n\
-         mean speed {:.3} m/s relative to the surface (second half), cadence {:.0} steps/min\n\
+         mean speed {:.3} m/s relative to the surface (second half), {}\n\
          {walked}\n\
          strikes {} ({} within 2 % of the engine law)\n",
         s.settings.gait,
@@ -454,7 +454,11 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         s.settings.speed_m_per_s,
         s.simulated_s,
         s.mean_speed_m_per_s,
-        s.cadence_steps_per_min,
+        if s.cadence_steps_per_min.is_finite() {
+            format!("cadence {:.0} steps/min (settled strikes)", s.cadence_steps_per_min)
+        } else {
+            "no cadence (fewer than two settled strikes)".to_string()
+        },
         s.strikes,
         s.strikes_within_2_percent
     );

@@ -1,0 +1,341 @@
+//! A tuning recipe (`gaits/tune/*.toml`): the free gait parameters with bounds, the scenarios
+//! every candidate walks, the weighted targets and the search settings. Read and checked once;
+//! every error names the recipe file, the field and the value.
+
+use super::path::GaitValue;
+use super::target::{Target, TargetKind};
+use crate::error::{Error, Result, read_text};
+use crate::gait::Gait;
+use crate::scenario::{Surface, SurfaceKind};
+use crate::sim::setup::StepSettings;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RecipeFile {
+    #[serde(default)]
+    description: String,
+    search: Search,
+    #[serde(default)]
+    parameters: Vec<Parameter>,
+    #[serde(default)]
+    scenarios: Vec<ScenarioFile>,
+    #[serde(default)]
+    targets: BTreeMap<String, toml::Table>,
+}
+
+/// The search settings (`[search]`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Search {
+    /// Candidates per generation, 2 to 1000.
+    pub population: usize,
+    /// Generations, 1 to 100 000 (`--generations` overrides).
+    pub generations: usize,
+    /// Initial step of the search as a fraction of every parameter's range, in (0, 1].
+    #[serde(default = "default_sigma")]
+    pub sigma: f64,
+}
+
+fn default_sigma() -> f64 {
+    0.2
+}
+
+/// A free parameter (`[[parameters]]`): a gait-file field path and its bounds.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Parameter {
+    /// E.g. `states.early_s`, `gains.knee.kd`, `states.curves.stance_knee_deg[1][1]`.
+    pub path: String,
+    pub min: f64,
+    pub max: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    surface: String,
+    belt_mass_kg: Option<f64>,
+    speed_m_per_s: f64,
+    duration_s: f64,
+    #[serde(default = "default_step")]
+    step: String,
+    restitution: Option<f64>,
+}
+
+fn default_step() -> String {
+    "default".into()
+}
+
+/// One walk every candidate takes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TuneScenario {
+    pub surface: Surface,
+    /// m/s.
+    pub speed_m_per_s: f64,
+    /// s.
+    pub duration_s: f64,
+    /// `default`, `fast` or `fastest`.
+    pub step_name: String,
+    pub step: StepSettings,
+    /// `None`: the paper's value for the surface.
+    pub restitution: Option<f64>,
+}
+
+/// A checked recipe.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recipe {
+    pub file: PathBuf,
+    pub description: String,
+    pub search: Search,
+    pub parameters: Vec<Parameter>,
+    pub scenarios: Vec<TuneScenario>,
+    pub targets: Vec<Target>,
+}
+
+impl Recipe {
+    /// Reads `file` and checks it, the parameter paths and bounds against `gait` (the start).
+    pub fn load(file: &Path, gait: &Gait) -> Result<Recipe> {
+        let text = read_text(file)?;
+        let raw: RecipeFile = toml::from_str(&text).map_err(|e| {
+            crate::input::parse_error(file, &text, "a tuning recipe", e.to_string())
+        })?;
+        check_search(file, &raw.search)?;
+        check_parameters(file, &raw.parameters, gait)?;
+        if raw.scenarios.is_empty() {
+            return Err(Error::invalid(
+                file,
+                "scenarios",
+                "[]",
+                "give at least one scenario",
+            ));
+        }
+        let scenarios = raw
+            .scenarios
+            .iter()
+            .enumerate()
+            .map(|(i, s)| scenario(file, i, s))
+            .collect::<Result<Vec<_>>>()?;
+        let targets = raw
+            .targets
+            .iter()
+            .map(|(name, table)| target(file, name, table))
+            .collect::<Result<Vec<_>>>()?;
+        if targets.is_empty() {
+            return Err(Error::invalid(
+                file,
+                "targets",
+                "{}",
+                "give at least one target",
+            ));
+        }
+        Ok(Recipe {
+            file: file.to_path_buf(),
+            description: raw.description,
+            search: raw.search,
+            parameters: raw.parameters,
+            scenarios,
+            targets,
+        })
+    }
+}
+
+fn check_search(file: &Path, s: &Search) -> Result<()> {
+    if !(2..=1000).contains(&s.population) {
+        return Err(Error::invalid(
+            file,
+            "search.population",
+            s.population,
+            "must be in [2, 1000]",
+        ));
+    }
+    if !(1..=100_000).contains(&s.generations) {
+        let why = "must be in [1, 100000]";
+        return Err(Error::invalid(
+            file,
+            "search.generations",
+            s.generations,
+            why,
+        ));
+    }
+    if !(s.sigma > 0.0 && s.sigma <= 1.0) {
+        return Err(Error::invalid(
+            file,
+            "search.sigma",
+            s.sigma,
+            "must be in (0, 1]",
+        ));
+    }
+    Ok(())
+}
+
+/// Every path names a number of the gait; bounds finite, min < max, the start value within
+/// them, and the gait valid at each bound.
+fn check_parameters(file: &Path, parameters: &[Parameter], gait: &Gait) -> Result<()> {
+    if parameters.is_empty() {
+        return Err(Error::invalid(
+            file,
+            "parameters",
+            "[]",
+            "give at least one parameter",
+        ));
+    }
+    let value = GaitValue::of(gait);
+    for (i, p) in parameters.iter().enumerate() {
+        let field = |f: &str| format!("parameters[{i}].{f}");
+        let Some(start) = value.get(&p.path) else {
+            let why = "not a number field of the gait (a path like `gains.knee.kd` or \
+                       `states.curves.stance_knee_deg[1][1]`)";
+            return Err(Error::invalid(file, field("path"), &p.path, why));
+        };
+        if parameters[..i].iter().any(|q| q.path == p.path) {
+            return Err(Error::invalid(file, field("path"), &p.path, "given twice"));
+        }
+        for (name, x) in [("min", p.min), ("max", p.max)] {
+            if !x.is_finite() {
+                return Err(Error::invalid(file, field(name), x, "must be finite"));
+            }
+        }
+        if p.min >= p.max {
+            let why = format!("must be below max = {} (bounds reversed or empty)", p.max);
+            return Err(Error::invalid(file, field("min"), p.min, why));
+        }
+        if start < p.min || start > p.max {
+            let why = format!(
+                "the start gait's {} = {start} lies outside [{}, {}]",
+                p.path, p.min, p.max
+            );
+            return Err(Error::invalid(file, field("min"), p.min, why));
+        }
+        for (name, x) in [("min", p.min), ("max", p.max)] {
+            let mut at = value.clone();
+            at.set(&p.path, x).expect("the path was found");
+            let valid = at
+                .gait()
+                .and_then(|g| g.validate(file).map_err(|e| e.to_string()));
+            if let Err(e) = valid {
+                let why = format!("outside {}'s valid range: {e}", p.path);
+                return Err(Error::invalid(file, field(name), x, why));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn scenario(file: &Path, i: usize, s: &ScenarioFile) -> Result<TuneScenario> {
+    let field = |f: &str| format!("scenarios[{i}].{f}");
+    let kind = SurfaceKind::from_name(&s.surface).ok_or_else(|| {
+        let why = "must be ground, belt_kinematic or belt_inertial";
+        Error::invalid(file, field("surface"), &s.surface, why)
+    })?;
+    let surface = match (kind, s.belt_mass_kg) {
+        (SurfaceKind::BeltInertial, Some(m)) if m.is_finite() && m > 0.0 => {
+            Surface::BeltInertial { mass_kg: m }
+        }
+        (SurfaceKind::BeltInertial, m) => {
+            let m = m.map_or("(none)".to_string(), |m| m.to_string());
+            return Err(Error::invalid(
+                file,
+                field("belt_mass_kg"),
+                m,
+                "belt_inertial needs a mass > 0, kg",
+            ));
+        }
+        (_, Some(m)) => {
+            return Err(Error::invalid(
+                file,
+                field("belt_mass_kg"),
+                m,
+                "only for belt_inertial",
+            ));
+        }
+        (SurfaceKind::Ground, None) => Surface::Ground,
+        (SurfaceKind::BeltKinematic, None) => Surface::BeltKinematic,
+    };
+    let step = match s.step.as_str() {
+        "default" => StepSettings::DEFAULT,
+        "fast" => StepSettings::FAST,
+        "fastest" => StepSettings::FASTEST,
+        other => {
+            return Err(Error::invalid(
+                file,
+                field("step"),
+                other,
+                "must be default, fast or fastest",
+            ));
+        }
+    };
+    let range = |name: &str, x: f64, lo: f64, hi: f64| {
+        if x.is_finite() && (lo..=hi).contains(&x) {
+            Ok(())
+        } else {
+            Err(Error::invalid(
+                file,
+                field(name),
+                x,
+                format!("must be in [{lo}, {hi}]"),
+            ))
+        }
+    };
+    range("speed_m_per_s", s.speed_m_per_s, 0.05, 10.0)?;
+    range("duration_s", s.duration_s, 0.001, 3600.0)?;
+    if let Some(e) = s.restitution {
+        range("restitution", e, 0.0, 1.0)?;
+    }
+    Ok(TuneScenario {
+        surface,
+        speed_m_per_s: s.speed_m_per_s,
+        duration_s: s.duration_s,
+        step_name: s.step.clone(),
+        step,
+        restitution: s.restitution,
+    })
+}
+
+/// The target `targets.<name>`: a known name, `weight` > 0, and only its own settings.
+fn target(file: &Path, name: &str, table: &toml::Table) -> Result<Target> {
+    let field = |f: &str| format!("targets.{name}.{f}");
+    let kind = TargetKind::from_name(name).ok_or_else(|| {
+        let known: Vec<&str> = TargetKind::ALL.iter().map(|k| k.name()).collect();
+        let why = format!("unknown target; known: {}", known.join(", "));
+        Error::invalid(file, format!("targets.{name}"), name, why)
+    })?;
+    let number = |key: &str, v: &toml::Value| match v {
+        toml::Value::Float(x) => Ok(*x),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        other => Err(Error::invalid(file, field(key), other, "must be a number")),
+    };
+    let weight = match table.get("weight") {
+        Some(v) => number("weight", v)?,
+        None => {
+            return Err(Error::invalid(
+                file,
+                field("weight"),
+                "(none)",
+                "give a weight > 0",
+            ));
+        }
+    };
+    if !(weight.is_finite() && weight > 0.0) {
+        return Err(Error::invalid(file, field("weight"), weight, "must be > 0"));
+    }
+    let mut t = Target::new(kind, weight);
+    for (key, v) in table.iter().filter(|(k, _)| *k != "weight") {
+        let Some((known, _)) = kind.defaults().iter().find(|(k, _)| k == key) else {
+            let names: Vec<&str> = kind.defaults().iter().map(|(k, _)| *k).collect();
+            let why = format!(
+                "not a setting of `{name}` (it has: weight {})",
+                names.join(" ")
+            );
+            return Err(Error::invalid(file, field(key), key, why));
+        };
+        let x = number(key, v)?;
+        if !x.is_finite() {
+            return Err(Error::invalid(file, field(key), x, "must be finite"));
+        }
+        t.settings.insert(known, x);
+    }
+    Ok(t)
+}

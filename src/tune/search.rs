@@ -1,0 +1,146 @@
+//! The search: CMA-ES (the `cmaes` crate) over the recipe's parameters scaled to [0, 1] by their
+//! bounds, seeded, its candidates walked in parallel on a pool of `jobs` threads. Every candidate
+//! of a generation is drawn from the seeded generator before any is walked, and each walk is
+//! deterministic, so the result does not depend on the thread count.
+
+use super::evaluate::{BOUNDS_PENALTY, Candidate, Evaluator};
+use crate::error::{Error, Result};
+use cmaes::{CMAESOptions, DVector};
+use std::sync::Mutex;
+
+/// What a search is asked to do.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SearchRun {
+    pub seed: u64,
+    /// Threads that walk candidates (no effect on the result).
+    pub jobs: usize,
+    pub generations: usize,
+}
+
+/// One generation's line of `generations.csv`.
+#[derive(Debug, Clone)]
+pub struct Generation {
+    /// From 1.
+    pub index: usize,
+    /// Candidates walked so far.
+    pub evaluations: usize,
+    /// The generation's best candidate.
+    pub best: Candidate,
+    /// Median score of the generation.
+    pub median_score: f64,
+    /// Best score of the whole search so far.
+    pub best_so_far: f64,
+}
+
+/// The search's result.
+#[derive(Debug, Clone)]
+pub struct Searched {
+    pub generations: Vec<Generation>,
+    /// The best candidate of the whole search, and its generation (from 1).
+    pub best: Candidate,
+    pub best_generation: usize,
+}
+
+/// Parameter values of search point `x` (clamped to the bounds) and the out-of-bounds penalty.
+fn values_of(e: &Evaluator, x: &DVector<f64>) -> (Vec<f64>, f64) {
+    let mut penalty = 0.0;
+    let values = e
+        .recipe
+        .parameters
+        .iter()
+        .zip(x.iter())
+        .map(|(p, &u)| {
+            let c = u.clamp(0.0, 1.0);
+            penalty += (u - c) * (u - c);
+            p.min + c * (p.max - p.min)
+        })
+        .collect();
+    (values, BOUNDS_PENALTY * penalty)
+}
+
+/// Sorts a generation best first; ties broken by the values, so the order is the same however
+/// the walks were scheduled.
+fn sort(batch: &mut [Candidate]) {
+    batch.sort_by(|a, b| {
+        a.score.total_cmp(&b.score).then_with(|| {
+            a.values
+                .partial_cmp(&b.values)
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+    });
+}
+
+/// Runs the search; `each` sees every generation as it ends (to write it at once).
+pub fn search(
+    e: &Evaluator,
+    run: &SearchRun,
+    mut each: impl FnMut(&Generation) -> Result<()>,
+) -> Result<Searched> {
+    let r = &e.recipe;
+    let mean: Vec<f64> = e
+        .start_values()
+        .iter()
+        .zip(&r.parameters)
+        .map(|(v, p)| (v - p.min) / (p.max - p.min))
+        .collect();
+    let walked: Mutex<Vec<Candidate>> = Mutex::new(Vec::new());
+    let objective = |x: &DVector<f64>| {
+        let (values, penalty) = values_of(e, x);
+        let c = e.evaluate(&values, penalty);
+        let score = c.score;
+        walked.lock().expect("no walk panics").push(c);
+        score
+    };
+    let mut cma = CMAESOptions::new(mean, r.search.sigma)
+        .population_size(r.search.population)
+        .max_generations(run.generations)
+        .seed(run.seed)
+        .tol_fun(0.0)
+        .tol_fun_hist(0.0)
+        .build(objective)
+        .map_err(|err| {
+            Error::invalid(&r.file, "search", format!("{err:?}"), "CMA-ES refused it")
+        })?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(run.jobs)
+        .build()
+        .map_err(|err| Error::Argument {
+            argument: "--jobs".into(),
+            value: run.jobs.to_string(),
+            reason: err.to_string(),
+        })?;
+    let mut generations: Vec<Generation> = Vec::new();
+    let mut best: Option<(Candidate, usize)> = None;
+    let mut evaluations = 0;
+    for index in 1..=run.generations {
+        let end = pool.install(|| cma.next_parallel());
+        let mut batch = std::mem::take(&mut *walked.lock().expect("no walk panics"));
+        if batch.is_empty() {
+            break;
+        }
+        sort(&mut batch);
+        evaluations += batch.len();
+        if best.as_ref().is_none_or(|(b, _)| batch[0].score < b.score) {
+            best = Some((batch[0].clone(), index));
+        }
+        let g = Generation {
+            index,
+            evaluations,
+            median_score: batch[batch.len() / 2].score,
+            best_so_far: best.as_ref().map_or(f64::NAN, |b| b.0.score),
+            best: batch.swap_remove(0),
+        };
+        each(&g)?;
+        generations.push(g);
+        if end.is_some() {
+            break;
+        }
+    }
+    let (best, best_generation) =
+        best.ok_or_else(|| Error::Engine("the search walked no candidate".into()))?;
+    Ok(Searched {
+        generations,
+        best,
+        best_generation,
+    })
+}

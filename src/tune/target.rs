@@ -1,0 +1,121 @@
+//! The targets a tuning recipe can weight, each with the issue 14 numbers as its defaults.
+
+use std::collections::BTreeMap;
+
+/// What a target scores.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum TargetKind {
+    /// Cadence against √(60 v / 0.0063) steps/min (Grieve: step length ÷ cadence ≈ 0.0063 m·min).
+    Cadence,
+    /// Median vertical heel velocity at contact in a band, scaled with speed above a speed.
+    HeelVerticalVelocity,
+    /// Median knee flexion at contact in a band.
+    KneeAtContact,
+    /// Share of settled strikes that land heel first.
+    HeelFirst,
+    /// Vertical GRF first and second peak and valley in the issue's speed-dependent bands.
+    Grf,
+    /// Peak joint torques per kg under limits, and not riding the gait's torque clamps.
+    Torque,
+    /// Left and right median heel impulses within a fraction of each other.
+    Symmetry,
+    /// Mean speed within a fraction of the target.
+    Speed,
+    /// Winter RMS and correlation at hip, knee and ankle, at speeds in a range.
+    Winter,
+    /// A fall (or a walk that could not run), by how early.
+    Fall,
+}
+
+impl TargetKind {
+    /// Every target, in the order of the terms in the outputs.
+    pub const ALL: [TargetKind; 10] = [
+        TargetKind::Cadence,
+        TargetKind::HeelVerticalVelocity,
+        TargetKind::KneeAtContact,
+        TargetKind::HeelFirst,
+        TargetKind::Grf,
+        TargetKind::Torque,
+        TargetKind::Symmetry,
+        TargetKind::Speed,
+        TargetKind::Winter,
+        TargetKind::Fall,
+    ];
+
+    /// The name in recipes and outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            TargetKind::Cadence => "cadence",
+            TargetKind::HeelVerticalVelocity => "heel_vertical_velocity",
+            TargetKind::KneeAtContact => "knee_at_contact",
+            TargetKind::HeelFirst => "heel_first",
+            TargetKind::Grf => "grf",
+            TargetKind::Torque => "torque",
+            TargetKind::Symmetry => "symmetry",
+            TargetKind::Speed => "speed",
+            TargetKind::Winter => "winter",
+            TargetKind::Fall => "fall",
+        }
+    }
+
+    /// The target named `name`.
+    pub fn from_name(name: &str) -> Option<TargetKind> {
+        TargetKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The target's settings beside `weight`, with their defaults (issue 14, "Numbers to reach").
+    pub fn defaults(self) -> &'static [(&'static str, f64)] {
+        match self {
+            TargetKind::Cadence => &[("tolerance_fraction", 0.08)],
+            TargetKind::HeelVerticalVelocity => &[
+                ("min_m_per_s", -0.30),
+                ("max_m_per_s", -0.05),
+                ("scaled_above_m_per_s", 1.2),
+            ],
+            TargetKind::KneeAtContact => &[("min_deg", 0.0), ("max_deg", 10.0)],
+            TargetKind::HeelFirst => &[("min_fraction", 0.95)],
+            TargetKind::Grf => &[],
+            TargetKind::Torque => &[
+                ("hip_n_m_per_kg", 1.8),
+                ("knee_n_m_per_kg", 1.5),
+                ("ankle_n_m_per_kg", 2.0),
+                ("clamp_fraction", 0.98),
+            ],
+            TargetKind::Symmetry => &[("max_fraction", 0.05)],
+            TargetKind::Speed => &[("tolerance_fraction", 0.02)],
+            TargetKind::Winter => &[
+                ("max_rms_deg", 6.0),
+                ("min_r", 0.90),
+                ("min_speed_m_per_s", 1.15),
+                ("max_speed_m_per_s", 1.45),
+            ],
+            TargetKind::Fall => &[],
+        }
+    }
+}
+
+/// A weighted target with its settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Target {
+    pub kind: TargetKind,
+    /// > 0.
+    pub weight: f64,
+    /// Every setting of [`TargetKind::defaults`], the recipe's value where it gives one.
+    pub settings: BTreeMap<&'static str, f64>,
+}
+
+impl Target {
+    /// The target with its default settings.
+    pub fn new(kind: TargetKind, weight: f64) -> Target {
+        Target {
+            kind,
+            weight,
+            settings: kind.defaults().iter().copied().collect(),
+        }
+    }
+
+    /// The setting `name` (one of [`TargetKind::defaults`]).
+    pub fn get(&self, name: &str) -> f64 {
+        self.settings[name]
+    }
+}
