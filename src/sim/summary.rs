@@ -455,7 +455,10 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         s.simulated_s,
         s.mean_speed_m_per_s,
         if s.cadence_steps_per_min.is_finite() {
-            format!("cadence {:.0} steps/min (settled strikes)", s.cadence_steps_per_min)
+            format!(
+                "cadence {:.0} steps/min (settled strikes)",
+                s.cadence_steps_per_min
+            )
         } else {
             "no cadence (fewer than two settled strikes)".to_string()
         },

@@ -1,0 +1,335 @@
+//! `heelstrike tune`: a bad recipe is an error naming the file, the field and the value (and a
+//! non-zero exit, no panic); each objective term is zero when its target is met and grows as the
+//! walk moves away from it; a tiny seeded search gives the same best parameters with 1 and 2
+//! threads and writes the command that made it into the best gait's header.
+
+use heelstrike::error::Error;
+use heelstrike::gait::Gait;
+use heelstrike::jobs::tune::{TuneOptions, tune};
+use heelstrike::tune::Recipe;
+use heelstrike::tune::objective::{MISSING, Observed, human_cadence, term};
+use heelstrike::tune::path::GaitValue;
+use heelstrike::tune::target::{Target, TargetKind};
+use std::path::{Path, PathBuf};
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("heelstrike-tune-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A recipe of two parameters, one 2 s scenario and three targets; `edit` changes its text.
+fn recipe_text(edit: &dyn Fn(String) -> String) -> String {
+    edit(
+        r#"description = "test"
+[search]
+population = 4
+generations = 2
+sigma = 0.2
+
+[[parameters]]
+path = "states.early_s"
+min = 0.25
+max = 0.36
+
+[[parameters]]
+path = "gains.knee.kd"
+min = 20.0
+max = 40.0
+
+[[scenarios]]
+surface = "ground"
+speed_m_per_s = 1.2
+duration_s = 2.0
+
+[targets]
+speed = { weight = 1.0 }
+cadence = { weight = 2.0 }
+fall = { weight = 100.0 }
+"#
+        .to_string(),
+    )
+}
+
+fn start() -> Gait {
+    Gait::load(Path::new("gaits/walk.toml")).unwrap()
+}
+
+/// Loads the edited recipe; returns the error's field, value and file.
+fn load_error(name: &str, edit: &dyn Fn(String) -> String) -> (String, String, Error) {
+    let dir = temp(name);
+    let file = dir.join("recipe.toml");
+    std::fs::write(&file, recipe_text(edit)).unwrap();
+    let e = Recipe::load(&file, &start()).expect_err(name);
+    let text = e.to_string();
+    assert!(text.contains(&file.display().to_string()), "{name}: {text}");
+    match &e {
+        Error::Invalid { field, value, .. } => (field.clone(), value.clone(), e),
+        other => panic!("{name}: not an Invalid error: {other}"),
+    }
+}
+
+#[test]
+fn the_test_recipe_itself_loads() {
+    let dir = temp("good");
+    let file = dir.join("recipe.toml");
+    std::fs::write(&file, recipe_text(&|s| s)).unwrap();
+    let r = Recipe::load(&file, &start()).unwrap();
+    assert_eq!(r.parameters.len(), 2);
+    assert_eq!(r.targets.len(), 3);
+    assert_eq!(r.scenarios[0].step_name, "default");
+}
+
+#[test]
+fn bad_recipes_name_the_file_the_field_and_the_value() {
+    let cases: [(&str, Box<dyn Fn(String) -> String>, &str, &str); 8] = [
+        (
+            "unknown-path",
+            Box::new(|s| s.replace("gains.knee.kd", "gains.knee.kx")),
+            "parameters[1].path",
+            "gains.knee.kx",
+        ),
+        (
+            "reversed",
+            Box::new(|s| s.replace("min = 20.0\nmax = 40.0", "min = 40.0\nmax = 20.0")),
+            "parameters[1].min",
+            "40",
+        ),
+        (
+            "invalid-range",
+            Box::new(|s| s.replace("min = 20.0", "min = -5.0")),
+            "parameters[1].min",
+            "-5",
+        ),
+        (
+            "start-outside",
+            Box::new(|s| s.replace("min = 0.25\nmax = 0.36", "min = 0.35\nmax = 0.36")),
+            "parameters[0].min",
+            "0.35",
+        ),
+        (
+            "unknown-target",
+            Box::new(|s| s.replace("cadence = {", "cadense = {")),
+            "targets.cadense",
+            "cadense",
+        ),
+        (
+            "zero-weight",
+            Box::new(|s| s.replace("cadence = { weight = 2.0 }", "cadence = { weight = 0.0 }")),
+            "targets.cadence.weight",
+            "0",
+        ),
+        (
+            "negative-weight",
+            Box::new(|s| s.replace("speed = { weight = 1.0 }", "speed = { weight = -1.0 }")),
+            "targets.speed.weight",
+            "-1",
+        ),
+        (
+            "no-scenarios",
+            Box::new(|s| {
+                let a = s.find("[[scenarios]]").unwrap();
+                let b = s.find("[targets]").unwrap();
+                format!("{}{}", &s[..a], &s[b..])
+            }),
+            "scenarios",
+            "[]",
+        ),
+    ];
+    for (name, edit, field, value) in cases {
+        let (f, v, e) = load_error(name, &*edit);
+        assert_eq!(f, field, "{name}: {e}");
+        assert_eq!(v, value, "{name}: {e}");
+    }
+}
+
+#[test]
+fn a_bad_recipe_exits_non_zero_with_the_message() {
+    let dir = temp("cli");
+    let file = dir.join("recipe.toml");
+    std::fs::write(&file, recipe_text(&|s| s.replace("speed = {", "sped = {"))).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_heelstrike"))
+        .args(["tune", file.to_str().unwrap(), "--out"])
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("targets.sped") && err.contains("unknown target"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// A walk at 1.2 m/s that meets every target of issue 14.
+fn human() -> Observed {
+    Observed {
+        speed_m_per_s: 1.2,
+        duration_s: 60.0,
+        fall_time_s: None,
+        mean_speed_m_per_s: 1.2,
+        cadence_steps_per_min: human_cadence(1.2),
+        settled_strikes: 100,
+        heel_first_fraction: 1.0,
+        heel_vertical_median_m_per_s: -0.15,
+        knee_at_contact_median_deg: 4.0,
+        grf_bw: [1.15, 0.72, 1.12],
+        torque_n_m_per_kg: [1.0, 0.8, 1.5],
+        torque_of_limit: [0.4, 0.4, 0.7],
+        heel_impulse_asymmetry_fraction: 0.02,
+        winter: [[4.0, 0.96], [5.0, 0.95], [5.5, 0.92]],
+    }
+}
+
+/// Each target with a worse and a still worse walk.
+fn worse(kind: TargetKind, o: &mut Observed, k: f64) {
+    match kind {
+        TargetKind::Cadence => o.cadence_steps_per_min = human_cadence(1.2) * (1.08 + 0.05 * k),
+        TargetKind::HeelVerticalVelocity => o.heel_vertical_median_m_per_s = -0.30 - 0.1 * k,
+        TargetKind::KneeAtContact => o.knee_at_contact_median_deg = 10.0 + 5.0 * k,
+        TargetKind::HeelFirst => o.heel_first_fraction = 0.95 - 0.1 * k,
+        TargetKind::Grf => o.grf_bw[1] = 0.6 - 0.1 * k,
+        TargetKind::Torque => o.torque_n_m_per_kg[2] = 2.0 + 0.3 * k,
+        TargetKind::Symmetry => o.heel_impulse_asymmetry_fraction = 0.05 + 0.05 * k,
+        TargetKind::Speed => o.mean_speed_m_per_s = 1.2 * (0.98 - 0.02 * k),
+        TargetKind::Winter => o.winter[1] = [6.0 + k, 0.95],
+        TargetKind::Fall => o.fall_time_s = Some(50.0 - 20.0 * k),
+    }
+}
+
+#[test]
+fn every_term_is_zero_when_met_and_grows_away_from_its_target() {
+    for kind in TargetKind::ALL {
+        let t = Target::new(kind, 1.0);
+        assert_eq!(term(&t, &human()), 0.0, "{}", kind.name());
+        let mut prev = 0.0;
+        for k in [1.0, 2.0, 3.0] {
+            let mut o = human();
+            worse(kind, &mut o, k);
+            let x = term(&t, &o);
+            assert!(
+                x > prev,
+                "{}: term {x} at step {k} after {prev}",
+                kind.name()
+            );
+            prev = x;
+        }
+    }
+}
+
+#[test]
+fn terms_read_their_settings_and_their_scales() {
+    // Cadence 16 % high with the default 8 % tolerance: one tolerance outside.
+    let mut o = human();
+    o.cadence_steps_per_min = 1.16 * human_cadence(1.2);
+    let cadence = Target::new(TargetKind::Cadence, 1.0);
+    assert!((term(&cadence, &o) - 1.0).abs() < 1e-12);
+    // Human cadence at the issue's speeds: 87, 107, 123 steps/min.
+    for (v, c) in [(0.8, 87.0), (1.2, 107.0), (1.6, 123.0)] {
+        assert!((human_cadence(v) - c).abs() < 1.0, "{v} m/s");
+    }
+    // Heel velocity scaled with speed above 1.2 m/s: -0.36 m/s meets the band at 1.6 m/s.
+    let heel = Target::new(TargetKind::HeelVerticalVelocity, 1.0);
+    o = human();
+    o.heel_vertical_median_m_per_s = -0.36;
+    assert!(term(&heel, &o) > 0.0);
+    o.speed_m_per_s = 1.6;
+    assert_eq!(term(&heel, &o), 0.0);
+    // Winter counts only at its speeds.
+    let winter = Target::new(TargetKind::Winter, 1.0);
+    o = human();
+    o.winter[0] = [20.0, 0.5];
+    assert!(term(&winter, &o) > 0.0);
+    o.speed_m_per_s = 0.8;
+    assert_eq!(term(&winter, &o), 0.0);
+    // A number the walk did not give costs MISSING; riding a clamp costs up to 1 per joint.
+    o = human();
+    o.knee_at_contact_median_deg = f64::NAN;
+    assert_eq!(
+        term(&Target::new(TargetKind::KneeAtContact, 1.0), &o),
+        MISSING
+    );
+    o = human();
+    o.torque_of_limit = [1.0, 1.0, 1.0];
+    assert!((term(&Target::new(TargetKind::Torque, 1.0), &o) - 3.0).abs() < 1e-9);
+    // A failed candidate is a fall at 0 s: the largest fall term.
+    let fall = Target::new(TargetKind::Fall, 1.0);
+    assert_eq!(term(&fall, &Observed::failed(1.2, 10.0)), 2.0);
+}
+
+#[test]
+fn gait_paths_read_and_write_nested_fields() {
+    let mut v = GaitValue::of(&start());
+    assert_eq!(v.get("gains.knee.kd"), Some(30.0));
+    assert_eq!(v.get("states.curves.stance_knee_deg[1][1]"), Some(12.0));
+    assert_eq!(v.get("gains.knee"), None, "a table is not a number");
+    assert_eq!(v.get("states.curves.stance_knee_deg[9][1]"), None);
+    v.set("states.curves.stance_knee_deg[1][1]", 8.5).unwrap();
+    let g = v.gait().unwrap();
+    assert_eq!(g.states.curves.unwrap().stance_knee_deg[1][1], 8.5);
+}
+
+fn options(out: &Path, jobs: usize, seed: u64, recipe: &Path) -> TuneOptions {
+    TuneOptions {
+        recipe: recipe.to_path_buf(),
+        gait: "gaits/walk.toml".into(),
+        model: "models/so2008.toml".into(),
+        seed,
+        jobs: Some(jobs),
+        generations: None,
+        out: Some(out.to_path_buf()),
+    }
+}
+
+#[test]
+fn a_tiny_search_is_the_same_with_one_and_two_threads() {
+    let dir = temp("search");
+    let recipe = dir.join("tiny.toml");
+    std::fs::write(&recipe, recipe_text(&|s| s)).unwrap();
+    let one = tune(&options(&dir.join("one"), 1, 7, &recipe)).unwrap();
+    let two = tune(&options(&dir.join("two"), 2, 7, &recipe)).unwrap();
+    assert_eq!(one.generations.len(), 2);
+    assert_eq!(one.best.values, two.best.values);
+    assert_eq!(one.best.score, two.best.score);
+    let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("generations.csv")).unwrap();
+    assert_eq!(csv("one"), csv("two"));
+    assert_eq!(
+        csv("one").lines().count(),
+        3,
+        "a header and two generations"
+    );
+    // Another seed draws other candidates.
+    let other = tune(&options(&dir.join("other"), 2, 8, &recipe)).unwrap();
+    assert_ne!(
+        other.generations[0].best.values,
+        one.generations[0].best.values
+    );
+    // The best gait: its header says the command and seed; it loads with the best values.
+    let file = dir.join("one").join("best_gait.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let first = text.lines().next().unwrap();
+    let expected = format!(
+        "# Made by: heelstrike tune {} --gait gaits/walk.toml --model models/so2008.toml \
+         --seed 7 --generations 2",
+        recipe.display()
+    );
+    assert_eq!(first, expected);
+    let gait = Gait::load(&file).unwrap();
+    assert_eq!(gait.states.early_s, one.best.values[0]);
+    assert_eq!(gait.gains.knee.kd, one.best.values[1]);
+    // best.json: its score is the sum of its terms.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("one").join("best.json")).unwrap())
+            .unwrap();
+    let total: f64 = json["totals"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_f64().unwrap())
+        .sum();
+    let score = json["score"].as_f64().unwrap();
+    let penalty = json["candidate"]["bounds_penalty"].as_f64().unwrap();
+    assert!((total + penalty - score).abs() < 1e-9 * score.max(1.0));
+}
