@@ -83,7 +83,8 @@ fn the_test_recipe_itself_loads() {
 
 #[test]
 fn bad_recipes_name_the_file_the_field_and_the_value() {
-    let cases: [(&str, Box<dyn Fn(String) -> String>, &str, &str); 8] = [
+    type Edit = Box<dyn Fn(String) -> String>;
+    let cases: [(&str, Edit, &str, &str); 8] = [
         (
             "unknown-path",
             Box::new(|s| s.replace("gains.knee.kd", "gains.knee.kx")),

@@ -212,11 +212,14 @@ fn check_parameters(file: &Path, parameters: &[Parameter], gait: &Gait) -> Resul
         for (name, x) in [("min", p.min), ("max", p.max)] {
             let mut at = value.clone();
             at.set(&p.path, x).expect("the path was found");
-            let valid = at
-                .gait()
-                .and_then(|g| g.validate(file).map_err(|e| e.to_string()));
+            let valid = at.gait().and_then(|g| {
+                g.validate(file).map_err(|e| match e {
+                    Error::Invalid { field, reason, .. } => format!("{field} {reason}"),
+                    e => e.to_string(),
+                })
+            });
             if let Err(e) = valid {
-                let why = format!("outside {}'s valid range: {e}", p.path);
+                let why = format!("outside the parameter's valid range ({e})");
                 return Err(Error::invalid(file, field(name), x, why));
             }
         }
