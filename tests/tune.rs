@@ -81,6 +81,29 @@ fn the_test_recipe_itself_loads() {
     assert_eq!(r.scenarios[0].step_name, "default");
 }
 
+/// The shipped recipe loads against the default gait and weights every target of issue 14.
+#[test]
+fn the_shipped_recipe_states_every_target() {
+    let r = Recipe::load(Path::new("gaits/tune/realism.toml"), &start()).unwrap();
+    for kind in TargetKind::ALL {
+        assert!(r.targets.iter().any(|t| t.kind == kind), "{}", kind.name());
+    }
+    let speeds: Vec<f64> = r.scenarios.iter().map(|s| s.speed_m_per_s).collect();
+    assert!(speeds.contains(&0.8) && speeds.contains(&1.6));
+    // The settings it writes out are the defaults (the issue's numbers).
+    for t in &r.targets {
+        assert_eq!(
+            t,
+            &Target {
+                weight: t.weight,
+                ..Target::new(t.kind, 1.0)
+            },
+            "{:?}",
+            t.kind
+        );
+    }
+}
+
 #[test]
 fn bad_recipes_name_the_file_the_field_and_the_value() {
     type Edit = Box<dyn Fn(String) -> String>;
@@ -291,15 +314,27 @@ fn a_tiny_search_is_the_same_with_one_and_two_threads() {
     std::fs::write(&recipe, recipe_text(&|s| s)).unwrap();
     let one = tune(&options(&dir.join("one"), 1, 7, &recipe)).unwrap();
     let two = tune(&options(&dir.join("two"), 2, 7, &recipe)).unwrap();
-    assert_eq!(one.generations.len(), 2);
+    assert_eq!(
+        one.generations.len(),
+        3,
+        "the start gait and two generations"
+    );
+    assert_eq!(
+        one.generations[0].best.values,
+        one.generations[0].best.values
+    );
+    assert!(
+        one.best.score <= one.generations[0].best.score,
+        "never worse than the start"
+    );
     assert_eq!(one.best.values, two.best.values);
     assert_eq!(one.best.score, two.best.score);
     let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("generations.csv")).unwrap();
     assert_eq!(csv("one"), csv("two"));
     assert_eq!(
         csv("one").lines().count(),
-        3,
-        "a header and two generations"
+        4,
+        "a header, the start and two generations"
     );
     // Another seed draws other candidates.
     let other = tune(&options(&dir.join("other"), 2, 8, &recipe)).unwrap();

@@ -89,7 +89,8 @@ pub fn tune(o: &TuneOptions) -> Result<Searched> {
         );
         csv.push(g)
     })?;
-    write_best(&out, &evaluator, &searched, &o.command(generations), o.seed)?;
+    let command = o.command(generations);
+    write_best(&out, &evaluator, &searched, &command, o.seed)?;
     Ok(searched)
 }
 
@@ -97,10 +98,11 @@ pub fn tune(o: &TuneOptions) -> Result<Searched> {
 pub fn run(o: &TuneOptions) -> Result<()> {
     let s = tune(o)?;
     println!(
-        "best score {:.4} (generation {} of {}); wrote {}",
+        "best score {:.4} (generation {} of {}; 0 is the start gait, score {:.4}); wrote {}",
         s.best.score,
         s.best_generation,
-        s.generations.len(),
+        s.generations.len() - 1,
+        s.generations[0].best.score,
         o.out_dir().display()
     );
     Ok(())

@@ -32,7 +32,7 @@ pub struct GenerationsCsv {
 }
 
 impl GenerationsCsv {
-    /// Creates the file in `dir` with its header: generation, evaluations, best_score,
+    /// Creates the file in `dir` with its header: generation (0: the start gait), evaluations, best_score,
     /// median_score, best_so_far_score, each target's weighted term of the generation's best
     /// (summed over scenarios), then each parameter of it.
     pub fn create(dir: &Path, e: &Evaluator) -> Result<GenerationsCsv> {
@@ -82,6 +82,8 @@ struct BestJson<'a> {
     seed: u64,
     generation: usize,
     score: f64,
+    /// The start gait's score under the same recipe.
+    start_score: f64,
     parameters: BTreeMap<&'a str, f64>,
     /// Target name → weighted term summed over the scenarios.
     totals: BTreeMap<&'static str, f64>,
@@ -90,6 +92,7 @@ struct BestJson<'a> {
 
 /// Writes `best_gait.toml` and `best.json` for the search's best into `dir`.
 pub fn write_best(dir: &Path, e: &Evaluator, s: &Searched, command: &str, seed: u64) -> Result<()> {
+    let start_score = s.generations[0].best.score;
     let best = &s.best;
     let parameters: BTreeMap<&str, f64> = e
         .recipe
@@ -103,6 +106,7 @@ pub fn write_best(dir: &Path, e: &Evaluator, s: &Searched, command: &str, seed: 
         seed,
         generation: s.best_generation,
         score: best.score,
+        start_score,
         parameters: parameters.clone(),
         totals: best.totals(),
         candidate: best,
@@ -120,10 +124,10 @@ pub fn write_best(dir: &Path, e: &Evaluator, s: &Searched, command: &str, seed: 
         .map_or("recipe".into(), |s| s.to_string_lossy());
     gait.description = format!("{} (tuned: {stem}, seed {seed})", gait.description);
     let mut text = format!(
-        "# Made by: {command}\n# seed {seed}; best of generation {} of {}, score {:.4}; --jobs does \
-         not change the result.\n# Recipe: {}\n",
+        "# Made by: {command}\n# seed {seed}; best of generation {} of {} (0: the start gait), score \
+         {:.4} (start gait {start_score:.4}); --jobs does not change the result.\n# Recipe: {}\n",
         s.best_generation,
-        s.generations.len(),
+        s.generations.len() - 1,
         best.score,
         e.recipe.description
     );

@@ -20,7 +20,7 @@ pub struct SearchRun {
 /// One generation's line of `generations.csv`.
 #[derive(Debug, Clone)]
 pub struct Generation {
-    /// From 1.
+    /// From 1; 0 is the start gait.
     pub index: usize,
     /// Candidates walked so far.
     pub evaluations: usize,
@@ -36,7 +36,8 @@ pub struct Generation {
 #[derive(Debug, Clone)]
 pub struct Searched {
     pub generations: Vec<Generation>,
-    /// The best candidate of the whole search, and its generation (from 1).
+    /// The best candidate of the whole search (the start gait included), and its generation
+    /// (0: the start gait).
     pub best: Candidate,
     pub best_generation: usize,
 }
@@ -109,9 +110,19 @@ pub fn search(
             value: run.jobs.to_string(),
             reason: err.to_string(),
         })?;
-    let mut generations: Vec<Generation> = Vec::new();
-    let mut best: Option<(Candidate, usize)> = None;
-    let mut evaluations = 0;
+    // Generation 0 is the start gait alone: the best is never worse than the start.
+    let start = e.evaluate(&e.start_values(), 0.0);
+    let g0 = Generation {
+        index: 0,
+        evaluations: 1,
+        median_score: start.score,
+        best_so_far: start.score,
+        best: start.clone(),
+    };
+    each(&g0)?;
+    let mut generations: Vec<Generation> = vec![g0];
+    let mut best: Option<(Candidate, usize)> = Some((start, 0));
+    let mut evaluations = 1;
     for index in 1..=run.generations {
         let end = pool.install(|| cma.next_parallel());
         let mut batch = std::mem::take(&mut *walked.lock().expect("no walk panics"));
