@@ -339,8 +339,8 @@ fn a_tiny_search_is_the_same_with_one_and_two_threads() {
     // Another seed draws other candidates.
     let other = tune(&options(&dir.join("other"), 2, 8, &recipe)).unwrap();
     assert_ne!(
-        other.generations[0].best.values,
-        one.generations[0].best.values
+        other.generations[1].best.values,
+        one.generations[1].best.values
     );
     // The best gait: its header says the command and seed; it loads with the best values.
     let file = dir.join("one").join("best_gait.toml");
