@@ -41,12 +41,13 @@ fn impulse_of_the_built_in_scenario_runs_from_an_empty_folder() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// A 3 s walk from an empty folder: built-in gait, body and start posture, and the realism
-/// block from the built-in Winter reference (a missing file used to drop it silently).
+/// A 7 s walk from an empty folder (past the summary's 4 s start-up): built-in gait, body and
+/// start posture, and the realism block from the built-in Winter reference (a missing file used
+/// to drop it silently).
 #[test]
 fn simulate_runs_from_an_empty_folder_with_its_realism_block() {
     let dir = empty_folder("simulate");
-    let o = heelstrike(&dir, &["simulate", "--duration", "3", "--no-mcap"]);
+    let o = heelstrike(&dir, &["simulate", "--duration", "7", "--no-mcap"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let run: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.join("output/simulate/run.json")).unwrap(),
