@@ -9,6 +9,7 @@ use heelstrike::figures::speed_walks::{LAW, PANELS, WalkSpeedFigure};
 use heelstrike::figures::walks::{body_weight_n, load_runs};
 use heelstrike::figures::{self, Figure};
 use heelstrike::model::Model;
+use heelstrike::sim::summary::StartUp;
 use heelstrike::sweep::walking::WalkRunner;
 use heelstrike::sweep::{Progress, SurfaceKind, SweepGrid, run_sweep};
 use std::path::{Path, PathBuf};
@@ -29,7 +30,8 @@ fn weight_n() -> f64 {
     body_weight_n(&Model::load(&root().join("models/so2008.toml")).expect("model"))
 }
 
-/// A short walking sweep (4 s, two speeds, ground / driven belt / 20 kg belt), run once.
+/// A short walking sweep (7 s: past the summary's 4 s start-up; two speeds, ground / driven belt /
+/// 20 kg belt), run once.
 fn walks() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
@@ -43,7 +45,7 @@ fn walks() -> &'static Path {
             ],
             belt_masses_kg: vec![20.0],
             restitutions: None,
-            duration_s: 4.0,
+            duration_s: 7.0,
             trials: Vec::new(),
         };
         let runner = WalkRunner::new(
@@ -162,6 +164,18 @@ fn fig8_from_walks_is_the_mean_and_spread_of_the_strike_records_and_of_the_summa
                 })
                 .collect();
             let (m, sd) = mean_sd(&values);
+            // The summary is over the settled strikes only (after the start-up).
+            let settled: Vec<f64> = records
+                .iter()
+                .zip(&values)
+                .filter(|(r, _)| {
+                    let index = r["index"].as_u64().expect("index") as usize;
+                    StartUp::DEFAULT.is_settled(index, r["time_s"].as_f64().expect("time"))
+                })
+                .map(|(_, v)| *v)
+                .collect();
+            assert!(!settled.is_empty(), "{}: no settled strike", run.spec.id);
+            let (settled_mean, _) = mean_sd(&settled);
             let stat = point.sites[*site];
             assert!(
                 close(stat.mean, m),
@@ -181,7 +195,7 @@ fn fig8_from_walks_is_the_mean_and_spread_of_the_strike_records_and_of_the_summa
                 site.to_string()
             };
             let from_summary: f64 = row[col(&format!("{column}_mean_n_s"))].parse().unwrap();
-            assert!(close(stat.mean, from_summary), "{} {site}", run.spec.id);
+            assert!(close(settled_mean, from_summary), "{} {site}", run.spec.id);
             checked += 1;
         }
         // The engine's own heel impulse follows the `engine` law it implements (the summary's
