@@ -54,5 +54,6 @@ pub mod study;
 pub mod sweep;
 pub mod tree;
 pub mod trial;
+pub mod tune;
 
 pub use error::{Error, Result};

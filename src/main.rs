@@ -6,6 +6,7 @@ use heelstrike::jobs::optimise::{self, OptimiseOptions};
 use heelstrike::jobs::paper::{self, PaperOptions};
 use heelstrike::jobs::sweep::{self, SweepOptions};
 use heelstrike::jobs::trial::{self, TrialOptions};
+use heelstrike::jobs::tune::{self, TuneOptions};
 use heelstrike::jobs::{
     CrosscheckOptions, FiguresOptions, ImpulseOptions, MergeOptions, WinterModelOptions,
 };
@@ -59,6 +60,9 @@ enum Command {
     /// The heel-strike posture within human bounds that minimises the impulses at chosen sites
     /// (docs/optimise.md): optimum.json, the analysis at the optimum and figures.
     Optimise(OptimiseOptions),
+    /// A seeded, reproducible CMA-ES search of gait parameters; the objective (parameters with
+    /// bounds, scenarios, weighted targets) is the recipe file (docs/walking.md, "Tuning").
+    Tune(TuneOptions),
 }
 
 fn main() -> ExitCode {
@@ -87,5 +91,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Merge(o) => heelstrike::jobs::merge(&o),
         Command::Trial(o) => trial::run(&o),
         Command::Optimise(o) => optimise::run(&o),
+        Command::Tune(o) => tune::run(&o),
     }
 }

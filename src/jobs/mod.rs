@@ -12,6 +12,7 @@ pub mod optimise;
 pub mod paper;
 pub mod sweep;
 pub mod trial;
+pub mod tune;
 
 use crate::crosscheck::{CrossCheckOptions, crosscheck_table};
 use crate::engine::SupportHold;
