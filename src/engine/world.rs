@@ -276,6 +276,49 @@ impl World {
         Ok(world)
     }
 
+    /// A copy of the whole world that steps on its own: every rapier set (bodies, colliders,
+    /// joints, multibodies, islands, broad and narrow phase with the contacts' solver state),
+    /// the actuation held for the next step, the belt drive's integral and the clock. The
+    /// pipelines are workspace only and start fresh; a fork stepped beside its original stays
+    /// bitwise equal to it (`tests/clean_impulse.rs`).
+    pub fn fork(&self) -> World {
+        let p = &self.physics;
+        let physics = PhysicsWorld {
+            gravity: p.gravity,
+            integration_parameters: p.integration_parameters,
+            physics_pipeline: PhysicsPipeline::new(),
+            collision_pipeline: CollisionPipeline::new(),
+            islands: p.islands.clone(),
+            broad_phase: p.broad_phase.clone(),
+            narrow_phase: p.narrow_phase.clone(),
+            bodies: p.bodies.clone(),
+            colliders: p.colliders.clone(),
+            impulse_joints: p.impulse_joints.clone(),
+            multibody_joints: p.multibody_joints.clone(),
+            soft_bodies: p.soft_bodies.clone(),
+            ccd_solver: CCDSolver::new(),
+        };
+        World {
+            physics,
+            hooks: self.hooks,
+            body: self.body.clone(),
+            surface: self.surface.clone(),
+            drive: self.drive,
+            layout: self.layout.clone(),
+            model: self.model.clone(),
+            front: self.front,
+            settings: self.settings,
+            ticks: self.ticks,
+            short_steps_s: self.short_steps_s,
+            multiple: self.multiple,
+            last_step_s: self.last_step_s,
+            last_drive_impulse: self.last_drive_impulse,
+            joint_torques: self.joint_torques,
+            joint_damping: self.joint_damping,
+            damping_torques: self.damping_torques,
+        }
+    }
+
     /// Recomputes link poses and body Jacobians from the multibody coordinates.
     fn refresh(&mut self) {
         let PhysicsWorld {

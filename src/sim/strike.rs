@@ -115,14 +115,25 @@ pub struct StrikeRecord {
     pub laws: BTreeMap<String, LawRecord>,
     /// Which points of the striking foot carried load in the first step.
     pub first_contact: FirstContact,
-    /// Engine heel contact impulse over the impact window [x, y], world frame, N·s.
+    /// Whether the engine's impulses below are the impulsive part measured in forks (strike −
+    /// reference without the striking foot's contacts, `sim::window::clean_impulse`); false: no
+    /// fork was taken before the impact step and they are the window's sums (the `_raw` values).
+    #[serde(rename = "engine_impulse_clean")]
+    pub engine_clean: bool,
+    /// Engine heel contact impulse of the impact, [x, y], world frame, N·s.
     #[serde(rename = "engine_heel_impulse_n_s")]
     pub engine_heel_impulse: [f64; 2],
-    /// Engine contact impulse on the support foot (heel + ball) over the same window [x, y],
-    /// world frame, N·s. The closed form pins the support point; this shows what the engine's
-    /// support carried.
+    /// Engine contact impulse of the impact on the support foot (heel + ball) [x, y], world
+    /// frame, N·s. The closed form pins the support point; this shows what the engine's support
+    /// carried.
     #[serde(rename = "engine_support_impulse_n_s")]
     pub engine_support_impulse: [f64; 2],
+    /// The heel and support contact impulses summed over the impact window, non-impulsive
+    /// forces included, [x, y], N·s.
+    #[serde(rename = "engine_heel_impulse_raw_n_s")]
+    pub engine_heel_impulse_raw: [f64; 2],
+    #[serde(rename = "engine_support_impulse_raw_n_s")]
+    pub engine_support_impulse_raw: [f64; 2],
     /// Steps in the impact window.
     pub window_steps: usize,
     /// Length of the impact step (the first of the window), s.
@@ -131,14 +142,24 @@ pub struct StrikeRecord {
     /// without the `engine` law in the run).
     #[serde(rename = "heel_error_fraction")]
     pub engine_law_error: f64,
+    /// |raw heel impulse − `engine` law| / |`engine` law|, a fraction (NaN without the law).
+    #[serde(rename = "heel_error_raw_fraction")]
+    pub engine_law_error_raw: f64,
     /// The engine's internal impulse magnitude per site (`JOINTS` names), N·s: impulsive
-    /// Newton–Euler on the segments' momentum changes over the window.
+    /// Newton–Euler on the segments' momentum differences, strike − reference.
     #[serde(rename = "engine_internal_magnitude_n_s")]
     pub engine_internal: BTreeMap<String, f64>,
+    /// The same from the segments' momentum changes over the window, each segment's weight
+    /// taken out, joint torques and the support's weight-bearing still in, N·s.
+    #[serde(rename = "engine_internal_raw_magnitude_n_s")]
+    pub engine_internal_raw: BTreeMap<String, f64>,
     /// |engine − `engine` law| / |`engine` law| of the internal impulse vector per site, a
     /// fraction.
     #[serde(rename = "internal_error_fraction")]
     pub engine_internal_error: BTreeMap<String, f64>,
+    /// The same for the raw internal impulses, a fraction.
+    #[serde(rename = "internal_error_raw_fraction")]
+    pub engine_internal_error_raw: BTreeMap<String, f64>,
     /// The engine's internal impulse vectors, `JOINTS` order, N·s (for the `/impacts` log).
     #[serde(skip)]
     pub engine_internal_vectors: [Vector2<f64>; 7],
@@ -231,12 +252,18 @@ impl ClosedForm {
 /// The engine's side of a strike, over its impact window.
 pub struct EngineImpact {
     pub first_contact: FirstContact,
+    /// Whether the impulses are the impulsive part (else the window's sums).
+    pub clean: bool,
     /// Heel contact impulse [x, y], N·s.
     pub heel_impulse: Vector2<f64>,
     /// Contact impulse on the support foot (heel + ball), N·s.
     pub support_impulse: Vector2<f64>,
     /// Internal impulse vectors, `JOINTS` order, N·s.
     pub internal: [Vector2<f64>; 7],
+    /// The same three summed over the window, non-impulsive forces included.
+    pub heel_impulse_raw: Vector2<f64>,
+    pub support_impulse_raw: Vector2<f64>,
+    pub internal_raw: [Vector2<f64>; 7],
     /// Steps in the window.
     pub window_steps: usize,
     /// Length of the impact step (the first of the window), s.
@@ -264,17 +291,24 @@ impl StrikeRecord {
                 .collect()
         };
         let heel = engine.heel_impulse;
-        let (law_error, internal_error) = match closed.laws.get(Law::Engine.name()) {
+        let errors = |heel: Vector2<f64>, internal: &[Vector2<f64>; 7]| match closed
+            .laws
+            .get(Law::Engine.name())
+        {
             Some(law) => {
                 let c = Vector2::new(law.external[0], law.external[1]);
                 let site = |k: usize| {
                     let c = closed.engine_law_internal[k];
-                    (engine.internal[k] - c).norm() / c.norm()
+                    (internal[k] - c).norm() / c.norm()
                 };
                 ((heel - c).norm() / c.norm(), by_site(&site))
             }
             None => (f64::NAN, BTreeMap::new()),
         };
+        let (law_error, internal_error) = errors(heel, &engine.internal);
+        let (law_error_raw, internal_error_raw) =
+            errors(engine.heel_impulse_raw, &engine.internal_raw);
+        let pair = |v: Vector2<f64>| [v.x, v.y];
         StrikeRecord {
             index,
             time_s: pre.time_s,
@@ -287,13 +321,19 @@ impl StrikeRecord {
             heel_gap_m: pre.heel_gap_m,
             laws: closed.laws,
             first_contact: engine.first_contact,
-            engine_heel_impulse: [heel.x, heel.y],
-            engine_support_impulse: [engine.support_impulse.x, engine.support_impulse.y],
+            engine_clean: engine.clean,
+            engine_heel_impulse: pair(heel),
+            engine_support_impulse: pair(engine.support_impulse),
+            engine_heel_impulse_raw: pair(engine.heel_impulse_raw),
+            engine_support_impulse_raw: pair(engine.support_impulse_raw),
             window_steps: engine.window_steps,
             impact_step_s: engine.impact_step_s,
             engine_law_error: law_error,
+            engine_law_error_raw: law_error_raw,
             engine_internal: by_site(&|k| engine.internal[k].norm()),
+            engine_internal_raw: by_site(&|k| engine.internal_raw[k].norm()),
             engine_internal_error: internal_error,
+            engine_internal_error_raw: internal_error_raw,
             engine_internal_vectors: engine.internal,
             closed_form: closed.all,
             impulse_measure: closed.impulse_measure,
@@ -323,7 +363,7 @@ impl StrikeRecord {
         if self.engine_law_error.is_nan() || self.engine_law_error <= AGREEMENT_TOLERANCE {
             return None;
         }
-        let [support_t, support_n] = self.engine_support_impulse;
+        let [support_t, support_n] = self.engine_support_impulse_raw;
         let touch_fraction =
             self.heel_gap_m / (-self.heel_velocity_m_per_s[1] * self.impact_step_s);
         let cause = if self.first_contact == FirstContact::Ball {

@@ -15,7 +15,7 @@ use super::state::{
     segment_momenta,
 };
 use super::strike::{PreImpact, StrikeRecord};
-use super::window::ImpactWindow;
+use super::window::{ImpactWindow, StepKind, StrikeFork};
 use crate::crosscheck::initial::min_energy_world_velocity;
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SurfaceSpec, World};
 use crate::error::{Error, Result};
@@ -225,6 +225,11 @@ pub(super) struct WalkData {
     /// The pre-impact state with each leg as the striking one, taken before the last step
     /// (`advance`); None before the first step.
     previous: Option<[PreImpact; 2]>,
+    /// A fork of the world before the last step, with how that step was taken, when an unloaded
+    /// foot was near the surface (`advance`): the impulsive part of a strike is measured from it.
+    before: Option<(World, StepKind)>,
+    /// The fork before every strike's impact step, kept when asked (`accept_strike`).
+    forks: Option<Vec<StrikeFork>>,
     /// Every strike whose window has closed (`close_window`).
     pub strikes: Vec<StrikeRecord>,
     /// Times of the strikes the controller accepted, per leg, s (`accept_strike`).
@@ -308,6 +313,8 @@ impl WalkData {
             stalled_s: 0.0,
             window: None,
             previous: None,
+            before: None,
+            forks: None,
             strikes: Vec::new(),
             strike_times: [Vec::new(), Vec::new()],
             near: false,
@@ -380,7 +387,21 @@ impl WalkData {
         };
         self.strike_times[strike.leg].push(strike.time);
         if let (Some(pre), None) = (&self.previous, &self.window) {
-            let window = ImpactWindow::open(self.strikes.len(), &pre[strike.leg], &self.world);
+            if let (Some(forks), Some((before, first))) = (self.forks.as_mut(), &self.before) {
+                forks.push(StrikeFork {
+                    index: self.strikes.len(),
+                    before: before.fork(),
+                    first: *first,
+                    front: pre[strike.leg].front,
+                });
+            }
+            let window = ImpactWindow::open(
+                self.strikes.len(),
+                &pre[strike.leg],
+                &self.world,
+                self.before.as_ref(),
+                o.window_steps,
+            );
             let full = window.steps >= o.window_steps;
             self.window = Some(window);
             if full {
@@ -515,14 +536,17 @@ impl WalkData {
     fn advance(&mut self, o: &WalkOptions) -> Result<()> {
         let impact_step = o.step.align_impacts && self.near && self.lead_step()?;
         self.previous = Some(self.pre_impact());
-        if impact_step {
-            self.world.step_impact(IMPACT_STEP_FRACTION * self.dt);
+        let kind = if impact_step {
+            StepKind::Impact(IMPACT_STEP_FRACTION * self.dt)
         } else {
             if self.world.step_s() == self.dt {
                 self.fine_ticks += 1;
             }
-            self.world.step();
-        }
+            StepKind::Regular
+        };
+        // Only a step with a foot near the surface can hold a strike.
+        self.before = self.near.then(|| (self.world.fork(), kind));
+        kind.take(&mut self.world);
         self.record_step()
     }
 
@@ -643,7 +667,24 @@ fn trace_line(
 /// Runs a walk; writes `strikes.jsonl` (as strikes complete) and `run.json` into `out` when
 /// given.
 pub fn walk(o: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
+    run(o, out, false).map(|(outcome, _)| outcome)
+}
+
+/// Runs a walk as [`walk`] (no files) and keeps, for every strike, the world before its impact
+/// step: the impulsive part can be measured again from it over any window.
+pub fn walk_forks(o: &WalkOptions) -> Result<(WalkOutcome, Vec<StrikeFork>)> {
+    run(o, None, true)
+}
+
+fn run(
+    o: &WalkOptions,
+    out: Option<&Path>,
+    keep_forks: bool,
+) -> Result<(WalkOutcome, Vec<StrikeFork>)> {
     let mut d = WalkData::new(o, out)?;
+    if keep_forks {
+        d.forks = Some(Vec::new());
+    }
     // Short lead and impact steps move the clock off the dt grid: run until the duration.
     while d.world.time_s() < o.duration_s - 0.5 * d.dt {
         d.sense();
@@ -671,9 +712,10 @@ pub fn walk(o: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
     if let Some(log) = d.log.take() {
         log.finish()?;
     }
-    Ok(WalkOutcome {
+    let outcome = WalkOutcome {
         summary,
         strikes: d.strikes,
         limit_excursion_rad: d.limit_excursion,
-    })
+    };
+    Ok((outcome, d.forks.unwrap_or_default()))
 }

@@ -1,5 +1,6 @@
-//! A strike's impact window: the engine's contact impulses summed from the impact step on, and
-//! at its close the strike's one, complete record.
+//! A strike's impact window: the engine's contact impulses summed from the impact step on, the
+//! impulsive part of the strike measured cleanly in a pair of forks ([`clean_impulse`]), and at
+//! the window's close the strike's one, complete record.
 
 use super::state::segment_momenta;
 use super::strike::{ClosedForm, EngineImpact, FirstContact, PreImpact, StrikeRecord};
@@ -8,6 +9,135 @@ use crate::crosscheck::roles::internal_impulses;
 use crate::engine::{FootPoint, SegmentId, World};
 use crate::posture::Side;
 use nalgebra::Vector2;
+
+/// How a step of the walk was taken, so that a fork of the world before it can take it again.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepKind {
+    /// [`World::step`] at the world's stepping.
+    Regular,
+    /// [`World::step_short`] of this length, s.
+    Short(f64),
+    /// [`World::step_impact`] of this length, s.
+    Impact(f64),
+}
+
+impl StepKind {
+    /// Takes the step in `world`.
+    pub fn take(self, world: &mut World) {
+        match self {
+            StepKind::Regular => world.step(),
+            StepKind::Short(dt_s) => world.step_short(dt_s),
+            StepKind::Impact(dt_s) => world.step_impact(dt_s),
+        }
+    }
+}
+
+/// The world before a strike's impact step, as a walk kept it ([`crate::sim::walk::walk_forks`]).
+pub struct StrikeFork {
+    /// Index of the strike in the run (its `strikes.jsonl` record).
+    pub index: usize,
+    /// The world before the impact step, that step's actuation set.
+    pub before: World,
+    /// How the impact step was taken.
+    pub first: StepKind,
+    /// The striking leg.
+    pub front: Side,
+}
+
+impl StrikeFork {
+    /// The impulsive part after each step of a window of `steps` steps ([`clean_impulse_steps`]).
+    pub fn clean_steps(&self, steps: usize) -> Vec<CleanImpulse> {
+        clean_impulse_steps(&self.before, self.first, self.front, steps)
+    }
+}
+
+/// The impulsive part of a strike (external and internal impulses on the body, world frame,
+/// N·s): what the impact adds to the engine's momentum changes and contact impulses, the
+/// non-impulsive forces (gravity, joint torques, the support's weight-bearing) taken out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CleanImpulse {
+    /// Contact impulse on the striking heel.
+    pub heel: Vector2<f64>,
+    /// Contact impulse on the whole striking foot (heel and ball).
+    pub front_foot: Vector2<f64>,
+    /// Contact impulse on the support foot, read from its contacts.
+    pub support: Vector2<f64>,
+    /// Internal impulse at every site (`JOINTS` order) on the outer segment, by impulsive
+    /// Newton–Euler on the segments' momentum differences; its `support_contact` is the support
+    /// impulse by the momentum balance (a second route to `support`).
+    pub internal: [Vector2<f64>; 7],
+    /// Length of the window the pair was stepped over, s.
+    pub window_s: f64,
+}
+
+/// The sums of one world of the pair over the window.
+struct PairSide {
+    world: World,
+    heel: Vector2<f64>,
+    front_foot: Vector2<f64>,
+    support: Vector2<f64>,
+}
+
+impl PairSide {
+    fn step(&mut self, kind: StepKind, front: Side) {
+        kind.take(&mut self.world);
+        self.heel += self.world.contact_impulse(front, FootPoint::Heel).on_body;
+        self.front_foot += foot_impulse(&self.world, front);
+        self.support += foot_impulse(&self.world, front.other());
+    }
+}
+
+/// The impulsive part of a strike after each step of a window of `steps` steps (at least one),
+/// the first `first` (the walk's impact step), the rest regular steps. `before` is the world
+/// before the impact step with that step's actuation set; it is forked into the strike as it
+/// happened and a reference with the striking foot's contacts off, both stepped with the same
+/// joint torques, held over the window. Gravity, the torques and the support's weight-bearing
+/// act alike in both and cancel in the difference (strike − reference) of every segment's
+/// momentum and of the support's contact impulse, exactly, whatever the window; what remains is
+/// the impact's own (docs/engine.md, "The impulsive part of a walking strike").
+pub fn clean_impulse_steps(
+    before: &World,
+    first: StepKind,
+    front: Side,
+    steps: usize,
+) -> Vec<CleanImpulse> {
+    let side = |world: World| PairSide {
+        world,
+        heel: Vector2::zeros(),
+        front_foot: Vector2::zeros(),
+        support: Vector2::zeros(),
+    };
+    let mut strike = side(before.fork());
+    let mut reference = side(before.fork());
+    for point in FootPoint::ALL {
+        reference.world.set_contact_enabled(front, point, false);
+    }
+    let start_s = before.time_s();
+    let mut out = Vec::with_capacity(steps.max(1));
+    for k in 0..steps.max(1) {
+        let kind = if k == 0 { first } else { StepKind::Regular };
+        strike.step(kind, front);
+        reference.step(kind, front);
+        let (a, b) = (segment_momenta(&strike.world), segment_momenta(&reference.world));
+        let change: [Vector2<f64>; 7] = std::array::from_fn(|i| a[i] - b[i]);
+        let front_foot = strike.front_foot - reference.front_foot;
+        out.push(CleanImpulse {
+            heel: strike.heel - reference.heel,
+            front_foot,
+            support: strike.support - reference.support,
+            internal: internal_impulses(&change, front, front_foot),
+            window_s: strike.world.time_s() - start_s,
+        });
+    }
+    out
+}
+
+/// The impulsive part of a strike over a window of `steps` steps ([`clean_impulse_steps`]).
+pub fn clean_impulse(before: &World, first: StepKind, front: Side, steps: usize) -> CleanImpulse {
+    *clean_impulse_steps(before, first, front, steps)
+        .last()
+        .expect("at least one step")
+}
 
 /// Contact impulse of the last step on a foot's heel and ball together, on the body, N·s.
 fn foot_impulse(world: &World, side: Side) -> Vector2<f64> {
@@ -34,13 +164,27 @@ pub(super) struct ImpactWindow {
     support: Vector2<f64>,
     /// Steps summed so far.
     pub steps: usize,
+    /// The impulsive part over the window, measured in forks taken before the impact step
+    /// (None when no fork was taken there: the record then falls back to the sums).
+    clean: Option<CleanImpulse>,
 }
 
 impl ImpactWindow {
     /// Opens the window of strike `index` after its impact step (the last step of `world`,
-    /// taken from `pre`) and adds that step.
-    pub fn open(index: usize, pre: &PreImpact, world: &World) -> ImpactWindow {
+    /// taken from `pre`) and adds that step; measures the impulsive part over the impact step
+    /// and `steps` more from `before`, the world before the impact step and how that step was
+    /// taken.
+    pub fn open(
+        index: usize,
+        pre: &PreImpact,
+        world: &World,
+        before: Option<&(World, StepKind)>,
+        steps: usize,
+    ) -> ImpactWindow {
         let front = pre.front;
+        // The support's share of the impact arrives in the step after the impact step (rapier's
+        // restitution pass does not re-solve the support), so the pair runs that step too.
+        let clean = before.map(|(w, kind)| clean_impulse(w, *kind, front, 1 + steps));
         let loaded = |p| world.contact_impulse(front, p).normal > 0.0;
         let mut window = ImpactWindow {
             index,
@@ -51,6 +195,7 @@ impl ImpactWindow {
             front_foot: Vector2::zeros(),
             support: Vector2::zeros(),
             steps: 0,
+            clean,
         };
         window.add_step(world);
         window
@@ -65,10 +210,11 @@ impl ImpactWindow {
         self.steps += 1;
     }
 
-    /// The strike's record: the closed form at the pre-impact state; the engine's heel and
-    /// support impulses and its internal impulse at every site by impulsive Newton–Euler on the
+    /// The strike's record: the closed form at the pre-impact state; the engine's impulsive part
+    /// ([`clean_impulse`]) and, as `raw`, the window's sums: the heel and support contact
+    /// impulses and the internal impulse at every site by impulsive Newton–Euler on the
     /// segments' momentum changes (each segment's weight over the window taken out; joint
-    /// torques carry no linear impulse).
+    /// torques carry no linear impulse, the support's weight-bearing stays in).
     pub fn close(&self, world: &World, o: &WalkOptions) -> StrikeRecord {
         let pre = &self.pre;
         let elapsed = world.time_s() - pre.time_s;
@@ -79,11 +225,17 @@ impl ImpactWindow {
             now[i] - pre.segment_momentum[i] - mass * gravity * elapsed
         });
         let closed = ClosedForm::at(pre, &o.model, o.surface, o.restitution, o.friction, &o.laws);
+        let raw = internal_impulses(&change, pre.front, self.front_foot);
+        let clean = self.clean.as_ref();
         let engine = EngineImpact {
             first_contact: self.first_contact,
-            heel_impulse: self.heel,
-            support_impulse: self.support,
-            internal: internal_impulses(&change, pre.front, self.front_foot),
+            clean: clean.is_some(),
+            heel_impulse: clean.map_or(self.heel, |c| c.heel),
+            support_impulse: clean.map_or(self.support, |c| c.support),
+            internal: clean.map_or(raw, |c| c.internal),
+            heel_impulse_raw: self.heel,
+            support_impulse_raw: self.support,
+            internal_raw: raw,
             window_steps: self.steps,
             impact_step_s: self.impact_step_s,
         };
