@@ -118,7 +118,10 @@ pub fn clean_impulse_steps(
         let kind = if k == 0 { first } else { StepKind::Regular };
         strike.step(kind, front);
         reference.step(kind, front);
-        let (a, b) = (segment_momenta(&strike.world), segment_momenta(&reference.world));
+        let (a, b) = (
+            segment_momenta(&strike.world),
+            segment_momenta(&reference.world),
+        );
         let change: [Vector2<f64>; 7] = std::array::from_fn(|i| a[i] - b[i]);
         let front_foot = strike.front_foot - reference.front_foot;
         out.push(CleanImpulse {
