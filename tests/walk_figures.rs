@@ -286,8 +286,10 @@ fn every_impact_is_in_the_force_platform_trace() {
             let Some(&(_, impulse)) = plate.iter().find(|(t, _)| *t + 1 >= end_ns) else {
                 continue;
             };
-            let impact = r["engine_heel_impulse_n_s"][1].as_f64().unwrap()
-                + r["engine_support_impulse_n_s"][1].as_f64().unwrap();
+            // The impact step's contact sums (the records' `_raw`; the plain fields are the
+            // impact's own part).
+            let impact = r["engine_heel_impulse_raw_n_s"][1].as_f64().unwrap()
+                + r["engine_support_impulse_raw_n_s"][1].as_f64().unwrap();
             assert!(
                 impulse >= impact - 1e-9,
                 "{} at {end_ns} ns: sample {impulse} N·s < impact step {impact} N·s",
