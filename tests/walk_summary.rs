@@ -6,7 +6,7 @@
 use heelstrike::posture::Side;
 use heelstrike::scenario::Surface;
 use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
-use heelstrike::sim::summary::{Settled, StartUp, StrikeSample};
+use heelstrike::sim::summary::{SITE_AGREEMENT_TOLERANCE, Settled, StartUp, StrikeSample};
 use heelstrike::sim::walk;
 use heelstrike::sweep::grid::{RunSpec, SurfaceKind};
 use heelstrike::sweep::row::SummaryRow;
@@ -208,5 +208,22 @@ fn a_short_walk_states_its_start_up_and_its_sides() {
     );
     assert_eq!(sides.left_median_n_s, settled.left.heel_impulse_median_n_s);
     assert!(sides.right_median_n_s > 1.0 && sides.left_median_n_s > 1.0);
+    // The per-site share within 5 % of the law, counted again from the strike records.
+    assert_eq!(s.internal_within_5_percent.len(), 7);
+    for (site, share) in &s.internal_within_5_percent {
+        let errors: Vec<f64> = outcome
+            .strikes
+            .iter()
+            .filter(|r| r.first_contact.is_heel_strike())
+            .filter_map(|r| r.engine_internal_error.get(site.as_str()).copied())
+            .filter(|e| e.is_finite())
+            .collect();
+        let within = errors
+            .iter()
+            .filter(|&&e| e <= SITE_AGREEMENT_TOLERANCE)
+            .count();
+        assert_eq!(*share, within as f64 / errors.len() as f64, "{site}");
+        assert_eq!(json["internal_within_5_percent_fraction"][site], *share);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -107,6 +107,10 @@ pub struct RunSummary {
     /// impulse, per site, a fraction.
     #[serde(rename = "internal_error_median_fraction")]
     pub internal_error_median: BTreeMap<String, f64>,
+    /// Share of heel strikes whose internal impulse is within [`SITE_AGREEMENT_TOLERANCE`] of the
+    /// `engine` law, per site, a fraction.
+    #[serde(rename = "internal_within_5_percent_fraction")]
+    pub internal_within_5_percent: BTreeMap<String, f64>,
     /// Steps per minute over the settled strikes (both legs, first to last settled strike);
     /// NaN (`null`) with fewer than two.
     pub cadence_steps_per_min: f64,
@@ -181,6 +185,7 @@ impl RunSummary {
                 .filter_map(|s| s.disagreement(o.friction))
                 .collect(),
             internal_error_median: internal_error_median(strikes),
+            internal_within_5_percent: internal_within(strikes, SITE_AGREEMENT_TOLERANCE),
             cadence_steps_per_min: cadence(&all),
             settled,
             peak_joint_torque_n_m: d.peak_torque,
@@ -383,14 +388,63 @@ fn internal_error_median(strikes: &[StrikeRecord]) -> BTreeMap<String, f64> {
     JOINTS
         .iter()
         .filter_map(|&j| {
-            let mut e: Vec<f64> = strikes
-                .iter()
-                .filter(|s| s.first_contact.is_heel_strike())
-                .filter_map(|s| s.engine_internal_error.get(j).copied())
-                .filter(|e| e.is_finite())
-                .collect();
-            e.sort_by(f64::total_cmp);
+            let e = site_errors(strikes, j);
             (!e.is_empty()).then(|| (j.to_string(), e[e.len() / 2]))
+        })
+        .collect()
+}
+
+/// How far a site's engine internal impulse may be from the `engine` law and count as agreeing
+/// (the per-joint cross-check's criterion), a fraction.
+pub const SITE_AGREEMENT_TOLERANCE: f64 = 0.05;
+
+/// The report's lines on the internal impulses against the `engine` law (none without strikes).
+fn internal_report(s: &RunSummary) -> String {
+    let mut out = String::new();
+    if s.internal_error_median.is_empty() {
+        return out;
+    }
+    let sites: Vec<String> = s
+        .internal_error_median
+        .iter()
+        .map(|(j, e)| format!("{j} {:.1} %", 100.0 * e))
+        .collect();
+    out += &format!(
+        "  internal impulses, engine vs law (median): {}\n",
+        sites.join(", ")
+    );
+    let within: Vec<String> = s
+        .internal_within_5_percent
+        .iter()
+        .map(|(j, f)| format!("{j} {:.0} %", 100.0 * f))
+        .collect();
+    out += &format!(
+        "  strikes within 5 % of the law, per site: {}\n",
+        within.join(", ")
+    );
+    out
+}
+
+/// The heel strikes' finite relative errors at site `site`, sorted.
+fn site_errors(strikes: &[StrikeRecord], site: &str) -> Vec<f64> {
+    let mut e: Vec<f64> = strikes
+        .iter()
+        .filter(|s| s.first_contact.is_heel_strike())
+        .filter_map(|s| s.engine_internal_error.get(site).copied())
+        .filter(|e| e.is_finite())
+        .collect();
+    e.sort_by(f64::total_cmp);
+    e
+}
+
+/// Per site, the share of heel strikes whose internal impulse error is at most `tolerance`.
+pub fn internal_within(strikes: &[StrikeRecord], tolerance: f64) -> BTreeMap<String, f64> {
+    JOINTS
+        .iter()
+        .filter_map(|&j| {
+            let e = site_errors(strikes, j);
+            let within = e.iter().filter(|&&x| x <= tolerance).count();
+            (!e.is_empty()).then(|| (j.to_string(), within as f64 / e.len() as f64))
         })
         .collect()
 }
@@ -465,17 +519,7 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         s.strikes,
         s.strikes_within_2_percent
     );
-    if !s.internal_error_median.is_empty() {
-        let sites: Vec<String> = s
-            .internal_error_median
-            .iter()
-            .map(|(j, e)| format!("{j} {:.1} %", 100.0 * e))
-            .collect();
-        out += &format!(
-            "  internal impulses, engine vs law (median): {}\n",
-            sites.join(", ")
-        );
-    }
+    out += &internal_report(s);
     let mut causes: BTreeMap<&str, usize> = Default::default();
     for d in &s.strikes_outside_2_percent {
         *causes.entry(d.cause).or_default() += 1;
