@@ -94,6 +94,20 @@ impl PostureAngle {
 }
 
 impl Posture {
+    /// The posture of seven clinical angles in [`PostureAngle::ALL`] order (trunk lean, front
+    /// hip, knee, ankle, support hip, knee, ankle), rad; not closed.
+    pub fn from_radians(r: [f64; 7]) -> Posture {
+        Posture {
+            trunk_lean: r[0],
+            front_hip: r[1],
+            front_knee: r[2],
+            front_ankle: r[3],
+            support_hip: r[4],
+            support_knee: r[5],
+            support_ankle: r[6],
+        }
+    }
+
     /// Mutable access to one angle by name.
     pub fn angle_mut(&mut self, which: PostureAngle) -> &mut f64 {
         match which {

@@ -26,15 +26,7 @@ fn model() -> Model {
 /// Winter's heel-strike posture, trunk lean solved.
 fn winter(model: &Model) -> Posture {
     let r = [0.0, 19.33, 3.97, 0.02, -10.61, 13.86, 7.20].map(f64::to_radians);
-    let p = Posture {
-        trunk_lean: r[0],
-        front_hip: r[1],
-        front_knee: r[2],
-        front_ankle: r[3],
-        support_hip: r[4],
-        support_knee: r[5],
-        support_ankle: r[6],
-    };
+    let p = Posture::from_radians(r);
     close_posture(model, p, Some(PostureAngle::TrunkLean)).expect("Winter posture closes")
 }
 

@@ -53,15 +53,7 @@ fn postures(model: &Model) -> Vec<Posture> {
         .iter()
         .map(|(o, solve)| {
             let r: [f64; 7] = std::array::from_fn(|i| (WINTER[i] + o[i]).to_radians());
-            let p = Posture {
-                trunk_lean: r[0],
-                front_hip: r[1],
-                front_knee: r[2],
-                front_ankle: r[3],
-                support_hip: r[4],
-                support_knee: r[5],
-                support_ankle: r[6],
-            };
+            let p = Posture::from_radians(r);
             close_posture(model, p, Some(*solve)).expect("sample posture closes")
         })
         .collect()

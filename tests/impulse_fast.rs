@@ -253,15 +253,7 @@ fn compare(model: &Model, posture: &Posture, surface: Surface, strike: (Vector2<
 /// closed by solving the trunk lean when it can be, else as given (the algebra needs no closure).
 fn posture(model: &Model, deg: [f64; 7]) -> Posture {
     let r = deg.map(f64::to_radians);
-    let p = Posture {
-        trunk_lean: r[0],
-        front_hip: r[1],
-        front_knee: r[2],
-        front_ankle: r[3],
-        support_hip: r[4],
-        support_knee: r[5],
-        support_ankle: r[6],
-    };
+    let p = Posture::from_radians(r);
     close_posture(model, p, Some(PostureAngle::TrunkLean)).unwrap_or(p)
 }
 

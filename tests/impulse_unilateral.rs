@@ -50,15 +50,7 @@ const WINTER: [f64; 7] = [0.0, 19.33, 3.97, 0.02, -10.61, 13.86, 7.20];
 
 fn posture_deg(deg: [f64; 7]) -> Posture {
     let r = deg.map(f64::to_radians);
-    Posture {
-        trunk_lean: r[0],
-        front_hip: r[1],
-        front_knee: r[2],
-        front_ankle: r[3],
-        support_hip: r[4],
-        support_knee: r[5],
-        support_ankle: r[6],
-    }
+    Posture::from_radians(r)
 }
 
 /// The default strike posture and Winter postures around it, closed on the surface.
