@@ -279,6 +279,9 @@ struct Case {
     e: f64,
     support_heel: bool,
     limits: Vec<Limit>,
+    /// Standing impulses of the support ball and heel: normal (N·s) and tangential as a
+    /// fraction of the cone, μ·normal.
+    preload: [(f64, f64); 2],
 }
 
 fn case_strategy() -> impl Strategy<Value = Case> {
@@ -316,30 +319,46 @@ fn case_strategy() -> impl Strategy<Value = Case> {
         0.0..1.0_f64,
         any::<bool>(),
         proptest::collection::vec(limit, 0..3),
+        std::array::from_fn::<_, 2, _>(|_| (prop_oneof![Just(0.0), 0.0..0.5_f64], -1.0..1.0_f64)),
     )
-        .prop_map(|(posture, velocity, mu, e, support_heel, mut limits)| {
-            limits.sort_by_key(|l| l.joint as usize);
-            limits.dedup_by_key(|l| l.joint);
-            Case {
-                posture,
-                velocity,
-                mu,
-                e,
-                support_heel,
-                limits,
-            }
-        })
+        .prop_map(
+            |(posture, velocity, mu, e, support_heel, mut limits, preload)| {
+                limits.sort_by_key(|l| l.joint as usize);
+                limits.dedup_by_key(|l| l.joint);
+                Case {
+                    posture,
+                    velocity,
+                    mu,
+                    e,
+                    support_heel,
+                    limits,
+                    preload,
+                }
+            },
+        )
 }
 
 fn contacts_of(model: &Model, case: &Case) -> Vec<Contact> {
+    let standing = |k: usize| {
+        let (n, t) = case.preload[k];
+        Vector2::new(t * case.mu[k + 1] * n, n)
+    };
     let mut c = vec![
         heel(model, case.mu[0], case.e),
-        support_ball(model, case.mu[1], case.e),
+        support_ball(model, case.mu[1], case.e).with_preload(standing(0)),
     ];
     if case.support_heel {
-        c.push(support_heel(model, case.mu[2], case.e));
+        c.push(support_heel(model, case.mu[2], case.e).with_preload(standing(1)));
     }
     c
+}
+
+/// The random case without standing impulses.
+fn rigid(case: &Case) -> Case {
+    Case {
+        preload: [(0.0, 0.0); 2],
+        ..case.clone()
+    }
 }
 
 fn resolve(
@@ -367,7 +386,9 @@ fn resolve(
 /// The inelastic stage's conditions and the post-impact ones.
 fn check_conditions(out: &Unilateral, contacts: &[Contact]) -> Result<(), TestCaseError> {
     let p = out.contacts().iter().fold(1e-9_f64, |m, c| {
-        m.max(c.impulse.amax()).max(c.inelastic.amax())
+        m.max(c.impulse.amax())
+            .max(c.inelastic.amax())
+            .max(c.standing.amax())
     });
     let p = out
         .limits()
@@ -379,8 +400,9 @@ fn check_conditions(out: &Unilateral, contacts: &[Contact]) -> Result<(), TestCa
         .fold(1e-12_f64, |m, c| m.max(c.velocity_before.amax()));
     let (tp, tv) = (1e-8 * p, 1e-8 * v);
     prop_assert!(out.residual <= tp, "residual {}", out.residual);
+    // The conditions hold for the totals: standing + impulsive impulse.
     for (c, contact) in out.contacts().iter().zip(contacts) {
-        let (f, u) = (c.inelastic, c.velocity_inelastic);
+        let (f, u) = (c.inelastic + c.standing, c.velocity_inelastic);
         prop_assert!(f.y >= -tp && u.y >= -tv, "inelastic {f} {u}");
         prop_assert!(f.y <= tp || u.y.abs() <= tv, "complementarity {f} {u}");
         prop_assert!(f.x.abs() <= contact.friction * f.y + tp, "cone {f}");
@@ -394,7 +416,11 @@ fn check_conditions(out: &Unilateral, contacts: &[Contact]) -> Result<(), TestCa
                 "slip on the cone {f} {u}"
             );
         }
-        prop_assert!(c.impulse.y >= -tp, "pushes only {}", c.impulse);
+        prop_assert!(
+            c.impulse.y + c.standing.y >= -tp,
+            "pushes only {}",
+            c.impulse
+        );
         prop_assert!(
             c.velocity_after.y >= -tv,
             "does not approach after {}",
@@ -480,15 +506,21 @@ proptest! {
         let (state, out) = resolve(&model, &case, &contacts, &case.limits);
         check_conditions(&out, &contacts)?;
         check_momentum(&model, &state, &out)?;
-        let ke = out.kinetic_energy_before;
-        prop_assert!(out.kinetic_energy_after <= ke * (1.0 + 1e-12), "energy {} → {}", ke, out.kinetic_energy_after);
+        // A released standing impulse does work the impact does not (in a walk it balanced the
+        // weight over the window): energy cannot rise only in the rigid limit.
+        if case.preload.iter().all(|p| p.0 == 0.0) {
+            let ke = out.kinetic_energy_before;
+            prop_assert!(out.kinetic_energy_after <= ke * (1.0 + 1e-12), "energy {} → {}", ke, out.kinetic_energy_after);
+        }
     }
 
     /// A limit acts only when the impact would drive its joint into the stop (e = 0: one stage).
     #[test]
     fn limits_only_push(case in case_strategy()) {
         let model = model();
-        let case = Case { e: 0.0, ..case };
+        // Rigid contacts: with sliding friction the problem may have several solutions, and a
+        // standing impulse changes which one the search meets first (each is checked above).
+        let case = Case { e: 0.0, ..rigid(&case) };
         let contacts = contacts_of(&model, &case);
         let (_, free) = resolve(&model, &case, &contacts, &[]);
         let (_, held) = resolve(&model, &case, &contacts, &case.limits);
@@ -591,6 +623,85 @@ fn unilateral_support_does_not_pull() {
         "the ball lifts"
     );
     assert!(out.contacts()[1].velocity_after.y > 0.0);
+}
+
+/// A support ball carrying a standing impulse larger than the pin's pull stays put: the law is
+/// then the passive pin's (stick in the inelastic stage, passive in the restitution pass, stopped
+/// by the settle stage), whatever the standing impulse; below the pull the ball either
+/// unloads completely (total normal impulse 0, the impulsive part −preload) and lifts, or slides on
+/// its cone.
+#[test]
+fn standing_impulse_holds_the_support_until_the_impact_unloads_it() {
+    let model = model();
+    let surfaces = [
+        Surface::Ground,
+        Surface::BeltKinematic,
+        Surface::BeltInertial { mass_kg: 20.0 },
+    ];
+    let passive = |surface| Options {
+        pins: PinsInRestitution::Passive,
+        ..Options::on(surface)
+    };
+    let mut unloaded = 0;
+    for posture in postures(&model) {
+        for surface in surfaces {
+            let system = FastSystem::new(&model, &posture, surface);
+            for v in [Vector2::new(1.2, -0.15), Vector2::new(0.3, -0.4)] {
+                let state = pinned_state(&model, &posture, &system, v);
+                let pin = [
+                    heel(&model, 0.8, 0.8),
+                    Contact::pinned(Role::SupportFoot, model.ball_local()),
+                ];
+                let pinned =
+                    unilateral(&model, &state, &pin, &[], &passive(surface)).expect("resolves");
+                let pull = pinned.contacts()[1].impulse;
+                // Twice and a hundred times what the pin needs, inside the cone.
+                let needed = (-pull.y).max(pull.x.abs() / 0.8).max(1e-3);
+                for factor in [2.0, 100.0] {
+                    let standing = Vector2::new(0.0, factor * needed);
+                    let ball = support_ball(&model, 0.8, 0.8).with_preload(standing);
+                    let contacts = [heel(&model, 0.8, 0.8), ball];
+                    let out = unilateral(&model, &state, &contacts, &[], &Options::on(surface))
+                        .expect("resolves");
+                    // Shifting the rows by the standing impulse costs its size in rounding.
+                    let tol = 1e-13 * factor * needed / pull.amax().max(1e-3) + 1e-12;
+                    let a: Vec<Vector2<f64>> = out
+                        .contacts()
+                        .iter()
+                        .map(|c| c.impulse)
+                        .chain(out.internal)
+                        .collect();
+                    let b: Vec<Vector2<f64>> = pinned
+                        .contacts()
+                        .iter()
+                        .map(|c| c.impulse)
+                        .chain(pinned.internal)
+                        .collect();
+                    let d = difference(&a, &b);
+                    assert!(d <= tol, "{surface:?} {v} ×{factor}: {d:e} > {tol:e}");
+                    assert!(out.contacts()[1].velocity_after.amax() <= 1e-12 * v.amax() * 10.0);
+                }
+                if pull.y < 0.0 {
+                    // Half the pull: the ball lifts or slides.
+                    let standing = Vector2::new(0.0, -0.5 * pull.y);
+                    let ball = support_ball(&model, 0.8, 0.8).with_preload(standing);
+                    let contacts = [heel(&model, 0.8, 0.8), ball];
+                    let out = unilateral(&model, &state, &contacts, &[], &Options::on(surface))
+                        .expect("resolves");
+                    let c = out.contacts()[1];
+                    let total = c.impulse + c.standing;
+                    let tol = 1e-12 * pull.amax();
+                    let lifts = total.y.abs() <= tol && c.velocity_after.y > 0.0;
+                    let slides = (total.x.abs() - 0.8 * total.y).abs() <= tol
+                        && c.velocity_after.x.abs() > 0.0
+                        && total.x * c.velocity_after.x < 0.0;
+                    assert!(lifts || slides, "{surface:?} {v}: {c:?}");
+                    unloaded += 1;
+                }
+            }
+        }
+    }
+    assert!(unloaded > 0, "some strike pulls on the pin");
 }
 
 /// A driven belt is the ground in the belt's frame.
@@ -748,6 +859,18 @@ fn bad_input_is_an_error() {
         stop: Stop::Upper,
     };
     assert!(is_impact(run(&[], &[knee, knee], &state, &ground)));
+    // Standing impulses must push, inside the cone, and only on unilateral contacts.
+    for standing in [
+        Vector2::new(0.0, -0.1),
+        Vector2::new(0.5, 0.1),
+        Vector2::new(f64::NAN, 0.1),
+    ] {
+        let ball = support_ball(&model, 0.8, 0.0).with_preload(standing);
+        assert!(is_impact(run(&[ball], &[], &state, &ground)), "{standing}");
+    }
+    let pin = Contact::pinned(Role::SupportFoot, model.ball_local());
+    let loaded_pin = pin.with_preload(Vector2::new(0.0, 0.1));
+    assert!(is_impact(run(&[loaded_pin], &[], &state, &ground)));
     let mut nan = state;
     nan.velocity[3] = f64::NAN;
     assert!(is_impact(run(&[], &[], &nan, &ground)));

@@ -44,6 +44,11 @@ pub struct Contact {
     pub new: bool,
     /// Unilateral or pinned.
     pub hold: Hold,
+    /// The standing impulse the contact carries over the impact's duration without the impact
+    /// (x tangential, y normal, on the body, N·s): the weight-bearing force × the window. Its
+    /// conditions (pushing, the cone, complementarity) then hold for standing + impulsive
+    /// impulse, as in a time-stepping engine; zero is the rigid-impact limit. Unilateral only.
+    pub preload: Vector2<f64>,
 }
 
 impl Contact {
@@ -62,7 +67,13 @@ impl Contact {
             restitution: e,
             new,
             hold: Hold::Unilateral,
+            preload: Vector2::zeros(),
         }
+    }
+
+    /// The same contact carrying `preload` (x tangential, y normal, N·s) over the impact.
+    pub fn with_preload(self, preload: Vector2<f64>) -> Self {
+        Contact { preload, ..self }
     }
 
     /// A bilateral pin (no restitution).
@@ -74,6 +85,7 @@ impl Contact {
             restitution: 0.0,
             new: false,
             hold: Hold::Pinned,
+            preload: Vector2::zeros(),
         }
     }
 
@@ -84,6 +96,21 @@ impl Contact {
             && self.restitution > 0.0
             && (self.new || self.restitution >= 1.0)
     }
+
+    /// Whether the contact carries a standing impulse.
+    pub fn preloaded(&self) -> bool {
+        self.preload != Vector2::zeros()
+    }
+}
+
+/// The contacts' standing impulses as row impulses (normal at 2c, tangent at 2c + 1).
+pub fn preload_rows(contacts: &[Contact]) -> RowVector {
+    let mut p = RowVector::zeros();
+    for (c, contact) in contacts.iter().enumerate() {
+        p[2 * c] = contact.preload.y;
+        p[2 * c + 1] = contact.preload.x;
+    }
+    p
 }
 
 /// Which stop of its range a joint is at.

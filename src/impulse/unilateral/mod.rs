@@ -25,7 +25,7 @@ use crate::impulse::internal::{Accumulation, outboard_impulses};
 use crate::model::Model;
 use crate::scenario::Surface;
 use body::{BELT_X, TRUNK_X};
-use constraint::{MAX_CONTACTS, MAX_LIMITS, RowVector, Rows};
+use constraint::{MAX_CONTACTS, MAX_LIMITS, RowVector, Rows, preload_rows};
 use lcp::{Solution, TOLERANCE};
 use nalgebra::{SMatrix, Vector2};
 
@@ -71,8 +71,10 @@ impl Options {
 pub struct ContactImpulse {
     /// World position of the point, m.
     pub point: Vector2<f64>,
-    /// Total impulse of the three stages.
+    /// Total impulse of the three stages (the impulsive part: the standing impulse left out).
     pub impulse: Vector2<f64>,
+    /// The contact's standing impulse over the impact ([`Contact::preload`]).
+    pub standing: Vector2<f64>,
     /// The inelastic stage's impulse.
     pub inelastic: Vector2<f64>,
     /// The restitution pass's normal impulse.
@@ -163,11 +165,20 @@ pub fn unilateral(
         qd[TRUNK_X] -= options.belt_speed_m_per_s;
     }
     let v0 = rows.velocity(&qd);
-    let inelastic = lcp::inelastic(&rows, contacts, &v0).map_err(|n| no_mode("inelastic", n))?;
-    let restitution = restitution_pass(&rows, contacts, &v0, &inelastic.impulse, options.pins);
+    let standing = preload_rows(contacts);
+    let inelastic = stage(&rows, contacts, &v0, &standing, "inelastic")?;
+    let restitution = restitution_pass(
+        &rows,
+        contacts,
+        &v0,
+        &inelastic.impulse,
+        &standing,
+        options.pins,
+    );
     let v2 = v0 + rows.response(&(inelastic.impulse + restitution));
-    let settle = if needs_settling(&rows, contacts, &v0, &v2) {
-        Some(lcp::inelastic(&rows, contacts, &v2).map_err(|n| no_mode("settle", n))?)
+    let carried = preloaded_rows(contacts, &(standing + inelastic.impulse + restitution));
+    let settle = if needs_settling(&rows, contacts, &v0, &v2, &carried) {
+        Some(stage(&rows, contacts, &v2, &carried, "settle")?)
     } else {
         None
     };
@@ -181,6 +192,36 @@ pub fn unilateral(
         [&inelastic, &restitution_only(restitution, &v2)],
         settle.as_ref(),
     ))
+}
+
+/// One complementarity stage from row velocities `v`, the preloaded contacts' conditions holding
+/// for `carried` + the stage's impulse: solved for that total from the velocity `carried` would
+/// leave, v − W·carried, and returned as the stage's own impulse (velocities are v + W λ).
+fn stage(
+    rows: &Rows<'_>,
+    contacts: &[Contact],
+    v: &RowVector,
+    carried: &RowVector,
+    name: &str,
+) -> Result<Solution> {
+    let shifted = v - rows.response(carried);
+    let mut solution = lcp::inelastic(rows, contacts, &shifted).map_err(|n| no_mode(name, n))?;
+    solution.impulse -= carried;
+    Ok(solution)
+}
+
+/// `impulse` on the rows of preloaded contacts, zero elsewhere: what the settle stage's
+/// conditions add to (a contact without a standing impulse is held step by step, as rapier
+/// clamps each step's impulse).
+fn preloaded_rows(contacts: &[Contact], impulse: &RowVector) -> RowVector {
+    let mut out = RowVector::zeros();
+    for (c, contact) in contacts.iter().enumerate() {
+        if contact.preloaded() {
+            out[2 * c] = impulse[2 * c];
+            out[2 * c + 1] = impulse[2 * c + 1];
+        }
+    }
+    out
 }
 
 /// The restitution increments as a stage (its velocity after it; no mode of its own).
@@ -209,12 +250,14 @@ fn no_mode(stage: &str, tried: usize) -> Error {
 
 /// Rapier's end-of-step restitution pass: for each bouncy contact that approached and took an
 /// impulse in the inelastic stage, in order, the normal impulse that brings its normal velocity
-/// to −e·v_n⁻ (unilateral contacts and limits passive; held pins react), its total kept ≥ 0.
+/// to −e·v_n⁻ (unilateral contacts and limits passive; held pins react), its total (standing
+/// impulse included) kept ≥ 0.
 fn restitution_pass(
     rows: &Rows<'_>,
     contacts: &[Contact],
     v0: &RowVector,
     inelastic: &RowVector,
+    standing: &RowVector,
     pins: PinsInRestitution,
 ) -> RowVector {
     let mut pinned = [0usize; 2 * MAX_CONTACTS];
@@ -231,13 +274,13 @@ fn restitution_pass(
     let mut added = RowVector::zeros();
     for (c, contact) in contacts.iter().enumerate() {
         let n = 2 * c;
-        if !contact.bouncy() || v0[n] >= 0.0 || inelastic[n] <= 0.0 {
+        if !contact.bouncy() || v0[n] >= 0.0 || standing[n] + inelastic[n] <= 0.0 {
             continue;
         }
         let target = -contact.restitution * v0[n];
         let current = v0[n] + rows.response(&(inelastic + added))[n];
         let (k_eff, reaction) = held_reaction(rows, &pinned[..held], n);
-        let delta = ((target - current) / k_eff).max(-(inelastic[n] + added[n]));
+        let delta = ((target - current) / k_eff).max(-(standing[n] + inelastic[n] + added[n]));
         added[n] += delta;
         for (i, &p) in pinned[..held].iter().enumerate() {
             added[p] += reaction[i] * delta;
@@ -275,13 +318,31 @@ fn held_reaction(rows: &Rows<'_>, pinned: &[usize], n: usize) -> (f64, RowVector
     }
 }
 
-/// Whether the restitution pass left a unilateral row approaching or a pin moving.
-fn needs_settling(rows: &Rows<'_>, contacts: &[Contact], v0: &RowVector, v2: &RowVector) -> bool {
+/// Whether the restitution pass left a unilateral row approaching, a pin moving, or a preloaded
+/// contact off its conditions on the `carried` totals (leaving or slipping while it still pushes
+/// inside its cone).
+fn needs_settling(
+    rows: &Rows<'_>,
+    contacts: &[Contact],
+    v0: &RowVector,
+    v2: &RowVector,
+    carried: &RowVector,
+) -> bool {
     let tol = TOLERANCE * v0.rows(0, rows.used()).amax();
+    let tol_p = TOLERANCE * carried.amax();
     let contact_moves = contacts
         .iter()
         .enumerate()
         .any(|(c, contact)| match contact.hold {
+            Hold::Unilateral if contact.preloaded() => {
+                let (n, t) = (carried[2 * c], carried[2 * c + 1]);
+                let pushes = n > tol_p;
+                v2[2 * c] < -tol
+                    || (pushes && v2[2 * c] > tol)
+                    || (pushes
+                        && v2[2 * c + 1].abs() > tol
+                        && t.abs() < contact.friction * n - tol_p)
+            }
             Hold::Unilateral => v2[2 * c] < -tol,
             Hold::Pinned => v2[2 * c].abs() > tol || v2[2 * c + 1].abs() > tol,
         });
@@ -325,6 +386,24 @@ fn validate(
                     format!("restitution {} must lie in [0, 1]", contact.restitution),
                 );
             }
+            let p = contact.preload;
+            if !(p.x.is_finite() && p.y >= 0.0 && p.y.is_finite())
+                || p.x.abs() > contact.friction * p.y * (1.0 + 1e-9)
+            {
+                return bad(
+                    what(),
+                    format!(
+                        "preload ({}, {}) N·s must push (y ≥ 0) inside the friction cone \
+                         |x| ≤ μ·y, μ = {}",
+                        p.x, p.y, contact.friction
+                    ),
+                );
+            }
+        } else if contact.preloaded() {
+            return bad(
+                what(),
+                "a pin carries no preload: it holds whatever the impact needs".into(),
+            );
         }
     }
     for (l, limit) in limits.iter().enumerate() {
@@ -411,6 +490,7 @@ fn assemble(
     let contact_out = std::array::from_fn(|c| ContactImpulse {
         point: rows.points[c],
         impulse: pair(&total, c),
+        standing: contacts.get(c).map_or(Vector2::zeros(), |k| k.preload),
         inelastic: pair(&inelastic.impulse, c),
         restitution: restitution.impulse[2 * c],
         settle: pair(&settle_impulse, c),
