@@ -143,7 +143,14 @@ fn fig8_from_walks_is_the_mean_and_spread_of_the_strike_records_and_of_the_summa
             .find(|s| s.surface == run.spec.surface)
             .expect("series");
         let point = series.at(run.spec.speed_m_per_s).expect("point");
-        assert_eq!(point.strikes, records.len());
+        // The figure and the summary are over the settled strikes only (after the start-up).
+        let is_settled = |r: &serde_json::Value| {
+            let index = r["index"].as_u64().expect("index") as usize;
+            StartUp::DEFAULT.is_settled(index, r["time_s"].as_f64().expect("time"))
+        };
+        let settled_count = records.iter().filter(|r| is_settled(r)).count();
+        assert!(settled_count < records.len(), "the start-up is left out");
+        assert_eq!(point.strikes, settled_count);
         let row: Vec<&str> = summary
             .lines()
             .find(|l| l.starts_with(&format!("{},", run.spec.id)) && l.contains(",engine,"))
@@ -163,19 +170,14 @@ fn fig8_from_walks_is_the_mean_and_spread_of_the_strike_records_and_of_the_summa
                     .expect("a number")
                 })
                 .collect();
-            let (m, sd) = mean_sd(&values);
-            // The summary is over the settled strikes only (after the start-up).
             let settled: Vec<f64> = records
                 .iter()
                 .zip(&values)
-                .filter(|(r, _)| {
-                    let index = r["index"].as_u64().expect("index") as usize;
-                    StartUp::DEFAULT.is_settled(index, r["time_s"].as_f64().expect("time"))
-                })
+                .filter(|(r, _)| is_settled(r))
                 .map(|(_, v)| *v)
                 .collect();
             assert!(!settled.is_empty(), "{}: no settled strike", run.spec.id);
-            let (settled_mean, _) = mean_sd(&settled);
+            let (m, sd) = mean_sd(&settled);
             let stat = point.sites[*site];
             assert!(
                 close(stat.mean, m),
@@ -195,7 +197,7 @@ fn fig8_from_walks_is_the_mean_and_spread_of_the_strike_records_and_of_the_summa
                 site.to_string()
             };
             let from_summary: f64 = row[col(&format!("{column}_mean_n_s"))].parse().unwrap();
-            assert!(close(settled_mean, from_summary), "{} {site}", run.spec.id);
+            assert!(close(m, from_summary), "{} {site}", run.spec.id);
             checked += 1;
         }
         // The engine's own heel impulse follows the `engine` law it implements (the summary's

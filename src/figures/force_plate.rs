@@ -84,14 +84,14 @@ impl ForcePlateFigure {
                 continue;
             };
             let windows: Vec<Vec<[f64; 2]>> = run
-                .heel_strikes()
+                .settled_heel_strikes()
                 .filter_map(|s| trace.window(s.time_s, WINDOW_MS.0, WINDOW_MS.1))
                 .map(|w| w.iter().map(|f| f.map(|x| x / weight_n)).collect())
                 .collect();
             let right: Vec<f64> = run
                 .strikes
                 .iter()
-                .filter(|s| s.foot == "right")
+                .filter(|s| s.foot == "right" && s.is_first_impact())
                 .map(|s| s.time_s)
                 .collect();
             let bins = PlateSeries::bins_ms().len();
@@ -226,7 +226,7 @@ fn draw_plate_series<'a, DB: DrawingBackend + 'a>(
         )))?;
     }
     let label = format!(
-        "{} (e = {}), {} strikes",
+        "{} (e = {}), {} settled strikes",
         surface_label(s.surface),
         s.restitution,
         s.windows.len()

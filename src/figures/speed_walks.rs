@@ -1,5 +1,5 @@
 //! Fig 8 (walking version): impulse at every site against speed from the walks' heel strikes:
-//! mean ± spread over each run's heel strikes under the `engine` law (the closed form at the
+//! mean ± spread over each run's settled heel strikes under the `engine` law (the closed form at the
 //! engine's pre-impact state), ground vs driven belt vs inertial belts, supporting leg and front
 //! leg; at the heel also the engine's own contact impulse.
 
@@ -12,6 +12,7 @@ use super::sites::{HEEL, site_label, surface_label};
 use super::walks::WalkRun;
 use crate::impulse::{JOINTS, Law};
 use crate::scenario::Surface;
+use crate::sim::summary::StartUp;
 use crate::sweep::Stat;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -63,7 +64,7 @@ pub fn walk_speed_data(runs: &[WalkRun], law: Law) -> Vec<WalkSeries> {
     let mut series: Vec<WalkSeries> = Vec::new();
     for run in runs {
         let rows: Vec<_> = run
-            .heel_strikes()
+            .settled_heel_strikes()
             .filter_map(|s| s.laws.get(law.name()).map(|l| (s, l)))
             .collect();
         let stat = |f: &dyn Fn(usize) -> f64| Stat::of(&(0..rows.len()).map(f).collect::<Vec<_>>());
@@ -243,8 +244,8 @@ impl Figure for WalkSpeedFigure {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let root = root.titled(
-            "Fig 8 (walks) — impulse per site against speed: mean ± s.d. over each walk's heel \
-             strikes, law `engine`",
+            "Fig 8 (walks) — impulse per site against speed: mean ± s.d. over each walk's settled \
+             heel strikes, law `engine`",
             (F, palette::TITLE),
         )?;
         let (body, foot) = root.split_vertically(H - 40 - 60);
@@ -284,12 +285,15 @@ impl WalkSpeedFigure {
             .flat_map(|s| s.points.iter().map(|p| p.strikes))
             .collect();
         let first = format!(
-            "Each point: one {:.0} s walk, {}–{} heel strikes; bars ± 1 s.d. (population). Law \
+            "Each point: one {:.0} s walk, {}–{} settled heel strikes (after {:.0} s and {} strikes); \
+             bars ± 1 s.d. (population). Law \
              `engine`: the closed form at the engine's pre-impact state of each strike \
              (inelastic Coulomb, then normal restitution).",
             self.duration_s,
             strikes.iter().min().copied().unwrap_or(0),
             strikes.iter().max().copied().unwrap_or(0),
+            StartUp::DEFAULT.min_time_s,
+            StartUp::DEFAULT.min_strikes,
         );
         notes(
             foot,

@@ -7,6 +7,7 @@ use crate::engine::EngineSettings;
 use crate::error::{Error, Result, read_text};
 use crate::log::{ForcePlateMessage, LogMessage};
 use crate::model::Model;
+use crate::sim::summary::StartUp;
 use crate::sweep::RunSpec;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::walking::is_heel_strike;
@@ -33,8 +34,14 @@ pub struct StrikeLaw {
 /// One line of `strikes.jsonl` (the fields the figures use).
 #[derive(Debug, Clone, Deserialize)]
 pub struct Strike {
+    /// Index of the strike in the run (from 0).
+    pub index: usize,
     /// Time of the pre-impact state, s; the impact is the next engine step.
     pub time_s: f64,
+    /// `first` for a heel strike, `second` … for the heel landing again after a bounce (absent
+    /// in files written before second contacts were recorded: all first).
+    #[serde(default)]
+    pub impact: Option<String>,
     /// `right` or `left`.
     pub foot: String,
     /// `heel`, `ball` or `both`.
@@ -43,6 +50,13 @@ pub struct Strike {
     /// The engine's heel contact impulse over the impact window [x, y], N·s.
     #[serde(rename = "engine_heel_impulse_n_s", alias = "engine_heel_impulse")]
     pub engine_heel_impulse: [f64; 2],
+}
+
+impl Strike {
+    /// Whether this is a heel strike's first impact (not a landing after a bounce).
+    pub fn is_first_impact(&self) -> bool {
+        self.impact.as_deref().is_none_or(|i| i == "first")
+    }
 }
 
 /// One finished walking run of a sweep folder.
@@ -56,11 +70,14 @@ pub struct WalkRun {
 }
 
 impl WalkRun {
-    /// The heel strikes (first contact `heel` or `both`), the ones the sweep summarises.
-    pub fn heel_strikes(&self) -> impl Iterator<Item = &Strike> {
-        self.strikes
-            .iter()
-            .filter(|s| is_heel_strike(&s.first_contact))
+    /// The settled heel strikes (first impacts with first contact `heel` or `both`, after the
+    /// start-up of [`StartUp::DEFAULT`]), the ones the sweep summarises.
+    pub fn settled_heel_strikes(&self) -> impl Iterator<Item = &Strike> {
+        self.strikes.iter().filter(|s| {
+            is_heel_strike(&s.first_contact)
+                && s.is_first_impact()
+                && StartUp::DEFAULT.is_settled(s.index, s.time_s)
+        })
     }
 
     /// `run.mcap` of the run (it may be missing).

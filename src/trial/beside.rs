@@ -5,6 +5,7 @@
 use super::report::TrialAnalysis;
 use crate::error::{Error, Result};
 use crate::realism::{GrfShape, grf_shape};
+use crate::sim::summary::StartUp;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -119,8 +120,9 @@ fn combine(shapes: &[GrfShape]) -> Option<GrfShape> {
     })
 }
 
-/// A simulated walk's facts from its run folder (`run.json`, `strikes.jsonl`): heel strikes
-/// only (a ball first contact is a toe strike).
+/// A simulated walk's facts from its run folder (`run.json`, `strikes.jsonl`): settled heel
+/// strikes only (after the start-up of [`StartUp::DEFAULT`]; a ball first contact is a toe
+/// strike, a landing after a bounce is not a strike).
 pub fn walk_facts(run: &Path) -> Result<GaitFacts> {
     let read = |name: &str| {
         let file = run.join(name);
@@ -136,7 +138,13 @@ pub fn walk_facts(run: &Path) -> Result<GaitFacts> {
         let Ok(s) = serde_json::from_str::<serde_json::Value>(line) else {
             continue;
         };
-        if s["first_contact"] == "ball" {
+        let index = s["index"].as_u64().map_or(0, |i| i as usize);
+        let time_s = s["time_s"].as_f64().unwrap_or(0.0);
+        let first_impact = s["impact"].as_str().is_none_or(|i| i == "first");
+        if s["first_contact"] == "ball"
+            || !first_impact
+            || !StartUp::DEFAULT.is_settled(index, time_s)
+        {
             continue;
         }
         let v = &s["heel_velocity_relative_m_per_s"];
