@@ -1,7 +1,8 @@
 //! The whole cross-check of one scenario over a list of time steps.
 
-use super::compare::{Row, rows};
+use super::compare::{Reference, Row, rows, rows_against};
 use super::experiment::{EngineMeasurement, Xy, measure};
+use super::law::{LawReport, unilateral_law};
 use crate::engine::{EngineSettings, SupportHold};
 use crate::error::{Error, Result};
 use crate::impulse::analysis::LawResult;
@@ -86,7 +87,12 @@ pub struct Entry {
     /// The same impact with a unilateral support contact instead of the pin, when the main run
     /// pins the support.
     pub unilateral_support: Option<Unilateral>,
+    /// The engine against the law of its support: the `engine` law with the support pinned,
+    /// `unilateral` with a contact support.
     pub comparison: Vec<Row>,
+    /// The engine against the other law: `unilateral` with the support pinned (equal to the
+    /// `engine` law), the pinned `engine` law with a contact support.
+    pub comparison_other: Vec<Row>,
 }
 
 /// The cross-check of one scenario.
@@ -108,6 +114,13 @@ pub struct CrossCheck {
     /// rapier's normal-then-friction sweep contracts per relax sweep on a sliding contact
     /// (alternating). At 1 or above the sweep diverges: see [`friction_sweep_ratio`].
     pub friction_sweep_ratio: f64,
+    /// The `unilateral` law for this impact and support hold (pinned, or unilateral with the
+    /// support's μ), from the engine's pre-impact state.
+    pub unilateral_law: LawReport,
+    /// The largest difference between `unilateral` with the support pinned and the `engine` law
+    /// (heel, support contact, every joint), relative to the largest impulse of the set.
+    #[serde(rename = "unilateral_pinned_vs_engine_law_fraction")]
+    pub unilateral_pinned_vs_engine_law: f64,
     /// Notes for the reader: the paper law's difference, the support hold, the regime.
     pub notes: Vec<String>,
     pub entries: Vec<Entry>,
@@ -150,6 +163,23 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         gravity_m_per_s2: Vector2::zeros(),
         ..options.settings
     };
+    let law = unilateral_law(scenario, &settings, settings.support)?;
+    let report = LawReport::of(&law, settings.support == SupportHold::Pin);
+    let pinned = match settings.support {
+        SupportHold::Pin => report.clone(),
+        _ => LawReport::of(
+            &unilateral_law(scenario, &settings, SupportHold::Pin)?,
+            true,
+        ),
+    };
+    let engine_law = Reference::of_law("engine law", &laws[Law::Engine.name()]);
+    let uni = Reference::of_unilateral(
+        match settings.support {
+            SupportHold::Pin => "unilateral, pinned",
+            _ => "unilateral",
+        },
+        &report,
+    );
     let mut entries = Vec::new();
     for &dt in &options.dts_s {
         let run_settings = EngineSettings {
@@ -164,13 +194,19 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
             SupportHold::Surface | SupportHold::Friction(_) => None,
         };
         let frictionless = scenario.friction == 0.0;
-        let comparison = rows(&laws, &engine, v_rel.y, scenario.restitution, frictionless);
+        let pinned_rows = rows(&laws, &engine, v_rel.y, scenario.restitution, frictionless);
+        let law_rows = rows_against(&uni, &engine, v_rel.y, frictionless);
+        let (comparison, comparison_other) = match settings.support {
+            SupportHold::Pin => (pinned_rows, law_rows),
+            SupportHold::Surface | SupportHold::Friction(_) => (law_rows, pinned_rows),
+        };
         entries.push(Entry {
             dt_s: dt,
             closed_form: laws.clone(),
             engine,
             unilateral_support,
             comparison,
+            comparison_other,
         });
     }
     let mut notes = law_notes(
@@ -198,9 +234,28 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         closed_form_support_impulse: support_cf,
         closed_form_support_pulls: support_cf[1] < 0.0,
         friction_sweep_ratio: sweep_ratio,
+        unilateral_pinned_vs_engine_law: pinned_difference(
+            &Reference::of_unilateral("unilateral, pinned", &pinned),
+            &engine_law,
+        ),
+        unilateral_law: report,
         notes,
         entries,
     })
+}
+
+/// The largest |a − b| over the heel, the support contact and every joint, relative to the
+/// largest impulse of the two sets.
+fn pinned_difference(a: &Reference, b: &Reference) -> f64 {
+    let pairs = [(a.heel, b.heel), (a.support, b.support)]
+        .into_iter()
+        .chain(a.internal.iter().map(|(j, f)| (*f, b.internal[j])));
+    let (mut diff, mut scale) = (0.0_f64, 0.0_f64);
+    for (x, y) in pairs {
+        diff = diff.max((x - y).amax());
+        scale = scale.max(x.amax()).max(y.amax());
+    }
+    diff / scale
 }
 
 /// Every time step must be finite and in (0, 0.01] s, and at least one given.

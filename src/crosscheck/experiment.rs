@@ -13,7 +13,7 @@
 //! the closed form describes. The uncorrected window values are kept in `raw`.
 
 use super::initial::pre_impact_velocity;
-use super::roles::internal_impulses;
+use super::roles::{internal_impulses, internal_impulses_from_support};
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SupportHold, World};
 use crate::error::{Error, Result};
 use crate::impulse::JOINTS;
@@ -66,6 +66,10 @@ pub struct EngineMeasurement {
     /// Newton–Euler from the segments' momentum changes, N·s.
     #[serde(rename = "internal_n_s")]
     pub internal: BTreeMap<String, Xy>,
+    /// The same from the support contact's impulse outwards (the second route; with the pin the
+    /// support impulse is the momentum balance and both routes are one), N·s.
+    #[serde(rename = "internal_from_support_n_s")]
+    pub internal_from_support: BTreeMap<String, Xy>,
     /// Momentum change of every segment (anatomical name), N·s.
     #[serde(rename = "segment_momentum_change_n_s")]
     pub segment_momentum_change: BTreeMap<String, Xy>,
@@ -277,6 +281,15 @@ impl EngineMeasurement {
             .zip(internal_impulses(&delta, scenario.front, heel_impulse))
             .map(|(joint, f)| (joint.to_string(), xy(f)))
             .collect();
+        let internal_from_support = JOINTS
+            .iter()
+            .zip(internal_impulses_from_support(
+                &delta,
+                scenario.front,
+                support_impulse,
+            ))
+            .map(|(joint, f)| (joint.to_string(), xy(f)))
+            .collect();
         let momentum_change = SegmentId::ALL
             .iter()
             .map(|s| (s.name(), xy(delta[s.index()])))
@@ -298,6 +311,7 @@ impl EngineMeasurement {
             heel_velocity_after_relative: xy(after.heel_velocity - surface_after),
             support_ball_velocity_after_relative: xy(after.ball_velocity - surface_after),
             internal,
+            internal_from_support,
             segment_momentum_change: momentum_change,
             drive_impulse: end.drive,
             heel_impulse_per_step: heel_per_step.iter().map(|v| xy(*v)).collect(),

@@ -3,6 +3,7 @@
 //! - [`initial`]: the pre-impact velocity field in engine coordinates;
 //! - [`roles`]: which segments lie outboard of each internal-impulse site;
 //! - [`experiment`]: one impact in the engine, measured, post-impact drift extrapolated out;
+//! - [`law`]: the `unilateral` law built for the impact from the engine's pre-impact state;
 //! - [`compare`]: engine against closed form, row by row;
 //! - [`check`]: the whole cross-check over a list of time steps;
 //! - [`table`]: the terminal table.
@@ -11,6 +12,7 @@ pub mod check;
 pub mod compare;
 pub mod experiment;
 pub mod initial;
+pub mod law;
 pub mod roles;
 pub mod table;
 

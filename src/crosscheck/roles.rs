@@ -31,3 +31,23 @@ pub fn internal_impulses(
     let in_chain = chain(front).map(|s| change[s.index()]);
     outboard_impulses(&in_chain, front_foot_external, Accumulation::PerJoint)
 }
+
+/// Internal impulse at every site (`JOINTS` order) on the outer segment, N·s, by impulsive
+/// Newton–Euler from the support side outwards: the support contact's impulse
+/// `support_external` at the first site, then each site the previous one less the momentum
+/// change of the segment between them (`change` in [`SegmentId::ALL`] order; no other external
+/// impulse on the support leg or the trunk). Equal to [`internal_impulses`] where the body's
+/// momentum change is the sum of the two external impulses; where it is not, the difference at
+/// every site is that momentum residual.
+pub fn internal_impulses_from_support(
+    change: &[Vector2<f64>; 7],
+    front: Side,
+    support_external: Vector2<f64>,
+) -> [Vector2<f64>; 7] {
+    let in_chain = chain(front).map(|s| change[s.index()]);
+    let mut out = [support_external; 7];
+    for i in 1..7 {
+        out[i] = out[i - 1] - in_chain[i - 1];
+    }
+    out
+}

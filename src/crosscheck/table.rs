@@ -26,10 +26,14 @@ pub fn crosscheck_table(c: &CrossCheck) -> String {
         m.relax_iterations,
         m.gravity.split(' ').next().unwrap_or("")
     );
+    write_law(&mut out, c);
     for e in &c.entries {
         write_entry(&mut out, e);
     }
-    write_convergence(&mut out, c);
+    write_convergence(&mut out, c, "", |e| &e.comparison);
+    write_convergence(&mut out, c, " against the other law", |e| {
+        &e.comparison_other
+    });
     let _ = writeln!(out);
     for n in &c.notes {
         let _ = writeln!(out, "note: {n}");
@@ -47,13 +51,13 @@ fn write_entry(out: &mut String, e: &Entry) {
     );
     let _ = writeln!(
         out,
-        "{:<38}{:>13}{:>13}{:>12}",
+        "{:<44}{:>13}{:>13}{:>12}",
         "quantity", "closed form", "engine", "rel. error"
     );
     for r in &e.comparison {
         let _ = writeln!(
             out,
-            "{:<38}{:>13.5}{:>13.5}{:>11.3}%",
+            "{:<44}{:>13.5}{:>13.5}{:>11.3}%",
             r.quantity,
             r.closed_form,
             r.engine,
@@ -90,19 +94,49 @@ fn write_entry(out: &mut String, e: &Entry) {
     }
 }
 
-/// The relative error (%) of each quantity at every time step.
-fn write_convergence(out: &mut String, c: &CrossCheck) {
+/// The `unilateral` law's modes and its pinned case against the `engine` law.
+fn write_law(out: &mut String, c: &CrossCheck) {
+    let u = &c.unilateral_law;
+    let modes: Vec<String> = u.modes.iter().map(|(k, m)| format!("{k} {m}")).collect();
+    let _ = writeln!(
+        out,
+        "unilateral law ({} support): {}{}{}; ball v after [{:.5}, {:.5}] m/s",
+        u.support,
+        modes.join(", "),
+        if u.limits.is_empty() {
+            String::new()
+        } else {
+            format!("; limits: {}", u.limits.join(", "))
+        },
+        if u.settled { "; settle stage ran" } else { "" },
+        u.support_ball_velocity_after_relative[0],
+        u.support_ball_velocity_after_relative[1],
+    );
+    let _ = writeln!(
+        out,
+        "unilateral with the support pinned vs the engine law: {:.1e} of the largest impulse",
+        c.unilateral_pinned_vs_engine_law
+    );
+}
+
+/// The relative error (%) of each quantity of `rows` at every time step.
+fn write_convergence(
+    out: &mut String,
+    c: &CrossCheck,
+    title: &str,
+    rows: impl Fn(&Entry) -> &Vec<super::compare::Row>,
+) {
     if let Some(first) = c.entries.first() {
-        let _ = writeln!(out, "\nconvergence: relative error (%) by time step");
-        let _ = write!(out, "{:<38}", "quantity");
+        let _ = writeln!(out, "\nconvergence{title}: relative error (%) by time step");
+        let _ = write!(out, "{:<44}", "quantity");
         for e in &c.entries {
             let _ = write!(out, "{:>10}", format!("{} ms", e.dt_s * 1e3));
         }
         let _ = writeln!(out);
-        for (i, r) in first.comparison.iter().enumerate() {
-            let _ = write!(out, "{:<38}", r.quantity);
+        for (i, r) in rows(first).iter().enumerate() {
+            let _ = write!(out, "{:<44}", r.quantity);
             for e in &c.entries {
-                let _ = write!(out, "{:>10.3}", 100.0 * e.comparison[i].relative_error);
+                let _ = write!(out, "{:>10.3}", 100.0 * rows(e)[i].relative_error);
             }
             let _ = writeln!(out);
         }
