@@ -2,7 +2,8 @@
 //! ground-versus-treadmill comparison, closed form then walks, with its figures.
 //!
 //! Writes into `out`: `closed_form_comparison.txt`, `closed_form_ground.json`,
-//! `closed_form_treadmill.json`, `walking_comparison.txt`, `walking/` (a sweep folder,
+//! `closed_form_treadmill.json`, `support_laws.txt` ([`crate::study::support`]),
+//! `walking_comparison.txt`, `walking/` (a sweep folder,
 //! [`crate::sweep::paper`]), `figures/`, and the shipped trials: `trials/<name>/` (as
 //! `heelstrike trial` writes them) and `trials_vs_walks.txt` (their heel strikes beside the
 //! simulated walks').
@@ -14,6 +15,9 @@ use crate::impulse::analyse;
 use crate::model::Model;
 use crate::report::paper_comparison;
 use crate::scenario::Scenario;
+use crate::study::support::{
+    study_speeds, support_numbers, support_study, support_summary, support_table,
+};
 use crate::sweep::SweepReport;
 use crate::sweep::manifest::Superseded;
 use crate::sweep::paper::{paper_grid, walking_comparison};
@@ -146,6 +150,11 @@ fn closed_form(o: &PaperOptions, ground: &Scenario, treadmill: &Scenario) -> Res
         &analyse(treadmill),
     )?;
     figures::closed_form_figures(ground, treadmill, &o.out.join("figures"))?;
+    let support = support_study(ground, treadmill, &study_speeds())?;
+    print!("\n{}", support_summary(&support));
+    write_text(&o.out.join("support_laws.txt"), &support_table(&support))?;
+    let numbers = support_numbers(&support, ground);
+    figures::numbers::record(&o.out.join("figures"), "support_laws", numbers)?;
     Ok(())
 }
 
