@@ -356,7 +356,8 @@ pub fn support_summary(s: &SupportStudy) -> String {
 
 /// The study's numbers for `figures.json` (stem `support_laws`):
 /// `paper.SURFACE.LAW.SITE.ratio`, `.ground_n_s`, `.treadmill_n_s`;
-/// `speed.SURFACE.V.LAW.SITE.ratio` (V with two decimals) at the support knee and ankle; `standing_impulse_n_s` (the paper's ground case) and `window_ms`.
+/// `speed.SURFACE.V.LAW.SITE.ratio`, `.ground_n_s`, `.treadmill_n_s` (V with two decimals) at the
+/// heel and the support knee and ankle; `standing_impulse_n_s` (the paper's ground case) and `window_ms`.
 pub fn support_numbers(s: &SupportStudy, ground: &Scenario) -> Numbers {
     let mut n = Numbers::default();
     for case in &s.paper {
@@ -376,11 +377,14 @@ pub fn support_numbers(s: &SupportStudy, ground: &Scenario) -> Numbers {
             case.speed_m_per_s.unwrap_or(f64::NAN),
         );
         for r in &case.laws {
-            for joint in ["support_knee", "support_ankle"] {
-                n.put(
-                    format!("speed.{surface}.{v:.2}.{}.{joint}.ratio", r.law.key()),
-                    r.ratio(site(joint)),
+            for name in ["front_heel", "support_knee", "support_ankle"] {
+                let (k, key) = (
+                    site(name),
+                    format!("speed.{surface}.{v:.2}.{}.{name}", r.law.key()),
                 );
+                n.put(format!("{key}.ratio"), r.ratio(k));
+                n.put(format!("{key}.ground_n_s"), r.ground[k]);
+                n.put(format!("{key}.treadmill_n_s"), r.treadmill[k]);
             }
         }
     }
