@@ -1,23 +1,25 @@
 //! Every number a document cites from `figures.json` (`4.18 N·s <!-- figures.json: KEY -->`,
 //! `docs/figures.md`, "Citing a figure") is what the code produces today, to the printed
-//! precision. The test regenerates what the documents cite: the closed-form figures from the
-//! paper's two cases, and the main job's walks (the same sweep as `cargo run --release`: 20 s on
+//! precision. The test regenerates what the documents cite: the closed-form figures and the
+//! support-law study (`support_laws`, as the main job records it) from the paper's two cases, and the main job's walks (the same sweep as `cargo run --release`: 20 s on
 //! the ground, the driven belt and 20 and 200 kg belts at 0.8–1.4 m/s) with their figures.
 
 use heelstrike::figures::numbers::{self, Citation, FiguresJson, check, citations};
 use heelstrike::figures::{closed_form_figures, walk_figures, walks::body_weight_n};
 use heelstrike::model::Model;
 use heelstrike::scenario::Scenario;
+use heelstrike::study::support::{study_speeds, support_numbers, support_study};
 use heelstrike::sweep::manifest::Superseded;
 use heelstrike::sweep::paper::walking_comparison;
 use std::path::{Path, PathBuf};
 
 /// The documents that cite figures, with the fewest citations each must hold.
-const DOCUMENTS: [(&str, usize); 4] = [
+const DOCUMENTS: [(&str, usize); 5] = [
     ("docs/figures.md", 40),
     ("README.md", 3),
     ("docs/trials.md", 17),
     ("docs/optimise.md", 30),
+    ("docs/support.md", 40),
 ];
 
 fn scratch(name: &str) -> PathBuf {
@@ -32,6 +34,9 @@ fn regenerate(out: &Path) -> FiguresJson {
     let treadmill = Scenario::load(Path::new("gaits/paper_treadmill.toml")).expect("treadmill");
     let figures = out.join("figures");
     closed_form_figures(&ground, &treadmill, &figures).expect("closed-form figures");
+    let support = support_study(&ground, &treadmill, &study_speeds()).expect("support study");
+    numbers::record(&figures, "support_laws", support_numbers(&support, &ground))
+        .expect("support_laws numbers");
     let (gait, model) = (
         Path::new("gaits/walk.toml"),
         Path::new("models/so2008.toml"),

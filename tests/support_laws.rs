@@ -4,8 +4,8 @@
 //! Invariants pinned here:
 //! - the pinned columns are the closed form's own T/G (`analyse` of the two scenario files, the
 //!   `engine` law and the paper's law), site by site, to rounding;
-//! - the unilateral columns obey the law's conditions: the ball's total normal impulse (standing
-//!   + impulsive) ≥ 0 and complementary to its normal velocity after, inside its friction cone,
+//! - the unilateral columns obey the law's conditions: the ball's total normal impulse, standing
+//!   and impulsive, ≥ 0 and complementary to its normal velocity after, inside its friction cone,
 //!   the heel pushing and leaving, no contact approaching, both Newton–Euler routes equal;
 //! - without a standing impulse the ball never pulls (the pinned law's support does here);
 //! - every number docs/support.md cites is what the study produces.

@@ -140,6 +140,12 @@ pub fn friction_sweep_ratio(k: &[[f64; 2]; 2], mu: f64) -> f64 {
     mu * k[1][0].abs() / k[1][1]
 }
 
+/// The note on rapier's restitution pass and the window.
+const RESTITUTION_NOTE: &str = "rapier's end-of-step restitution pass drives only the bouncing \
+    contacts: the support is not re-solved in it, so the restitution impulse uses the heel's \
+    normal mobility with the support free, and the support hold takes up the ball's resulting \
+    velocity in the next step (hence the two-step window)";
+
 /// Runs the cross-check of `scenario` for every time step of `options`.
 pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<CrossCheck> {
     check_time_steps(&options.dts_s)?;
@@ -163,23 +169,8 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         gravity_m_per_s2: Vector2::zeros(),
         ..options.settings
     };
-    let law = unilateral_law(scenario, &settings, settings.support)?;
-    let report = LawReport::of(&law, settings.support == SupportHold::Pin);
-    let pinned = match settings.support {
-        SupportHold::Pin => report.clone(),
-        _ => LawReport::of(
-            &unilateral_law(scenario, &settings, SupportHold::Pin)?,
-            true,
-        ),
-    };
     let engine_law = Reference::of_law("engine law", &laws[Law::Engine.name()]);
-    let uni = Reference::of_unilateral(
-        match settings.support {
-            SupportHold::Pin => "unilateral, pinned",
-            _ => "unilateral",
-        },
-        &report,
-    );
+    let (report, uni, pinned_difference) = laws_of_support(scenario, &settings, &engine_law)?;
     let mut entries = Vec::new();
     for &dt in &options.dts_s {
         let run_settings = EngineSettings {
@@ -217,13 +208,7 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         settings.relax_iterations,
     );
     notes.push(support_note(settings.support, support_cf, &entries, v_rel));
-    notes.push(
-        "rapier's end-of-step restitution pass drives only the bouncing contacts: the support is \
-         not re-solved in it, so the restitution impulse uses the heel's normal mobility with the \
-         support free, and the support hold takes up the ball's resulting velocity in the next \
-         step (hence the two-step window)"
-            .into(),
-    );
+    notes.push(RESTITUTION_NOTE.into());
     Ok(CrossCheck {
         scenario: scenario.file.display().to_string(),
         surface: scenario.surface,
@@ -234,14 +219,42 @@ pub fn crosscheck(scenario: &Scenario, options: &CrossCheckOptions) -> Result<Cr
         closed_form_support_impulse: support_cf,
         closed_form_support_pulls: support_cf[1] < 0.0,
         friction_sweep_ratio: sweep_ratio,
-        unilateral_pinned_vs_engine_law: pinned_difference(
-            &Reference::of_unilateral("unilateral, pinned", &pinned),
-            &engine_law,
-        ),
+        unilateral_pinned_vs_engine_law: pinned_difference,
         unilateral_law: report,
         notes,
         entries,
     })
+}
+
+/// The `unilateral` law for the support of `settings` (its report and its reference for the
+/// rows), and how far `unilateral` with a pinned support is from the `engine` law
+/// (`engine_law`), relative to the largest impulse.
+fn laws_of_support(
+    scenario: &Scenario,
+    settings: &EngineSettings,
+    engine_law: &Reference,
+) -> Result<(LawReport, Reference, f64)> {
+    let pinned_hold = settings.support == SupportHold::Pin;
+    let report = LawReport::of(
+        &unilateral_law(scenario, settings, settings.support)?,
+        pinned_hold,
+    );
+    let pinned = if pinned_hold {
+        report.clone()
+    } else {
+        LawReport::of(&unilateral_law(scenario, settings, SupportHold::Pin)?, true)
+    };
+    let name = if pinned_hold {
+        "unilateral, pinned"
+    } else {
+        "unilateral"
+    };
+    let uni = Reference::of_unilateral(name, &report);
+    let difference = pinned_difference(
+        &Reference::of_unilateral("unilateral, pinned", &pinned),
+        engine_law,
+    );
+    Ok((report, uni, difference))
 }
 
 /// The largest |a − b| over the heel, the support contact and every joint, relative to the

@@ -195,6 +195,7 @@ pub struct LawReport {
     /// Whether the settle stage ran.
     pub settled: bool,
     /// Largest complementarity residual, N·s.
+    #[serde(rename = "residual_n_s")]
     pub residual: f64,
 }
 
