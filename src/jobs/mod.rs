@@ -84,7 +84,7 @@ pub fn impulse(o: &ImpulseOptions) -> Result<()> {
 pub enum Support {
     /// A revolute joint at the ball (bilateral, as the closed form).
     Pin,
-    /// A unilateral contact with the surface's friction.
+    /// A unilateral contact with the surface's friction (rows against the `unilateral` law).
     Contact,
 }
 
