@@ -5,6 +5,7 @@
 
 pub mod cli;
 pub mod log;
+pub mod second;
 pub mod setup;
 pub mod state;
 pub mod strike;

@@ -168,6 +168,37 @@ pub struct StrikeRecord {
     pub closed_form: ImpactLaws,
     /// Impulse measure of the whole stack (eq 25).
     pub impulse_measure: f64,
+    /// Which contact of its strike this impact is: `first` (the heel strike), `second`, …
+    pub impact: Impact,
+    /// Index of the strike a later impact follows (null for a first impact).
+    pub first_strike_index: Option<usize>,
+}
+
+/// Which contact of a strike an impact is, from 1 (the first impact, the heel strike): after a
+/// first impact the foot may leave the surface and land again (`sim::second`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Impact(pub usize);
+
+impl Impact {
+    /// The first impact of a strike: the heel strike.
+    pub const FIRST: Impact = Impact(1);
+
+    /// The name written in `strikes.jsonl`: `first`, `second`, `third`, …, then `5th`, `6th`, ….
+    pub fn name(self) -> String {
+        match self.0 {
+            1 => "first".into(),
+            2 => "second".into(),
+            3 => "third".into(),
+            4 => "fourth".into(),
+            n => format!("{n}th"),
+        }
+    }
+}
+
+impl Serialize for Impact {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(&self.name())
+    }
 }
 
 /// What the closed form needs of a strike.
@@ -337,6 +368,8 @@ impl StrikeRecord {
             engine_internal_vectors: engine.internal,
             closed_form: closed.all,
             impulse_measure: closed.impulse_measure,
+            impact: Impact::FIRST,
+            first_strike_index: None,
         }
     }
 }

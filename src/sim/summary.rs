@@ -1,5 +1,6 @@
 //! A walk's summary (`run.json`) from its finished [`WalkData`], and the terminal report.
 
+use super::second::SecondImpacts;
 use super::setup::StepSettings;
 use super::state::SIDES;
 use super::strike::{AGREEMENT_TOLERANCE, Disagreement, StrikeRecord};
@@ -125,6 +126,8 @@ pub struct RunSummary {
     /// strike, in body weights.
     pub vertical_grf: Option<GrfShape>,
     pub settings: RunSettings,
+    /// The strikes' later impacts: the foot landing again after the heel strike.
+    pub second_impacts: SecondImpacts,
 }
 
 /// The settings echoed into `run.json`.
@@ -192,6 +195,7 @@ impl RunSummary {
             realism: realism(&d.reference, &d.samples, &right),
             vertical_grf: grf_shape(&d.right_grf, &right, &all, weight),
             settings: RunSettings::of(d, o),
+            second_impacts: SecondImpacts::of(strikes, &d.second_impacts, d.unanalysed),
         }
     }
 }
@@ -528,6 +532,7 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         out += &format!("  {n} outside 2 %: {cause}\n");
     }
     out += &settled_report(&s.settled);
+    out += &s.second_impacts.report();
     if let Some(g) = &s.vertical_grf {
         out += &format!(
             "  vertical GRF (right stances, 10 ms means): first peak {:.2} BW, valley {:.2}, \

@@ -9,6 +9,7 @@
 //! [`RunSummary::of`] the finished data.
 
 use super::log::{WalkLog, impact_message};
+use super::second::{ContactWatch, Unanalysed, is_flutter};
 use super::setup::StepSettings;
 use super::state::{
     SIDES, body_state, centre_of_mass, foot_normal_impulse, foot_point_velocity, posture_of,
@@ -71,7 +72,10 @@ impl WalkOptions {
 #[derive(Debug, Clone)]
 pub struct WalkOutcome {
     pub summary: RunSummary,
+    /// The first impacts (heel strikes).
     pub strikes: Vec<StrikeRecord>,
+    /// The later impacts of the strikes (`sim::second`), in order.
+    pub second_impacts: Vec<StrikeRecord>,
     /// How far past its range any joint went (not in `run.json`).
     pub limit_excursion_rad: LimitExcursion,
 }
@@ -165,15 +169,16 @@ fn start_velocity(world: &World, speed: f64) -> Result<DVector<f64>> {
     )
 }
 
-/// `strikes.jsonl`: one line per strike, written when its impact window closes.
+/// `strikes.jsonl` (or `second_impacts.jsonl`): one line per impact, written when its impact
+/// window closes.
 struct StrikesFile {
     path: PathBuf,
     file: std::fs::File,
 }
 
 impl StrikesFile {
-    fn create(dir: &Path) -> Result<StrikesFile> {
-        let path = dir.join("strikes.jsonl");
+    fn create(dir: &Path, name: &str) -> Result<StrikesFile> {
+        let path = dir.join(name);
         let file = std::fs::File::create(&path).map_err(|source| Error::Write {
             file: path.clone(),
             source,
@@ -257,6 +262,14 @@ pub(super) struct WalkData {
     pub status: Status,
     log: Option<WalkLog>,
     strikes_file: Option<StrikesFile>,
+    /// Each leg's struck foot, watched for later contacts (`watch_contacts`, `accept_strike`).
+    watches: [Option<ContactWatch>; 2],
+    /// The later contact whose impact window is open (`watch_contacts`, `close_window`).
+    second_window: Option<ImpactWindow>,
+    /// Every later impact whose window has closed, and those not analysed (`watch_contacts`).
+    pub second_impacts: Vec<StrikeRecord>,
+    pub unanalysed: Unanalysed,
+    second_file: Option<StrikesFile>,
 }
 
 impl WalkData {
@@ -289,10 +302,15 @@ impl WalkData {
                 } else {
                     None
                 };
-                (log, Some(StrikesFile::create(dir)?))
+                let second = StrikesFile::create(dir, "second_impacts.jsonl")?;
+                (
+                    log,
+                    Some((StrikesFile::create(dir, "strikes.jsonl")?, second)),
+                )
             }
             None => (None, None),
         };
+        let (strikes_file, second_file) = strikes_file.unzip();
         let dt = o.step.dt_s;
         let every = |period_s: f64| ((period_s / dt).round() as u64).max(1);
         let reference = Reference::load(Path::new(REFERENCE_FILE))?;
@@ -331,6 +349,11 @@ impl WalkData {
             status: Status::Completed,
             log,
             strikes_file,
+            watches: [None, None],
+            second_window: None,
+            second_impacts: Vec::new(),
+            unanalysed: Unanalysed::default(),
+            second_file,
         })
     }
 
@@ -350,12 +373,75 @@ impl WalkData {
         }
     }
 
-    /// Adds the last step to the open impact window; closes it when it has its steps.
+    /// Adds the last step to the open impact windows; closes each when it has its steps.
     fn close_window(&mut self, o: &WalkOptions) -> Result<()> {
         if let Some(window) = self.window.as_mut() {
             window.add_step(&self.world);
             if window.steps >= o.window_steps {
                 self.finish_strike(o)?;
+            }
+        }
+        if let Some(window) = self.second_window.as_mut() {
+            window.add_step(&self.world);
+            if window.steps >= o.window_steps {
+                self.finish_second(o)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The open later contact's impact, complete: written to `second_impacts.jsonl`.
+    fn finish_second(&mut self, o: &WalkOptions) -> Result<()> {
+        let Some(window) = self.second_window.take() else {
+            return Ok(());
+        };
+        let record = window.close(&self.world, o);
+        if let Some(file) = self.second_file.as_mut() {
+            file.write(&record)?;
+        }
+        self.second_impacts.push(record);
+        Ok(())
+    }
+
+    /// A struck foot that lands again after a step without load (`sim::second`) opens an impact
+    /// window on the pre-impact state before the last step, as a strike does; a watch ends
+    /// after its longest delay or when its leg leaves stance.
+    fn watch_contacts(&mut self, o: &WalkOptions) -> Result<()> {
+        for leg in 0..2 {
+            let Some(watch) = self.watches[leg].as_mut() else {
+                continue;
+            };
+            if watch.expired(self.world.time_s()) || self.controller.mode(leg) != LegMode::Stance {
+                self.watches[leg] = None;
+                continue;
+            }
+            let Some(impact) = watch.step(self.state.legs[leg].touchdown) else {
+                continue;
+            };
+            let first = watch.first_index;
+            let Some(pre) = self.previous.as_ref().map(|p| p[leg]) else {
+                continue;
+            };
+            if is_flutter(pre.heel_velocity.y) {
+                self.unanalysed.flutters += 1;
+                continue;
+            }
+            if self.second_window.is_some() {
+                self.unanalysed.window_busy += 1;
+                continue;
+            }
+            let window = ImpactWindow::open(
+                first,
+                &pre,
+                &self.world,
+                self.before.as_ref(),
+                o.window_steps,
+            )
+            .later(impact, first);
+            let full = window.steps >= o.window_steps;
+            self.second_window = Some(window);
+            if full {
+                self.finish_second(o)?;
             }
         }
         Ok(())
@@ -395,8 +481,10 @@ impl WalkData {
                     front: pre[strike.leg].front,
                 });
             }
+            let index = self.strikes.len();
+            self.watches[strike.leg] = Some(ContactWatch::new(index, pre[strike.leg].time_s));
             let window = ImpactWindow::open(
-                self.strikes.len(),
+                index,
                 &pre[strike.leg],
                 &self.world,
                 self.before.as_ref(),
@@ -472,6 +560,7 @@ impl WalkData {
             };
             let m = u64::from(c.multiple);
             let fine = self.window.is_some()
+                || self.second_window.is_some()
                 || !world.ticks().is_multiple_of(m)
                 || world.time_s() + (m as f64 + 0.5) * self.dt > o.duration_s
                 || touchdown_near(world, &self.may_strike(o, m), NEAR_SURFACE_M);
@@ -490,7 +579,9 @@ impl WalkData {
         let soon =
             self.world.time_s() + 2.0 * m as f64 * self.dt >= last + o.gait.states.min_swing_s;
         (0..2)
-            .filter(|&l| soon && self.controller.mode(l) == LegMode::Swing)
+            .filter(|&l| {
+                (soon && self.controller.mode(l) == LegMode::Swing) || self.watches[l].is_some()
+            })
             .map(|l| SIDES[l])
             .collect()
     }
@@ -506,6 +597,7 @@ impl WalkData {
         self.controller.set_implicit_damping(
             o.step.implicit_damping
                 && self.window.is_none()
+                && self.second_window.is_none()
                 && !(self.near && self.coarse_step.is_none()),
         );
         let torques = self.controller.torques(&self.state);
@@ -689,6 +781,7 @@ fn run(
     while d.world.time_s() < o.duration_s - 0.5 * d.dt {
         d.sense();
         d.close_window(o)?;
+        d.watch_contacts(o)?;
         d.accept_strike(o)?;
         d.record();
         if d.fell() {
@@ -703,6 +796,7 @@ fn run(
     }
     // A window the run's end cut short.
     d.finish_strike(o)?;
+    d.finish_second(o)?;
     let summary = RunSummary::of(&d, o);
     if let Some(dir) = out {
         let run = dir.join("run.json");
@@ -715,6 +809,7 @@ fn run(
     let outcome = WalkOutcome {
         summary,
         strikes: d.strikes,
+        second_impacts: d.second_impacts,
         limit_excursion_rad: d.limit_excursion,
     };
     Ok((outcome, d.forks.unwrap_or_default()))

@@ -3,7 +3,7 @@
 //! the window's close the strike's one, complete record.
 
 use super::state::segment_momenta;
-use super::strike::{ClosedForm, EngineImpact, FirstContact, PreImpact, StrikeRecord};
+use super::strike::{ClosedForm, EngineImpact, FirstContact, Impact, PreImpact, StrikeRecord};
 use super::walk::WalkOptions;
 use crate::crosscheck::roles::internal_impulses;
 use crate::engine::{FootPoint, SegmentId, World};
@@ -170,6 +170,10 @@ pub(super) struct ImpactWindow {
     /// The impulsive part over the window, measured in forks taken before the impact step
     /// (None when no fork was taken there: the record then falls back to the sums).
     clean: Option<CleanImpulse>,
+    /// Which contact of its strike the impact is, and the index of the strike a later one
+    /// follows (`later`).
+    pub impact: Impact,
+    pub first_strike_index: Option<usize>,
 }
 
 impl ImpactWindow {
@@ -199,9 +203,19 @@ impl ImpactWindow {
             support: Vector2::zeros(),
             steps: 0,
             clean,
+            impact: Impact::FIRST,
+            first_strike_index: None,
         };
         window.add_step(world);
         window
+    }
+
+    /// The window as that of a later contact `impact` of strike `first` (whose index it keeps:
+    /// the record's `index` is the strike's).
+    pub fn later(mut self, impact: Impact, first: usize) -> ImpactWindow {
+        self.impact = impact;
+        self.first_strike_index = Some(first);
+        self
     }
 
     /// Adds the contact impulses of the step just taken.
@@ -242,6 +256,9 @@ impl ImpactWindow {
             window_steps: self.steps,
             impact_step_s: self.impact_step_s,
         };
-        StrikeRecord::new(self.index, pre, o.surface, closed, engine)
+        let mut record = StrikeRecord::new(self.index, pre, o.surface, closed, engine);
+        record.impact = self.impact;
+        record.first_strike_index = self.first_strike_index;
+        record
     }
 }
