@@ -270,6 +270,8 @@ pub(super) struct WalkData {
     pub second_impacts: Vec<StrikeRecord>,
     pub unanalysed: Unanalysed,
     second_file: Option<StrikesFile>,
+    /// Whether struck feet are watched for later contacts (`walk`: yes).
+    detect_later: bool,
 }
 
 impl WalkData {
@@ -354,6 +356,7 @@ impl WalkData {
             second_impacts: Vec::new(),
             unanalysed: Unanalysed::default(),
             second_file,
+            detect_later: true,
         })
     }
 
@@ -482,7 +485,9 @@ impl WalkData {
                 });
             }
             let index = self.strikes.len();
-            self.watches[strike.leg] = Some(ContactWatch::new(index, pre[strike.leg].time_s));
+            if self.detect_later {
+                self.watches[strike.leg] = Some(ContactWatch::new(index, pre[strike.leg].time_s));
+            }
             let window = ImpactWindow::open(
                 index,
                 &pre[strike.leg],
@@ -759,21 +764,29 @@ fn trace_line(
 /// Runs a walk; writes `strikes.jsonl` (as strikes complete) and `run.json` into `out` when
 /// given.
 pub fn walk(o: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
-    run(o, out, false).map(|(outcome, _)| outcome)
+    run(o, out, false, true).map(|(outcome, _)| outcome)
+}
+
+/// Runs a walk as [`walk`] without watching for later contacts (`sim::second`): the walk as it
+/// was before they were detected, for comparison.
+pub fn walk_first_impacts_only(o: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
+    run(o, out, false, false).map(|(outcome, _)| outcome)
 }
 
 /// Runs a walk as [`walk`] (no files) and keeps, for every strike, the world before its impact
 /// step: the impulsive part can be measured again from it over any window.
 pub fn walk_forks(o: &WalkOptions) -> Result<(WalkOutcome, Vec<StrikeFork>)> {
-    run(o, None, true)
+    run(o, None, true, true)
 }
 
 fn run(
     o: &WalkOptions,
     out: Option<&Path>,
     keep_forks: bool,
+    detect_later: bool,
 ) -> Result<(WalkOutcome, Vec<StrikeFork>)> {
     let mut d = WalkData::new(o, out)?;
+    d.detect_later = detect_later;
     if keep_forks {
         d.forks = Some(Vec::new());
     }

@@ -1,0 +1,214 @@
+//! Second contacts: with e = 0.8 a struck heel leaves the surface and lands again within a few
+//! milliseconds; each landing is an impact analysed like the first (`sim::second`). A plastic
+//! heel (e = 0) has no rebound and lands once; the later impacts' records balance momentum like
+//! the first's; and watching for them leaves the first impacts' records as they were.
+
+use heelstrike::impulse::Law;
+use heelstrike::scenario::Surface;
+use heelstrike::sim::second::LONGEST_DELAY_S;
+use heelstrike::sim::setup::{WalkArgs, walk_options};
+use heelstrike::sim::strike::{AGREEMENT_TOLERANCE, Impact};
+use heelstrike::sim::walk::walk_first_impacts_only;
+use heelstrike::sim::{StrikeRecord, WalkOptions, WalkOutcome, walk};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+fn options(surface: Surface, restitution: Option<f64>, duration_s: f64) -> WalkOptions {
+    let mut args = WalkArgs::new(
+        Path::new("gaits/walk.toml"),
+        Path::new("models/so2008.toml"),
+        surface,
+        duration_s,
+    );
+    args.restitution = restitution;
+    walk_options(&args).expect("options")
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("heelstrike-second-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn heel(s: &StrikeRecord) -> f64 {
+    let [x, y] = s.engine_heel_impulse;
+    x.hypot(y)
+}
+
+/// Every later impact follows a first impact of the same foot, within the watch, numbered on
+/// from 2 without gaps.
+fn check_numbering(o: &WalkOutcome, dt_s: f64) -> Vec<f64> {
+    let mut last: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut delays = Vec::new();
+    for s in &o.second_impacts {
+        let first = s
+            .first_strike_index
+            .expect("a later impact names its strike");
+        assert_eq!(s.index, first);
+        let f = o
+            .strikes
+            .iter()
+            .find(|f| f.index == first)
+            .expect("its strike");
+        assert_eq!((f.impact, f.first_strike_index), (Impact::FIRST, None));
+        assert_eq!(s.foot, f.foot);
+        let n = last.entry(first).or_insert(1);
+        assert_eq!(
+            s.impact,
+            Impact(*n + 1),
+            "strike {first}: numbered in order"
+        );
+        *n += 1;
+        let delay = s.time_s - f.time_s;
+        assert!(
+            delay >= dt_s && delay <= LONGEST_DELAY_S,
+            "strike {first}: {delay} s"
+        );
+        delays.push(delay);
+    }
+    delays
+}
+
+#[test]
+fn a_bouncing_heel_lands_again_within_milliseconds() {
+    for (surface, name) in [
+        (Surface::Ground, "ground"),
+        (Surface::BeltKinematic, "belt"),
+    ] {
+        let o = options(surface, None, 6.0);
+        let dir = out_dir(name);
+        let outcome = walk(&o, Some(&dir)).expect("walks");
+        assert!(outcome.strikes.len() >= 10, "{name}");
+        let delays = check_numbering(&outcome, o.step.dt_s);
+        // Measured over 20 s at 1.2 m/s: after 20 (belt, e 0.68) to 35 (ground, e 0.8) of 43
+        // strikes, 1.1–3.5 ms later: the leg drives the rebounding foot back, long before a
+        // free flight (2·e·v/g ≈ 65 ms) would end.
+        assert!(delays.len() >= 3, "{name}: {} later impacts", delays.len());
+        let longest = delays.iter().copied().fold(0.0, f64::max);
+        assert!(longest < 0.01, "{name}: longest delay {longest} s");
+        // The file holds the same records, and the summary counts them.
+        let text = std::fs::read_to_string(dir.join("second_impacts.jsonl")).expect("file");
+        assert_eq!(text.lines().count(), outcome.second_impacts.len());
+        for line in text.lines() {
+            let v: serde_json::Value = serde_json::from_str(line).expect("JSON");
+            assert_ne!(v["impact"], "first");
+            assert!(v["first_strike_index"].is_u64());
+        }
+        let run: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+        let block = &run["second_impacts"];
+        assert_eq!(block["count"].as_u64(), Some(delays.len() as u64));
+        let median = block["delay_median_s"].as_f64().unwrap();
+        assert!(median > 0.0 && median <= longest);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+#[test]
+fn a_plastic_heel_lands_once() {
+    // e = 0: the heel leaves the impact with no normal velocity, nothing to lift it off.
+    for surface in [Surface::Ground, Surface::BeltKinematic] {
+        let outcome = walk(&options(surface, Some(0.0), 6.0), None).expect("walks");
+        assert!(outcome.strikes.len() >= 10);
+        let s = &outcome.summary.second_impacts;
+        assert_eq!(
+            (outcome.second_impacts.len(), s.count, s.unanalysed.flutters),
+            (0, 0, 0),
+            "{}",
+            surface.name()
+        );
+    }
+}
+
+#[test]
+fn a_later_impact_balances_momentum_like_the_first() {
+    let o = options(Surface::Ground, None, 6.0);
+    let outcome = walk(&o, None).expect("walks");
+    assert!(!outcome.second_impacts.is_empty());
+    for s in outcome.strikes.iter().chain(&outcome.second_impacts) {
+        assert!(
+            s.engine_clean,
+            "{} {:?}: a fork before its step",
+            s.index, s.impact
+        );
+        // Two routes to the support impulse: its contacts, and the segments' momentum balance.
+        let [x, y] = s.engine_support_impulse;
+        let balance = s.engine_internal["support_contact"];
+        let gap = (x.hypot(y) - balance).abs();
+        assert!(
+            gap < 0.005 * heel(s),
+            "{} {:?}: support {:.4} vs {balance:.4} N·s",
+            s.index,
+            s.impact,
+            x.hypot(y)
+        );
+    }
+    // The first impacts agree with the `engine` law as before.
+    let first_within = outcome
+        .strikes
+        .iter()
+        .filter(|s| s.engine_law_error <= AGREEMENT_TOLERANCE)
+        .count();
+    assert!(first_within as f64 >= 0.95 * outcome.strikes.len() as f64);
+    // A later impact that begins at an aligned impact step with the heel approaching (≥ 0.1
+    // m/s) is an impact as the closed form has it, though the heel slides (the weak case of
+    // docs/engine.md): measured median 5 % off the `engine` law. One struck in a regular step
+    // with the heel barely moving is the leg pressing the foot down within the step, not an
+    // impact the closed form sees: its engine impulse is several times the law's.
+    let dt = o.step.dt_s;
+    let (impacts, pressed): (Vec<&StrikeRecord>, Vec<&StrikeRecord>) = outcome
+        .second_impacts
+        .iter()
+        .partition(|s| s.impact_step_s < 0.5 * dt && -s.heel_velocity_m_per_s[1] >= 0.1);
+    let median = |v: &[&StrikeRecord]| {
+        let mut e: Vec<f64> = v.iter().map(|s| s.engine_law_error).collect();
+        e.sort_by(f64::total_cmp);
+        e[e.len() / 2]
+    };
+    assert!(
+        impacts.len() >= 3,
+        "{} aligned later impacts",
+        impacts.len()
+    );
+    assert!(median(&impacts) < 0.1, "median error {}", median(&impacts));
+    for s in &pressed {
+        let law = s.laws[Law::Engine.name()].magnitude;
+        if -s.heel_velocity_m_per_s[1] < 0.05 {
+            assert!(heel(s) > 2.0 * law, "{}: {} vs {law} N·s", s.index, heel(s));
+        }
+    }
+}
+
+#[test]
+fn watching_for_later_contacts_leaves_the_first_impacts_as_they_were() {
+    // Every step at the strike settings: the watch then changes no step, and the first
+    // impacts' lines are those of the walk without it, but for the two new fields.
+    let mut o = options(Surface::Ground, None, 4.0);
+    o.step.coarse = None;
+    let (a, b) = (out_dir("watched"), out_dir("unwatched"));
+    let watched = walk(&o, Some(&a)).expect("walks");
+    walk_first_impacts_only(&o, Some(&b)).expect("walks");
+    assert!(!watched.second_impacts.is_empty());
+    let lines = |dir: &Path| -> Vec<serde_json::Value> {
+        let text = std::fs::read_to_string(dir.join("strikes.jsonl")).expect("strikes");
+        text.lines()
+            .map(|l| {
+                let mut v: serde_json::Value = serde_json::from_str(l).expect("JSON");
+                assert_eq!(v["impact"], "first");
+                assert!(v["first_strike_index"].is_null());
+                let m = v.as_object_mut().unwrap();
+                m.remove("impact");
+                m.remove("first_strike_index");
+                v
+            })
+            .collect()
+    };
+    let (la, lb) = (lines(&a), lines(&b));
+    assert!(la.len() >= 6);
+    assert_eq!(la, lb);
+    let unwatched = std::fs::read_to_string(b.join("second_impacts.jsonl")).unwrap();
+    assert!(unwatched.is_empty());
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
