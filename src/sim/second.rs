@@ -6,8 +6,8 @@
 //! - the striking foot is watched from its strike for [`LONGEST_DELAY_S`] while its leg is in
 //!   stance;
 //! - one step in which neither its heel nor its ball carried a normal impulse makes it
-//!   unloaded (the measured flights last 1–3 steps of 0.5 ms: one step is the common case,
-//!   not a flutter to be ignored);
+//!   unloaded (the measured flights last 1–4 steps of 0.5 ms; the landings after one step carry
+//!   0.6–1.05 N·s: no flutter to be ignored);
 //! - the next step in which it carries load again is a later impact (numbered: second, third,
 //!   …), unless the heel was not moving towards the surface before it ([`is_flutter`]): that
 //!   contact is a flutter, counted and not analysed (no approach, no impact).
@@ -81,6 +81,8 @@ pub struct Unanalysed {
     pub flutters: usize,
     /// Landings while another later contact's impact window was still open.
     pub window_busy: usize,
+    /// Largest heel contact impulse of a flutter's step (weight and torques in), N·s.
+    pub flutter_heel_impulse_max_n_s: f64,
 }
 
 /// `run.json`'s `second_impacts`: the later impacts of a walk's strikes, summarised like the

@@ -426,7 +426,11 @@ impl WalkData {
                 continue;
             };
             if is_flutter(pre.heel_velocity.y) {
-                self.unanalysed.flutters += 1;
+                let u = &mut self.unanalysed;
+                let heel = self.world.contact_impulse(SIDES[leg], FootPoint::Heel);
+                u.flutters += 1;
+                u.flutter_heel_impulse_max_n_s =
+                    u.flutter_heel_impulse_max_n_s.max(heel.on_body.norm());
                 continue;
             }
             if self.second_window.is_some() {
