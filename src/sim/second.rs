@@ -217,7 +217,7 @@ impl SecondImpacts {
         }
     }
 
-    /// The terminal report's lines (one when there are none).
+    /// The terminal report's lines (one when there are none), medians.
     pub fn report(&self) -> String {
         let u = self.unanalysed;
         if self.count == 0 {
@@ -226,18 +226,28 @@ impl SecondImpacts {
                 u.flutters, u.window_busy
             );
         }
+        let contacts: Vec<String> = self
+            .by_contact
+            .iter()
+            .map(|(name, n)| format!("{n} {name}"))
+            .collect();
         let mut out = format!(
-            "  second impacts: {} after {} of {} strikes ({:?}), {:.1} ms after the strike \
-             (median, {:.1}–{:.1}), heel approaching at {:.3} m/s (first: {:.3}); heel impulse \
-             {:.2} N·s engine, {:.2} engine law (first: {:.2}), {} of {} heel-first within 2 %; \
-             {} flutters, {} not analysed\n",
+            "  second impacts: {} ({}) after {} of {} strikes, {:.1} ms after the strike \
+             (median, {:.1}–{:.1}); {} flutters, {} not analysed\n",
             self.count,
+            contacts.join(", "),
             self.strikes_with_later_impacts,
             self.first_impacts,
-            self.by_contact,
             1e3 * self.delay_median_s,
             1e3 * self.delay_min_s,
             1e3 * self.delay_max_s,
+            u.flutters,
+            u.window_busy,
+        );
+        out += &format!(
+            "  second impacts: heel approaching at {:.2} m/s (first impacts {:.2}), heel impulse \
+             {:.2} N·s engine, {:.2} engine law (first impacts {:.2}), {} of {} heel-first \
+             within 2 %\n",
             self.approach_speed_median_m_per_s,
             self.first_approach_speed_median_m_per_s,
             self.heel_impulse_median_n_s,
@@ -245,8 +255,6 @@ impl SecondImpacts {
             self.first_heel_impulse_median_n_s,
             self.within_2_percent,
             self.heel_first,
-            u.flutters,
-            u.window_busy,
         );
         let sites: Vec<String> = self
             .internal_error_median

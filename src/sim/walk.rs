@@ -197,6 +197,25 @@ impl StrikesFile {
     }
 }
 
+/// The output folder `dir` created, with its MCAP log (when `mcap`), `strikes.jsonl` and
+/// `second_impacts.jsonl`.
+type OutputFiles = (Option<WalkLog>, Option<(StrikesFile, StrikesFile)>);
+
+fn output_files(dir: &Path, mcap: bool) -> Result<OutputFiles> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+        file: dir.to_path_buf(),
+        source,
+    })?;
+    let log = if mcap {
+        Some(WalkLog::create(dir)?)
+    } else {
+        None
+    };
+    let strikes = StrikesFile::create(dir, "strikes.jsonl")?;
+    let second = StrikesFile::create(dir, "second_impacts.jsonl")?;
+    Ok((log, Some((strikes, second))))
+}
+
 /// The scratch state of a walk, filled stage by stage (the stages in [`walk`]'s loop are the
 /// `WalkData` methods; each field says which stage fills it). Times in s, positions in m.
 pub(super) struct WalkData {
@@ -293,26 +312,11 @@ impl WalkData {
         let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
         let mut controller = Controller::new(&o.gait, o.speed_m_per_s, hold_x);
         controller.set_phase(0, 0.0, LegMode::Stance);
-        let (log, strikes_file) = match out {
-            Some(dir) => {
-                std::fs::create_dir_all(dir).map_err(|source| Error::Write {
-                    file: dir.to_path_buf(),
-                    source,
-                })?;
-                let log = if o.mcap {
-                    Some(WalkLog::create(dir)?)
-                } else {
-                    None
-                };
-                let second = StrikesFile::create(dir, "second_impacts.jsonl")?;
-                (
-                    log,
-                    Some((StrikesFile::create(dir, "strikes.jsonl")?, second)),
-                )
-            }
+        let (log, files) = match out {
+            Some(dir) => output_files(dir, o.mcap)?,
             None => (None, None),
         };
-        let (strikes_file, second_file) = strikes_file.unzip();
+        let (strikes_file, second_file) = files.unzip();
         let dt = o.step.dt_s;
         let every = |period_s: f64| ((period_s / dt).round() as u64).max(1);
         let reference = Reference::load(Path::new(REFERENCE_FILE))?;
