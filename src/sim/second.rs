@@ -10,7 +10,10 @@
 //!   0.6–1.05 N·s: no flutter to be ignored);
 //! - the next step in which it carries load again is a later impact (numbered: second, third,
 //!   …), unless the heel was not moving towards the surface before it ([`is_flutter`]): that
-//!   contact is a flutter, counted and not analysed (no approach, no impact).
+//!   contact is a flutter, counted and not analysed (no approach, no impact);
+//! - the walk's steps are not changed: each landing is stepped again at the strike settings
+//!   (with the impact alignment of a first strike) in a fork of the world before the walk's
+//!   landing step, and analysed there with its own pair of forks (`sim::walk`).
 
 use super::strike::{Impact, StrikeRecord};
 use super::summary::{SITE_AGREEMENT_TOLERANCE, internal_within};
@@ -59,7 +62,8 @@ impl ContactWatch {
     }
 
     /// Takes in whether the foot carried load in the last step; a landing after at least one
-    /// unloaded step is returned as the contact's number (2: the second).
+    /// unloaded step is returned with the number it has as an impact (2: the second), which it
+    /// takes when [`ContactWatch::count`]ed (a flutter is not).
     pub fn step(&mut self, loaded: bool) -> Option<Impact> {
         if !loaded {
             self.unloaded_steps += 1;
@@ -69,8 +73,12 @@ impl ContactWatch {
             return None;
         }
         self.unloaded_steps = 0;
+        Some(Impact(self.impacts + 1))
+    }
+
+    /// Counts the landing just returned by [`ContactWatch::step`] as an impact.
+    pub fn count(&mut self) {
         self.impacts += 1;
-        Some(Impact(self.impacts))
     }
 }
 
@@ -79,8 +87,13 @@ impl ContactWatch {
 pub struct Unanalysed {
     /// Landings whose heel was not approaching the surface ([`is_flutter`]).
     pub flutters: usize,
-    /// Landings while another later contact's impact window was still open.
-    pub window_busy: usize,
+    /// Landings with no fork kept before the walk's step (no unloaded foot near the surface).
+    pub no_fork: usize,
+    /// Landings the foot did not make when stepped again at the strike settings.
+    pub not_landed: usize,
+    /// Of the analysed later impacts, those whose walk step was longer than dt (a coarse step):
+    /// stepped again at the strike settings straight after the walk's longer steps.
+    pub restepped: usize,
     /// Largest heel contact impulse of a flutter's step (weight and torques in), N·s.
     pub flutter_heel_impulse_max_n_s: f64,
 }
@@ -118,6 +131,11 @@ pub struct SecondImpacts {
     pub heel_error_median_fraction: f64,
     /// Heel-first later impacts within 2 % of the `engine` law.
     pub within_2_percent: usize,
+    /// The same two over the heel-first later impacts the walk itself stepped at the strike
+    /// settings (not stepped again after a coarse step).
+    pub walk_stepped: usize,
+    pub walk_stepped_within_2_percent: usize,
+    pub walk_stepped_heel_error_median_fraction: f64,
     /// Median |engine − `engine` law| / |`engine` law| of the internal impulse, per site, a
     /// fraction.
     #[serde(rename = "internal_error_median_fraction")]
@@ -156,10 +174,25 @@ fn heel_impulse(s: &StrikeRecord) -> f64 {
 
 impl SecondImpacts {
     /// The summary of the later impacts `later` of the first impacts `first`.
-    pub fn of(first: &[StrikeRecord], later: &[StrikeRecord], unanalysed: Unanalysed) -> Self {
+    /// `dt_s` is the walk's strike time step.
+    pub fn of(
+        first: &[StrikeRecord],
+        later: &[StrikeRecord],
+        unanalysed: Unanalysed,
+        dt_s: f64,
+    ) -> Self {
         let heel: Vec<&StrikeRecord> = later
             .iter()
             .filter(|s| s.first_contact.is_heel_strike())
+            .collect();
+        // The walk's own landing steps: an aligned impact step or a step of dt.
+        let own: Vec<&StrikeRecord> = heel
+            .iter()
+            .copied()
+            .filter(|s| {
+                s.walk_step_s
+                    .is_none_or(|w| w <= 1.5 * s.impact_step_s.max(dt_s))
+            })
             .collect();
         let first_heel: Vec<&StrikeRecord> = first
             .iter()
@@ -212,6 +245,12 @@ impl SecondImpacts {
                 .iter()
                 .filter(|s| s.engine_law_error <= super::strike::AGREEMENT_TOLERANCE)
                 .count(),
+            walk_stepped: own.len(),
+            walk_stepped_within_2_percent: own
+                .iter()
+                .filter(|s| s.engine_law_error <= super::strike::AGREEMENT_TOLERANCE)
+                .count(),
+            walk_stepped_heel_error_median_fraction: m(&own, &|s| s.engine_law_error),
             internal_error_median,
             internal_within_5_percent: internal_within(later, SITE_AGREEMENT_TOLERANCE),
         }
@@ -223,7 +262,8 @@ impl SecondImpacts {
         if self.count == 0 {
             return format!(
                 "  second impacts: none ({} flutters, {} not analysed)\n",
-                u.flutters, u.window_busy
+                u.flutters,
+                u.no_fork + u.not_landed
             );
         }
         let contacts: Vec<String> = self
@@ -233,7 +273,8 @@ impl SecondImpacts {
             .collect();
         let mut out = format!(
             "  second impacts: {} ({}) after {} of {} strikes, {:.1} ms after the strike \
-             (median, {:.1}–{:.1}); {} flutters, {} not analysed\n",
+             (median, {:.1}–{:.1}), {} stepped again after a coarse step; {} flutters, {} not \
+             analysed\n",
             self.count,
             contacts.join(", "),
             self.strikes_with_later_impacts,
@@ -241,13 +282,14 @@ impl SecondImpacts {
             1e3 * self.delay_median_s,
             1e3 * self.delay_min_s,
             1e3 * self.delay_max_s,
+            u.restepped,
             u.flutters,
-            u.window_busy,
+            u.no_fork + u.not_landed,
         );
         out += &format!(
             "  second impacts: heel approaching at {:.2} m/s (first impacts {:.2}), heel impulse \
              {:.2} N·s engine, {:.2} engine law (first impacts {:.2}), {} of {} heel-first \
-             within 2 %\n",
+             within 2 % ({} of the {} the walk stepped at the strike settings)\n",
             self.approach_speed_median_m_per_s,
             self.first_approach_speed_median_m_per_s,
             self.heel_impulse_median_n_s,
@@ -255,6 +297,8 @@ impl SecondImpacts {
             self.first_heel_impulse_median_n_s,
             self.within_2_percent,
             self.heel_first,
+            self.walk_stepped_within_2_percent,
+            self.walk_stepped,
         );
         let sites: Vec<String> = self
             .internal_error_median

@@ -172,6 +172,11 @@ pub struct StrikeRecord {
     pub impact: Impact,
     /// Index of the strike a later impact follows (null for a first impact).
     pub first_strike_index: Option<usize>,
+    /// A later impact only: length of the walk's step that held the landing, s. Longer than dt
+    /// (a coarse step), the landing was stepped again at the strike settings in a fork, straight
+    /// after the walk's longer steps (`sim::second`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub walk_step_s: Option<f64>,
 }
 
 /// Which contact of a strike an impact is, from 1 (the first impact, the heel strike): after a
@@ -370,6 +375,7 @@ impl StrikeRecord {
             impulse_measure: closed.impulse_measure,
             impact: Impact::FIRST,
             first_strike_index: None,
+            walk_step_s: None,
         }
     }
 }

@@ -195,7 +195,7 @@ impl RunSummary {
             realism: realism(&d.reference, &d.samples, &right),
             vertical_grf: grf_shape(&d.right_grf, &right, &all, weight),
             settings: RunSettings::of(d, o),
-            second_impacts: SecondImpacts::of(strikes, &d.second_impacts, d.unanalysed),
+            second_impacts: SecondImpacts::of(strikes, &d.second_impacts, d.unanalysed, d.dt),
         }
     }
 }

@@ -3,9 +3,10 @@
 //!
 //! The shape of a step is MuJoCo's (`mj_step` over `mjData`): the walk's scratch state is one
 //! [`WalkData`], and each step runs its stages in order: [`WalkData::sense`],
-//! [`WalkData::close_window`], [`WalkData::accept_strike`], [`WalkData::record`], the fall check,
-//! [`WalkData::choose_step`], [`WalkData::actuate`], [`WalkData::advance`]. A strike's record is
-//! written to `strikes.jsonl` when its impact window closes; `run.json` is
+//! [`WalkData::close_window`], [`WalkData::watch_contacts`], [`WalkData::accept_strike`],
+//! [`WalkData::record`], the fall check, [`WalkData::choose_step`], [`WalkData::actuate`],
+//! [`WalkData::advance`]. A strike's record is written to `strikes.jsonl` when its impact window
+//! closes, a later contact's (`super::second`) to `second_impacts.jsonl`; `run.json` is
 //! [`RunSummary::of`] the finished data.
 
 use super::log::{WalkLog, impact_message};
@@ -140,6 +141,80 @@ fn heel_touch_fraction(world: &World, side: Side, dt: f64) -> Option<f64> {
     let v_y = foot_point_velocity(world, side, FootPoint::Heel).y;
     let fraction = gap / (-v_y * dt);
     (gap > 0.0 && v_y < 0.0 && fraction < 1.0 + ALIGNED_FRACTION).then_some(fraction)
+}
+
+/// The state of `world` with each leg as the striking one (segment momenta only when `near`: a
+/// foot near the surface).
+fn pre_impact_of(world: &World, near: bool) -> [PreImpact; 2] {
+    let momenta = if near {
+        segment_momenta(world)
+    } else {
+        [Vector2::zeros(); 7]
+    };
+    SIDES.map(|front| {
+        let support = front.other();
+        PreImpact {
+            time_s: world.time_s(),
+            front,
+            posture: posture_of(world, front),
+            heel_velocity: foot_point_velocity(world, front, FootPoint::Heel),
+            segment_momentum: momenta,
+            support_heel_loaded: world.contact_impulse(support, FootPoint::Heel).normal > 0.0,
+            support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
+            // The surface is the line y = 0.
+            heel_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Heel).y,
+        }
+    })
+}
+
+/// A later contact's landing stepped again at the strike settings, from `before` (the world
+/// before the walk's landing step, of `walk_step_s`, and how that step was taken): an aligned
+/// impact step as the walk took it, else steps of dt with the impact alignment of a strike,
+/// until the foot of `leg` carries load, at most one step past the walk's. The pre-impact
+/// state and the world before the landing step (with how it was taken), and the world after
+/// it; None when the foot does not land there. A landing the walk stepped at the strike
+/// settings is the walk's own, bit for bit.
+fn landing_at_strike_settings(
+    before: &(World, StepKind),
+    leg: usize,
+    walk_step_s: f64,
+    o: &WalkOptions,
+) -> Option<(PreImpact, (World, StepKind), World)> {
+    let (start, kind) = before;
+    let (side, dt) = (SIDES[leg], o.step.dt_s);
+    let mut world = start.fork();
+    if o.step.coarse.is_some() {
+        world.set_stepping(1, o.step.substeps, o.step.relax_iterations);
+    }
+    let mut aligned = Some(*kind).filter(|k| *k != StepKind::Regular);
+    for _ in 0..=(walk_step_s / dt).round() as usize {
+        let kind = aligned.take().unwrap_or_else(|| align(&mut world, side, o));
+        let pre = pre_impact_of(&world, true)[leg];
+        let fork = (world.fork(), kind);
+        kind.take(&mut world);
+        if foot_normal_impulse(&world, side) > 0.0 {
+            return Some((pre, fork, world));
+        }
+    }
+    None
+}
+
+/// The coming step of `world` for a heel of `side` that may touch within it: a short lead step
+/// taken now and an aligned impact step, as [`WalkData::lead_step`] does; else a regular step.
+fn align(world: &mut World, side: Side, o: &WalkOptions) -> StepKind {
+    let dt = o.step.dt_s;
+    let touch = o.step.align_impacts && foot_normal_impulse(world, side) <= 0.0;
+    let Some(f) = touch
+        .then(|| heel_touch_fraction(world, side, dt))
+        .flatten()
+    else {
+        return StepKind::Regular;
+    };
+    let lead = f * dt - ALIGNED_FRACTION * IMPACT_STEP_FRACTION * dt;
+    if lead > 0.0 {
+        world.step_short(lead);
+    }
+    StepKind::Impact(IMPACT_STEP_FRACTION * dt)
 }
 
 /// The surface's velocity for a walk at `speed`: the belt runs backwards.
@@ -283,8 +358,6 @@ pub(super) struct WalkData {
     strikes_file: Option<StrikesFile>,
     /// Each leg's struck foot, watched for later contacts (`watch_contacts`, `accept_strike`).
     watches: [Option<ContactWatch>; 2],
-    /// The later contact whose impact window is open (`watch_contacts`, `close_window`).
-    second_window: Option<ImpactWindow>,
     /// Every later impact whose window has closed, and those not analysed (`watch_contacts`).
     pub second_impacts: Vec<StrikeRecord>,
     pub unanalysed: Unanalysed,
@@ -356,7 +429,6 @@ impl WalkData {
             log,
             strikes_file,
             watches: [None, None],
-            second_window: None,
             second_impacts: Vec::new(),
             unanalysed: Unanalysed::default(),
             second_file,
@@ -380,7 +452,7 @@ impl WalkData {
         }
     }
 
-    /// Adds the last step to the open impact windows; closes each when it has its steps.
+    /// Adds the last step to the open impact window; closes it when it has its steps.
     fn close_window(&mut self, o: &WalkOptions) -> Result<()> {
         if let Some(window) = self.window.as_mut() {
             window.add_step(&self.world);
@@ -388,31 +460,14 @@ impl WalkData {
                 self.finish_strike(o)?;
             }
         }
-        if let Some(window) = self.second_window.as_mut() {
-            window.add_step(&self.world);
-            if window.steps >= o.window_steps {
-                self.finish_second(o)?;
-            }
-        }
         Ok(())
     }
 
-    /// The open later contact's impact, complete: written to `second_impacts.jsonl`.
-    fn finish_second(&mut self, o: &WalkOptions) -> Result<()> {
-        let Some(window) = self.second_window.take() else {
-            return Ok(());
-        };
-        let record = window.close(&self.world, o);
-        if let Some(file) = self.second_file.as_mut() {
-            file.write(&record)?;
-        }
-        self.second_impacts.push(record);
-        Ok(())
-    }
-
-    /// A struck foot that lands again after a step without load (`sim::second`) opens an impact
-    /// window on the pre-impact state before the last step, as a strike does; a watch ends
-    /// after its longest delay or when its leg leaves stance.
+    /// A struck foot that lands again after a step without load (`sim::second`): the landing
+    /// is stepped again at the strike settings in a fork of the world before the walk's step
+    /// ([`landing_at_strike_settings`]; the walk itself is not changed) and analysed there like
+    /// a strike, its record written to `second_impacts.jsonl`. A watch ends after its longest
+    /// delay or when its leg leaves stance.
     fn watch_contacts(&mut self, o: &WalkOptions) -> Result<()> {
         for leg in 0..2 {
             let Some(watch) = self.watches[leg].as_mut() else {
@@ -426,34 +481,44 @@ impl WalkData {
                 continue;
             };
             let first = watch.first_index;
-            let Some(pre) = self.previous.as_ref().map(|p| p[leg]) else {
+            let u = &mut self.unanalysed;
+            let Some(before) = self.before.as_ref() else {
+                u.no_fork += 1;
+                continue;
+            };
+            let step_s = self.world.last_step_s();
+            let Some((pre, fork, mut world)) = landing_at_strike_settings(before, leg, step_s, o)
+            else {
+                u.not_landed += 1;
                 continue;
             };
             if is_flutter(pre.heel_velocity.y) {
-                let u = &mut self.unanalysed;
-                let heel = self.world.contact_impulse(SIDES[leg], FootPoint::Heel);
+                let heel = world
+                    .contact_impulse(SIDES[leg], FootPoint::Heel)
+                    .on_body
+                    .norm();
                 u.flutters += 1;
-                u.flutter_heel_impulse_max_n_s =
-                    u.flutter_heel_impulse_max_n_s.max(heel.on_body.norm());
+                u.flutter_heel_impulse_max_n_s = u.flutter_heel_impulse_max_n_s.max(heel);
                 continue;
             }
-            if self.second_window.is_some() {
-                self.unanalysed.window_busy += 1;
-                continue;
+            if step_s > 1.5 * o.step.dt_s {
+                u.restepped += 1;
             }
-            let window = ImpactWindow::open(
-                first,
-                &pre,
-                &self.world,
-                self.before.as_ref(),
-                o.window_steps,
-            )
-            .later(impact, first);
-            let full = window.steps >= o.window_steps;
-            self.second_window = Some(window);
-            if full {
-                self.finish_second(o)?;
+            let mut window = ImpactWindow::open(first, &pre, &world, Some(&fork), o.window_steps)
+                .later(impact, first);
+            while window.steps < o.window_steps {
+                StepKind::Regular.take(&mut world);
+                window.add_step(&world);
             }
+            let mut record = window.close(&world, o);
+            record.walk_step_s = Some(step_s);
+            if let Some(watch) = self.watches[leg].as_mut() {
+                watch.count();
+            }
+            if let Some(file) = self.second_file.as_mut() {
+                file.write(&record)?;
+            }
+            self.second_impacts.push(record);
         }
         Ok(())
     }
@@ -573,7 +638,6 @@ impl WalkData {
             };
             let m = u64::from(c.multiple);
             let fine = self.window.is_some()
-                || self.second_window.is_some()
                 || !world.ticks().is_multiple_of(m)
                 || world.time_s() + (m as f64 + 0.5) * self.dt > o.duration_s
                 || touchdown_near(world, &self.may_strike(o, m), NEAR_SURFACE_M);
@@ -592,9 +656,7 @@ impl WalkData {
         let soon =
             self.world.time_s() + 2.0 * m as f64 * self.dt >= last + o.gait.states.min_swing_s;
         (0..2)
-            .filter(|&l| {
-                (soon && self.controller.mode(l) == LegMode::Swing) || self.watches[l].is_some()
-            })
+            .filter(|&l| soon && self.controller.mode(l) == LegMode::Swing)
             .map(|l| SIDES[l])
             .collect()
     }
@@ -610,7 +672,6 @@ impl WalkData {
         self.controller.set_implicit_damping(
             o.step.implicit_damping
                 && self.window.is_none()
-                && self.second_window.is_none()
                 && !(self.near && self.coarse_step.is_none()),
         );
         let torques = self.controller.torques(&self.state);
@@ -681,26 +742,7 @@ impl WalkData {
     /// The state before the coming step with each leg as the striking one (segment momenta only
     /// with a foot near the surface: no strike can follow otherwise).
     fn pre_impact(&self) -> [PreImpact; 2] {
-        let world = &self.world;
-        let momenta = if self.near {
-            segment_momenta(world)
-        } else {
-            [Vector2::zeros(); 7]
-        };
-        SIDES.map(|front| {
-            let support = front.other();
-            PreImpact {
-                time_s: world.time_s(),
-                front,
-                posture: posture_of(world, front),
-                heel_velocity: foot_point_velocity(world, front, FootPoint::Heel),
-                segment_momentum: momenta,
-                support_heel_loaded: world.contact_impulse(support, FootPoint::Heel).normal > 0.0,
-                support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
-                // The surface is the line y = 0.
-                heel_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Heel).y,
-            }
-        })
+        pre_impact_of(&self.world, self.near)
     }
 
     /// After every engine step: the right foot's vertical force sample, the torque and
@@ -817,7 +859,6 @@ fn run(
     }
     // A window the run's end cut short.
     d.finish_strike(o)?;
-    d.finish_second(o)?;
     let summary = RunSummary::of(&d, o);
     if let Some(dir) = out {
         let run = dir.join("run.json");
