@@ -469,7 +469,7 @@ impl WalkData {
     /// a strike, its record written to `second_impacts.jsonl`. A watch ends after its longest
     /// delay or when its leg leaves stance.
     fn watch_contacts(&mut self, o: &WalkOptions) -> Result<()> {
-        for leg in 0..2 {
+        for (leg, side) in SIDES.into_iter().enumerate() {
             let Some(watch) = self.watches[leg].as_mut() else {
                 continue;
             };
