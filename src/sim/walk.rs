@@ -493,10 +493,7 @@ impl WalkData {
                 continue;
             };
             if is_flutter(pre.heel_velocity.y) {
-                let heel = world
-                    .contact_impulse(SIDES[leg], FootPoint::Heel)
-                    .on_body
-                    .norm();
+                let heel = world.contact_impulse(side, FootPoint::Heel).on_body.norm();
                 u.flutters += 1;
                 u.flutter_heel_impulse_max_n_s = u.flutter_heel_impulse_max_n_s.max(heel);
                 continue;
