@@ -164,7 +164,7 @@ fn a_later_impact_balances_momentum_like_the_first() {
     assert!(first_within as f64 >= 0.95 * outcome.strikes.len() as f64);
     // A later impact that begins at an aligned impact step with the heel approaching (≥ 0.1
     // m/s) is an impact as the closed form has it, though the heel slides (the weak case of
-    // docs/engine.md): measured median 3 % off the `engine` law. One struck in a regular step
+    // docs/engine.md): measured median 4.6 % off the `engine` law. One struck in a regular step
     // with the heel barely moving is the leg pressing the foot down within the step, not an
     // impact the closed form sees: its engine impulse is several times the law's.
     let dt = o.step.dt_s;
