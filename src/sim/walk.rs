@@ -3,12 +3,14 @@
 //!
 //! The shape of a step is MuJoCo's (`mj_step` over `mjData`): the walk's scratch state is one
 //! [`WalkData`], and each step runs its stages in order: [`WalkData::sense`],
-//! [`WalkData::close_window`], [`WalkData::accept_strike`], [`WalkData::record`], the fall check,
-//! [`WalkData::choose_step`], [`WalkData::actuate`], [`WalkData::advance`]. A strike's record is
-//! written to `strikes.jsonl` when its impact window closes; `run.json` is
+//! [`WalkData::close_window`], [`WalkData::watch_contacts`], [`WalkData::accept_strike`],
+//! [`WalkData::record`], the fall check, [`WalkData::choose_step`], [`WalkData::actuate`],
+//! [`WalkData::advance`]. A strike's record is written to `strikes.jsonl` when its impact window
+//! closes, a later contact's (`super::second`) to `second_impacts.jsonl`; `run.json` is
 //! [`RunSummary::of`] the finished data.
 
 use super::log::{WalkLog, impact_message};
+use super::second::{ContactWatch, Unanalysed, is_flutter};
 use super::setup::StepSettings;
 use super::state::{
     SIDES, body_state, centre_of_mass, foot_normal_impulse, foot_point_velocity, posture_of,
@@ -71,7 +73,10 @@ impl WalkOptions {
 #[derive(Debug, Clone)]
 pub struct WalkOutcome {
     pub summary: RunSummary,
+    /// The first impacts (heel strikes).
     pub strikes: Vec<StrikeRecord>,
+    /// The later impacts of the strikes (`sim::second`), in order.
+    pub second_impacts: Vec<StrikeRecord>,
     /// How far past its range any joint went (not in `run.json`).
     pub limit_excursion_rad: LimitExcursion,
 }
@@ -138,6 +143,80 @@ fn heel_touch_fraction(world: &World, side: Side, dt: f64) -> Option<f64> {
     (gap > 0.0 && v_y < 0.0 && fraction < 1.0 + ALIGNED_FRACTION).then_some(fraction)
 }
 
+/// The state of `world` with each leg as the striking one (segment momenta only when `near`: a
+/// foot near the surface).
+fn pre_impact_of(world: &World, near: bool) -> [PreImpact; 2] {
+    let momenta = if near {
+        segment_momenta(world)
+    } else {
+        [Vector2::zeros(); 7]
+    };
+    SIDES.map(|front| {
+        let support = front.other();
+        PreImpact {
+            time_s: world.time_s(),
+            front,
+            posture: posture_of(world, front),
+            heel_velocity: foot_point_velocity(world, front, FootPoint::Heel),
+            segment_momentum: momenta,
+            support_heel_loaded: world.contact_impulse(support, FootPoint::Heel).normal > 0.0,
+            support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
+            // The surface is the line y = 0.
+            heel_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Heel).y,
+        }
+    })
+}
+
+/// A later contact's landing stepped again at the strike settings, from `before` (the world
+/// before the walk's landing step, of `walk_step_s`, and how that step was taken): an aligned
+/// impact step as the walk took it, else steps of dt with the impact alignment of a strike,
+/// until the foot of `leg` carries load, at most one step past the walk's. The pre-impact
+/// state and the world before the landing step (with how it was taken), and the world after
+/// it; None when the foot does not land there. A landing the walk stepped at the strike
+/// settings is the walk's own, bit for bit.
+fn landing_at_strike_settings(
+    before: &(World, StepKind),
+    leg: usize,
+    walk_step_s: f64,
+    o: &WalkOptions,
+) -> Option<(PreImpact, (World, StepKind), World)> {
+    let (start, kind) = before;
+    let (side, dt) = (SIDES[leg], o.step.dt_s);
+    let mut world = start.fork();
+    if o.step.coarse.is_some() {
+        world.set_stepping(1, o.step.substeps, o.step.relax_iterations);
+    }
+    let mut aligned = Some(*kind).filter(|k| *k != StepKind::Regular);
+    for _ in 0..=(walk_step_s / dt).round() as usize {
+        let kind = aligned.take().unwrap_or_else(|| align(&mut world, side, o));
+        let pre = pre_impact_of(&world, true)[leg];
+        let fork = (world.fork(), kind);
+        kind.take(&mut world);
+        if foot_normal_impulse(&world, side) > 0.0 {
+            return Some((pre, fork, world));
+        }
+    }
+    None
+}
+
+/// The coming step of `world` for a heel of `side` that may touch within it: a short lead step
+/// taken now and an aligned impact step, as [`WalkData::lead_step`] does; else a regular step.
+fn align(world: &mut World, side: Side, o: &WalkOptions) -> StepKind {
+    let dt = o.step.dt_s;
+    let touch = o.step.align_impacts && foot_normal_impulse(world, side) <= 0.0;
+    let Some(f) = touch
+        .then(|| heel_touch_fraction(world, side, dt))
+        .flatten()
+    else {
+        return StepKind::Regular;
+    };
+    let lead = f * dt - ALIGNED_FRACTION * IMPACT_STEP_FRACTION * dt;
+    if lead > 0.0 {
+        world.step_short(lead);
+    }
+    StepKind::Impact(IMPACT_STEP_FRACTION * dt)
+}
+
 /// The surface's velocity for a walk at `speed`: the belt runs backwards.
 fn belt_speed(surface: Surface, speed: f64) -> f64 {
     match surface {
@@ -165,15 +244,16 @@ fn start_velocity(world: &World, speed: f64) -> Result<DVector<f64>> {
     )
 }
 
-/// `strikes.jsonl`: one line per strike, written when its impact window closes.
+/// `strikes.jsonl` (or `second_impacts.jsonl`): one line per impact, written when its impact
+/// window closes.
 struct StrikesFile {
     path: PathBuf,
     file: std::fs::File,
 }
 
 impl StrikesFile {
-    fn create(dir: &Path) -> Result<StrikesFile> {
-        let path = dir.join("strikes.jsonl");
+    fn create(dir: &Path, name: &str) -> Result<StrikesFile> {
+        let path = dir.join(name);
         let file = std::fs::File::create(&path).map_err(|source| Error::Write {
             file: path.clone(),
             source,
@@ -190,6 +270,25 @@ impl StrikesFile {
                 source,
             })
     }
+}
+
+/// The output folder `dir` created, with its MCAP log (when `mcap`), `strikes.jsonl` and
+/// `second_impacts.jsonl`.
+type OutputFiles = (Option<WalkLog>, Option<(StrikesFile, StrikesFile)>);
+
+fn output_files(dir: &Path, mcap: bool) -> Result<OutputFiles> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+        file: dir.to_path_buf(),
+        source,
+    })?;
+    let log = if mcap {
+        Some(WalkLog::create(dir)?)
+    } else {
+        None
+    };
+    let strikes = StrikesFile::create(dir, "strikes.jsonl")?;
+    let second = StrikesFile::create(dir, "second_impacts.jsonl")?;
+    Ok((log, Some((strikes, second))))
 }
 
 /// The scratch state of a walk, filled stage by stage (the stages in [`walk`]'s loop are the
@@ -257,6 +356,14 @@ pub(super) struct WalkData {
     pub status: Status,
     log: Option<WalkLog>,
     strikes_file: Option<StrikesFile>,
+    /// Each leg's struck foot, watched for later contacts (`watch_contacts`, `accept_strike`).
+    watches: [Option<ContactWatch>; 2],
+    /// Every later impact whose window has closed, and those not analysed (`watch_contacts`).
+    pub second_impacts: Vec<StrikeRecord>,
+    pub unanalysed: Unanalysed,
+    second_file: Option<StrikesFile>,
+    /// Whether struck feet are watched for later contacts (`walk`: yes).
+    detect_later: bool,
 }
 
 impl WalkData {
@@ -278,21 +385,11 @@ impl WalkData {
         let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
         let mut controller = Controller::new(&o.gait, o.speed_m_per_s, hold_x);
         controller.set_phase(0, 0.0, LegMode::Stance);
-        let (log, strikes_file) = match out {
-            Some(dir) => {
-                std::fs::create_dir_all(dir).map_err(|source| Error::Write {
-                    file: dir.to_path_buf(),
-                    source,
-                })?;
-                let log = if o.mcap {
-                    Some(WalkLog::create(dir)?)
-                } else {
-                    None
-                };
-                (log, Some(StrikesFile::create(dir)?))
-            }
+        let (log, files) = match out {
+            Some(dir) => output_files(dir, o.mcap)?,
             None => (None, None),
         };
+        let (strikes_file, second_file) = files.unzip();
         let dt = o.step.dt_s;
         let every = |period_s: f64| ((period_s / dt).round() as u64).max(1);
         let reference = Reference::load(Path::new(REFERENCE_FILE))?;
@@ -331,6 +428,11 @@ impl WalkData {
             status: Status::Completed,
             log,
             strikes_file,
+            watches: [None, None],
+            second_impacts: Vec::new(),
+            unanalysed: Unanalysed::default(),
+            second_file,
+            detect_later: true,
         })
     }
 
@@ -357,6 +459,63 @@ impl WalkData {
             if window.steps >= o.window_steps {
                 self.finish_strike(o)?;
             }
+        }
+        Ok(())
+    }
+
+    /// A struck foot that lands again after a step without load (`sim::second`): the landing
+    /// is stepped again at the strike settings in a fork of the world before the walk's step
+    /// ([`landing_at_strike_settings`]; the walk itself is not changed) and analysed there like
+    /// a strike, its record written to `second_impacts.jsonl`. A watch ends after its longest
+    /// delay or when its leg leaves stance.
+    fn watch_contacts(&mut self, o: &WalkOptions) -> Result<()> {
+        for (leg, side) in SIDES.into_iter().enumerate() {
+            let Some(watch) = self.watches[leg].as_mut() else {
+                continue;
+            };
+            if watch.expired(self.world.time_s()) || self.controller.mode(leg) != LegMode::Stance {
+                self.watches[leg] = None;
+                continue;
+            }
+            let Some(impact) = watch.step(self.state.legs[leg].touchdown) else {
+                continue;
+            };
+            let first = watch.first_index;
+            let u = &mut self.unanalysed;
+            let Some(before) = self.before.as_ref() else {
+                u.no_fork += 1;
+                continue;
+            };
+            let step_s = self.world.last_step_s();
+            let Some((pre, fork, mut world)) = landing_at_strike_settings(before, leg, step_s, o)
+            else {
+                u.not_landed += 1;
+                continue;
+            };
+            if is_flutter(pre.heel_velocity.y) {
+                let heel = world.contact_impulse(side, FootPoint::Heel).on_body.norm();
+                u.flutters += 1;
+                u.flutter_heel_impulse_max_n_s = u.flutter_heel_impulse_max_n_s.max(heel);
+                continue;
+            }
+            if step_s > 1.5 * o.step.dt_s {
+                u.restepped += 1;
+            }
+            let mut window = ImpactWindow::open(first, &pre, &world, Some(&fork), o.window_steps)
+                .later(impact, first);
+            while window.steps < o.window_steps {
+                StepKind::Regular.take(&mut world);
+                window.add_step(&world);
+            }
+            let mut record = window.close(&world, o);
+            record.walk_step_s = Some(step_s);
+            if let Some(watch) = self.watches[leg].as_mut() {
+                watch.count();
+            }
+            if let Some(file) = self.second_file.as_mut() {
+                file.write(&record)?;
+            }
+            self.second_impacts.push(record);
         }
         Ok(())
     }
@@ -395,8 +554,12 @@ impl WalkData {
                     front: pre[strike.leg].front,
                 });
             }
+            let index = self.strikes.len();
+            if self.detect_later {
+                self.watches[strike.leg] = Some(ContactWatch::new(index, pre[strike.leg].time_s));
+            }
             let window = ImpactWindow::open(
-                self.strikes.len(),
+                index,
                 &pre[strike.leg],
                 &self.world,
                 self.before.as_ref(),
@@ -576,26 +739,7 @@ impl WalkData {
     /// The state before the coming step with each leg as the striking one (segment momenta only
     /// with a foot near the surface: no strike can follow otherwise).
     fn pre_impact(&self) -> [PreImpact; 2] {
-        let world = &self.world;
-        let momenta = if self.near {
-            segment_momenta(world)
-        } else {
-            [Vector2::zeros(); 7]
-        };
-        SIDES.map(|front| {
-            let support = front.other();
-            PreImpact {
-                time_s: world.time_s(),
-                front,
-                posture: posture_of(world, front),
-                heel_velocity: foot_point_velocity(world, front, FootPoint::Heel),
-                segment_momentum: momenta,
-                support_heel_loaded: world.contact_impulse(support, FootPoint::Heel).normal > 0.0,
-                support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
-                // The surface is the line y = 0.
-                heel_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Heel).y,
-            }
-        })
+        pre_impact_of(&self.world, self.near)
     }
 
     /// After every engine step: the right foot's vertical force sample, the torque and
@@ -667,21 +811,29 @@ fn trace_line(
 /// Runs a walk; writes `strikes.jsonl` (as strikes complete) and `run.json` into `out` when
 /// given.
 pub fn walk(o: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
-    run(o, out, false).map(|(outcome, _)| outcome)
+    run(o, out, false, true).map(|(outcome, _)| outcome)
+}
+
+/// Runs a walk as [`walk`] without watching for later contacts (`sim::second`): the walk as it
+/// was before they were detected, for comparison.
+pub fn walk_first_impacts_only(o: &WalkOptions, out: Option<&Path>) -> Result<WalkOutcome> {
+    run(o, out, false, false).map(|(outcome, _)| outcome)
 }
 
 /// Runs a walk as [`walk`] (no files) and keeps, for every strike, the world before its impact
 /// step: the impulsive part can be measured again from it over any window.
 pub fn walk_forks(o: &WalkOptions) -> Result<(WalkOutcome, Vec<StrikeFork>)> {
-    run(o, None, true)
+    run(o, None, true, true)
 }
 
 fn run(
     o: &WalkOptions,
     out: Option<&Path>,
     keep_forks: bool,
+    detect_later: bool,
 ) -> Result<(WalkOutcome, Vec<StrikeFork>)> {
     let mut d = WalkData::new(o, out)?;
+    d.detect_later = detect_later;
     if keep_forks {
         d.forks = Some(Vec::new());
     }
@@ -689,6 +841,7 @@ fn run(
     while d.world.time_s() < o.duration_s - 0.5 * d.dt {
         d.sense();
         d.close_window(o)?;
+        d.watch_contacts(o)?;
         d.accept_strike(o)?;
         d.record();
         if d.fell() {
@@ -715,6 +868,7 @@ fn run(
     let outcome = WalkOutcome {
         summary,
         strikes: d.strikes,
+        second_impacts: d.second_impacts,
         limit_excursion_rad: d.limit_excursion,
     };
     Ok((outcome, d.forks.unwrap_or_default()))
