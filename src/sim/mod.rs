@@ -9,6 +9,7 @@ pub mod setup;
 pub mod state;
 pub mod strike;
 pub mod summary;
+pub mod support;
 pub mod walk;
 pub mod window;
 

@@ -5,9 +5,11 @@ use crate::impulse::{ImpactSystem, JOINTS, Law, Regime, evaluate_law, measure::s
 use crate::log::ImpactLaws;
 use crate::model::Model;
 use crate::posture::{Posture, PostureAngle, Side};
+use super::support::{LawModes, SupportState, WalkingLaws};
 use crate::scenario::Surface;
 use nalgebra::Vector2;
-use serde::Serialize;
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
 use std::collections::BTreeMap;
 
 /// A strike agrees with the closed form when its engine heel impulse is within this fraction of
@@ -38,6 +40,9 @@ pub struct PreImpact {
     pub support_ball_loaded: bool,
     /// Height of the striking heel's contact sphere above the surface, m.
     pub heel_gap_m: f64,
+    /// What the `unilateral` law needs of the engine's state (None under the same condition as
+    /// the zero momenta: no strike can follow).
+    pub support: Option<SupportState>,
 }
 
 /// One law's prediction at a strike.
@@ -53,6 +58,35 @@ pub struct LawRecord {
     /// Internal impulse magnitude per joint (`JOINTS` names), N·s.
     #[serde(rename = "internal_magnitude_n_s")]
     pub internal: BTreeMap<String, f64>,
+}
+
+/// The laws of a strike record by name; a law that failed at the strike is `null` in the file
+/// (its reason in the record's `law_failures`).
+#[derive(Debug, Clone, Default)]
+pub struct Laws {
+    pub resolved: BTreeMap<String, LawRecord>,
+    /// Names of the laws that failed.
+    pub failed: Vec<String>,
+}
+
+impl std::ops::Deref for Laws {
+    type Target = BTreeMap<String, LawRecord>;
+    fn deref(&self) -> &Self::Target {
+        &self.resolved
+    }
+}
+
+impl Serialize for Laws {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.resolved.len() + self.failed.len()))?;
+        for (name, law) in &self.resolved {
+            map.serialize_entry(name, law)?;
+        }
+        for name in &self.failed {
+            map.serialize_entry(name, &Option::<LawRecord>::None)?;
+        }
+        map.end()
+    }
 }
 
 /// Which points of the striking foot carried load in the first step of a strike. The closed
@@ -111,8 +145,11 @@ pub struct StrikeRecord {
     /// Height of the striking heel's contact sphere above the surface before the impact step, m:
     /// where in the step the engine's contact begins (the closed form's impact is instantaneous).
     pub heel_gap_m: f64,
-    /// Closed form, by law.
-    pub laws: BTreeMap<String, LawRecord>,
+    /// Closed form, by law: the pinned laws of the run and the walking laws `unilateral` and
+    /// `unilateral_rigid` (`sim::support`), `null` where one failed.
+    pub laws: Laws,
+    /// Why a law is `null` in `laws`, by name.
+    pub law_failures: BTreeMap<String, String>,
     /// Which points of the striking foot carried load in the first step.
     pub first_contact: FirstContact,
     /// Whether the engine's impulses below are the impulsive part measured in forks (strike −
@@ -168,6 +205,19 @@ pub struct StrikeRecord {
     pub closed_form: ImpactLaws,
     /// Impulse measure of the whole stack (eq 25).
     pub impulse_measure: f64,
+    /// |engine − `unilateral`| / |`unilateral`| of the heel impulse vector, a fraction (NaN,
+    /// `null`, where the law failed).
+    #[serde(rename = "heel_error_unilateral_fraction")]
+    pub unilateral_error: f64,
+    /// The same of the internal impulse vector per site (empty where the law failed).
+    #[serde(rename = "internal_error_unilateral_fraction")]
+    pub unilateral_internal_error: BTreeMap<String, f64>,
+    /// The walking laws' contact modes, limits and standing impulses, by law.
+    pub unilateral_modes: BTreeMap<String, LawModes>,
+    /// The walking laws' heel and internal impulse vectors (`JOINTS` order), N·s, by law (for
+    /// the `/impacts` log and the summaries).
+    #[serde(skip)]
+    pub walking_vectors: BTreeMap<String, (Vector2<f64>, [Vector2<f64>; 7])>,
 }
 
 /// What the closed form needs of a strike.
@@ -279,6 +329,7 @@ impl StrikeRecord {
         surface: Surface,
         closed: ClosedForm,
         engine: EngineImpact,
+        walking: Option<WalkingLaws>,
     ) -> StrikeRecord {
         let mut posture = pre.posture;
         let posture_deg = PostureAngle::ALL
@@ -309,6 +360,33 @@ impl StrikeRecord {
         let (law_error_raw, internal_error_raw) =
             errors(engine.heel_impulse_raw, &engine.internal_raw);
         let pair = |v: Vector2<f64>| [v.x, v.y];
+        let mut laws = Laws {
+            resolved: closed.laws,
+            failed: Vec::new(),
+        };
+        let (mut law_failures, mut unilateral_modes, mut walking_vectors) =
+            (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
+        for (name, result) in walking.iter().flat_map(|w| &w.laws) {
+            match result {
+                Ok(law) => {
+                    laws.resolved.insert(name.to_string(), law.record.clone());
+                    unilateral_modes.insert(name.to_string(), law.modes.clone());
+                    walking_vectors.insert(name.to_string(), (law.heel, law.internal));
+                }
+                Err(reason) => {
+                    laws.failed.push(name.to_string());
+                    law_failures.insert(name.to_string(), reason.clone());
+                }
+            }
+        }
+        let (unilateral_error, unilateral_internal_error) =
+            match walking_vectors.get(super::support::UNILATERAL) {
+                Some((h, internal)) => (
+                    (heel - h).norm() / h.norm(),
+                    by_site(&|k| (engine.internal[k] - internal[k]).norm() / internal[k].norm()),
+                ),
+                None => (f64::NAN, BTreeMap::new()),
+            };
         StrikeRecord {
             index,
             time_s: pre.time_s,
@@ -319,7 +397,8 @@ impl StrikeRecord {
             support_heel_loaded: pre.support_heel_loaded,
             support_ball_loaded: pre.support_ball_loaded,
             heel_gap_m: pre.heel_gap_m,
-            laws: closed.laws,
+            laws,
+            law_failures,
             first_contact: engine.first_contact,
             engine_clean: engine.clean,
             engine_heel_impulse: pair(heel),
@@ -337,6 +416,10 @@ impl StrikeRecord {
             engine_internal_vectors: engine.internal,
             closed_form: closed.all,
             impulse_measure: closed.impulse_measure,
+            unilateral_error,
+            unilateral_internal_error,
+            unilateral_modes,
+            walking_vectors,
         }
     }
 }

@@ -15,6 +15,7 @@ use super::state::{
     segment_momenta,
 };
 use super::strike::{PreImpact, StrikeRecord};
+use super::support::SupportState;
 use super::window::{ImpactWindow, StepKind, StrikeFork};
 use crate::crosscheck::initial::min_energy_world_velocity;
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SurfaceSpec, World};
@@ -594,6 +595,9 @@ impl WalkData {
                 support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
                 // The surface is the line y = 0.
                 heel_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Heel).y,
+                support: self
+                    .near
+                    .then(|| SupportState::read(world, front, &posture_of(world, front))),
             }
         })
     }

@@ -4,6 +4,7 @@
 
 use super::state::segment_momenta;
 use super::strike::{ClosedForm, EngineImpact, FirstContact, PreImpact, StrikeRecord};
+use super::support::WalkingLaws;
 use super::walk::WalkOptions;
 use crate::crosscheck::roles::internal_impulses;
 use crate::engine::{FootPoint, SegmentId, World};
@@ -242,6 +243,11 @@ impl ImpactWindow {
             window_steps: self.steps,
             impact_step_s: self.impact_step_s,
         };
-        StrikeRecord::new(self.index, pre, o.surface, closed, engine)
+        let window_s = clean.map_or(elapsed, |c| c.window_s);
+        let walking = pre.support.as_ref().map(|s| {
+            let mu_e = (o.friction, o.restitution);
+            WalkingLaws::at(&o.model, s, o.surface, mu_e, self.impact_step_s, window_s)
+        });
+        StrikeRecord::new(self.index, pre, o.surface, closed, engine, walking)
     }
 }
