@@ -7,8 +7,9 @@ use super::strike::LawRecord;
 use crate::engine::{FootPoint, SegmentId, World};
 use crate::error::Result;
 use crate::impulse::unilateral::{
-    Contact, ContactMode, FloatingJoint, FloatingState, Limit, LimitMode, Options, Stop,
-    Unilateral,
+    Contact, ContactMode, FloatingBody, FloatingJoint, FloatingState, Limit, LimitMode, Options,
+    Stop, Unilateral,
+    constraint::{RowVector, Rows},
     body::{BELT_X, Coordinates, TRUNK_ANGLE, TRUNK_X, TRUNK_Y},
     unilateral,
 };
@@ -17,7 +18,7 @@ use crate::model::Model;
 use crate::posture::{Posture, Side};
 use crate::scenario::Surface;
 use crate::tree::rotation;
-use nalgebra::Vector2;
+use nalgebra::{DMatrix, DVector, Vector2};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -279,9 +280,9 @@ impl LawInput {
         }
     }
 
-    /// The `unilateral` law of this input at `s`.
-    pub fn evaluate(&self, model: &Model, s: &SupportState) -> Result<Unilateral> {
-        unilateral(model, &s.state, &self.contacts, &self.limits, &self.options)
+    /// The `unilateral` law of this input at `state`.
+    pub fn evaluate(&self, model: &Model, state: &FloatingState) -> Result<Unilateral> {
+        unilateral(model, state, &self.contacts, &self.limits, &self.options)
     }
 }
 
@@ -351,10 +352,17 @@ pub struct LawModes {
     /// Each contact's velocity relative to the surface before the impact [x, y], m/s.
     #[serde(rename = "velocity_before_m_per_s")]
     pub velocity_before: BTreeMap<&'static str, [f64; 2]>,
+    /// The support contacts' impulse of the impact (strike − reference) [x, y], N·s.
+    #[serde(rename = "support_impulse_n_s")]
+    pub support_impulse: [f64; 2],
     /// The support contacts' impulse in the reference (the law without the striking foot's
     /// contacts) [x, y], N·s: what the law's support does without an impact.
     #[serde(rename = "reference_support_n_s")]
     pub reference_support: [f64; 2],
+    /// The engine's support points' velocity before the impact [x, y], m/s, taken out of the
+    /// law's state (`without_support_creep`).
+    #[serde(rename = "support_creep_m_per_s")]
+    pub support_creep: BTreeMap<&'static str, [f64; 2]>,
     /// What the support foot did.
     pub support: SupportOutcome,
 }
@@ -457,7 +465,9 @@ impl WalkingLaw {
                 limits,
                 standing,
                 velocity_before,
+                support_impulse: [internal[0].x, internal[0].y],
                 reference_support: [reference_support.x, reference_support.y],
+                support_creep: BTreeMap::new(),
                 support: support_outcome(&support),
             },
         }
@@ -486,27 +496,36 @@ pub struct WalkingLaws {
 }
 
 impl WalkingLaws {
-    /// Both laws at `s` on `surface` with the heel's (μ, e), an impact step of `impact_step_s`
-    /// and the clean measurement's window of `window_s` (the standing impulses' duration).
+    /// Both laws at `s` on `surface` with the heel's (μ, e), the impact step's length and the
+    /// clean measurement's window (`steps_s`: s, s; the window is the standing impulses'
+    /// duration), and the inertial belt's drive impulse over the window, strike − reference
+    /// (`belt_drive`, N·s along x; given to the law as an impulse on the belt with the impact).
     pub fn at(
         model: &Model,
         s: &SupportState,
         surface: Surface,
         mu_e: (f64, f64),
-        impact_step_s: f64,
-        window_s: f64,
+        (impact_step_s, window_s): (f64, f64),
+        belt_drive: f64,
     ) -> WalkingLaws {
         let law = |window: Option<f64>| {
             let input = LawInput::new(s, surface, mu_e, impact_step_s, window);
-            let strike = input.evaluate(model, s).map_err(|e| e.to_string())?;
+            let (state, creep) = without_support_creep(model, s, &input)?;
+            let mut struck = state;
+            if let Surface::BeltInertial { mass_kg } = surface {
+                struck.velocity[BELT_X] += belt_drive / mass_kg;
+            }
+            let strike = input.evaluate(model, &struck).map_err(|e| e.to_string())?;
             let reference = input.reference();
             let reference = match reference.contacts.is_empty() && reference.limits.is_empty() {
                 true => None,
-                false => Some(reference.evaluate(model, s).map_err(|e| {
+                false => Some(reference.evaluate(model, &state).map_err(|e| {
                     format!("reference (without the striking foot's contacts): {e}")
                 })?),
             };
-            Ok(WalkingLaw::of(&input, &strike, reference.as_ref()))
+            let mut law = WalkingLaw::of(&input, &strike, reference.as_ref());
+            law.modes.support_creep = creep;
+            Ok(law)
         };
         WalkingLaws {
             laws: [
@@ -523,4 +542,52 @@ impl WalkingLaws {
             .find(|(n, _)| *n == name)
             .and_then(|(_, r)| r.as_ref().ok())
     }
+}
+
+/// The engine's state with its support points' pre-impact motion taken out, and that motion
+/// per support point ([x, y] relative to the surface, m/s). The engine's loaded support point
+/// creeps backwards at 10–20 mm/s before a strike with its friction well inside the cone (not
+/// a Coulomb slip, which would sit on the cone), and it goes on creeping in the reference fork:
+/// the impact does not stop it. A Coulomb contact in the law would stop it, and spend friction
+/// on it. So the law starts from the state nearest the engine's in kinetic energy with the
+/// support points at rest: q̇ + M⁻¹ Jₛᵀ λ, Wₛ λ = −vₛ (Jₛ the loaded support points' rows).
+fn without_support_creep(
+    model: &Model,
+    s: &SupportState,
+    input: &LawInput,
+) -> std::result::Result<(FloatingState, BTreeMap<&'static str, [f64; 2]>), String> {
+    let support: Vec<(ContactName, Contact)> = input
+        .names
+        .iter()
+        .zip(&input.contacts)
+        .filter(|(n, _)| matches!(n, ContactName::SupportHeel | ContactName::SupportBall))
+        .map(|(n, c)| (*n, *c))
+        .collect();
+    let mut state = s.state;
+    if support.is_empty() {
+        return Ok((state, BTreeMap::new()));
+    }
+    let contacts: Vec<Contact> = support.iter().map(|(_, c)| *c).collect();
+    let body = FloatingBody::new(model, &s.state, input.options.surface).map_err(|e| e.to_string())?;
+    let rows = Rows::new(&body, &contacts, &[]);
+    let mut qd = s.state.velocity;
+    if input.options.surface == Surface::BeltKinematic {
+        qd[TRUNK_X] -= input.options.belt_speed_m_per_s;
+    }
+    let v = rows.velocity(&qd);
+    let n = rows.used();
+    let w = DMatrix::from_fn(n, n, |i, j| rows.delassus[(i, j)]);
+    let lambda = w
+        .lu()
+        .solve(&DVector::from_fn(n, |i, _| -v[i]))
+        .ok_or("the support points' rows are singular")?;
+    let mut impulse = RowVector::zeros();
+    impulse.rows_mut(0, n).copy_from(&lambda);
+    state.velocity += rows.jump(&impulse);
+    let creep = support
+        .iter()
+        .enumerate()
+        .map(|(c, (name, _))| (name.name(), [v[2 * c + 1], v[2 * c]]))
+        .collect();
+    Ok((state, creep))
 }

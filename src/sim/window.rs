@@ -69,6 +69,9 @@ pub struct CleanImpulse {
     pub internal: [Vector2<f64>; 7],
     /// Length of the window the pair was stepped over, s.
     pub window_s: f64,
+    /// The inertial belt's drive impulse on the belt over the window, strike − reference, N·s
+    /// along x (0 elsewhere): the drive's response to the impact's change of belt speed.
+    pub belt_drive: f64,
 }
 
 /// The sums of one world of the pair over the window.
@@ -77,6 +80,7 @@ struct PairSide {
     heel: Vector2<f64>,
     front_foot: Vector2<f64>,
     support: Vector2<f64>,
+    drive: f64,
 }
 
 impl PairSide {
@@ -85,6 +89,7 @@ impl PairSide {
         self.heel += self.world.contact_impulse(front, FootPoint::Heel).on_body;
         self.front_foot += foot_impulse(&self.world, front);
         self.support += foot_impulse(&self.world, front.other());
+        self.drive += self.world.last_drive_impulse();
     }
 }
 
@@ -107,6 +112,7 @@ pub fn clean_impulse_steps(
         heel: Vector2::zeros(),
         front_foot: Vector2::zeros(),
         support: Vector2::zeros(),
+        drive: 0.0,
     };
     let mut strike = side(before.fork());
     let mut reference = side(before.fork());
@@ -131,6 +137,7 @@ pub fn clean_impulse_steps(
             support: strike.support - reference.support,
             internal: internal_impulses(&change, front, front_foot),
             window_s: strike.world.time_s() - start_s,
+            belt_drive: strike.drive - reference.drive,
         });
     }
     out
@@ -246,7 +253,8 @@ impl ImpactWindow {
         let window_s = clean.map_or(elapsed, |c| c.window_s);
         let walking = pre.support.as_ref().map(|s| {
             let mu_e = (o.friction, o.restitution);
-            WalkingLaws::at(&o.model, s, o.surface, mu_e, self.impact_step_s, window_s)
+            let drive = clean.map_or(0.0, |c| c.belt_drive);
+            WalkingLaws::at(&o.model, s, o.surface, mu_e, (self.impact_step_s, window_s), drive)
         });
         StrikeRecord::new(self.index, pre, o.surface, closed, engine, walking)
     }
