@@ -8,9 +8,13 @@ use crate::engine::{SegmentId, World};
 use crate::impulse::JOINTS;
 use crate::posture::{PostureAngle, Side};
 use crate::realism::{Agreement, GrfShape, Reference, agreement, grf_shape, normalise};
+use super::support::{SupportOutcome, UNILATERAL, UNILATERAL_RIGID};
+use crate::impulse::Law;
 use crate::scenario::Surface;
+use nalgebra::Vector2;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::fmt::Write;
 
 /// Largest |joint torque| per joint kind over a run, N·m.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -125,6 +129,9 @@ pub struct RunSummary {
     /// strike, in body weights.
     pub vertical_grf: Option<GrfShape>,
     pub settings: RunSettings,
+    /// The settled heel strikes against the pinned `engine` law and the walking laws
+    /// `unilateral` and `unilateral_rigid`, every site.
+    pub settled_cross_check: SettledCrossCheck,
 }
 
 /// The settings echoed into `run.json`.
@@ -192,6 +199,7 @@ impl RunSummary {
             realism: realism(&d.reference, &d.samples, &right),
             vertical_grf: grf_shape(&d.right_grf, &right, &all, weight),
             settings: RunSettings::of(d, o),
+            settled_cross_check: SettledCrossCheck::of(strikes),
         }
     }
 }
@@ -425,6 +433,57 @@ fn internal_report(s: &RunSummary) -> String {
     out
 }
 
+/// The report's lines on the settled strikes against each law: the heel within 2 % and every
+/// site within 5 % (share of strikes, median error), and what the support did.
+fn settled_cross_check_report(c: &SettledCrossCheck) -> String {
+    let mut out = String::new();
+    if c.strikes == 0 {
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "  settled heel strikes against each law: within 5 % (median error) per site"
+    );
+    for (name, a) in &c.laws {
+        let sites: Vec<String> = JOINTS
+            .iter()
+            .map(|&j| {
+                let within = a.internal_within_5_percent_fraction.get(j).copied();
+                let median = a.internal_error_median_fraction.get(j).copied();
+                // A law whose impulse at a site vanishes (a lifted support) has no relative error.
+                let median = match median.unwrap_or(f64::NAN) {
+                    m if m > 10.0 => "> 1000 %".to_string(),
+                    m => format!("{:.1} %", 100.0 * m),
+                };
+                format!("{j} {:.0} % ({median})", 100.0 * within.unwrap_or(f64::NAN))
+            })
+            .collect();
+        let failed = if a.failed > 0 {
+            format!(", {} failed", a.failed)
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            out,
+            "    {name} ({} strikes{failed}): heel within 2 % {:.0} % ({:.2} %); {}",
+            a.strikes,
+            100.0 * a.heel_within_2_percent_fraction,
+            100.0 * a.heel_error_median_fraction,
+            sites.join(", ")
+        );
+        if a.support.values().any(|&n| n > 0) {
+            let support: Vec<String> = a
+                .support
+                .iter()
+                .filter(|(_, n)| **n > 0)
+                .map(|(k, n)| format!("{k} {n}"))
+                .collect();
+            let _ = writeln!(out, "      support foot: {}", support.join(", "));
+        }
+    }
+    out
+}
+
 /// The heel strikes' finite relative errors at site `site`, sorted.
 fn site_errors(strikes: &[StrikeRecord], site: &str) -> Vec<f64> {
     let mut e: Vec<f64> = strikes
@@ -520,6 +579,7 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         s.strikes_within_2_percent
     );
     out += &internal_report(s);
+    out += &settled_cross_check_report(&s.settled_cross_check);
     let mut causes: BTreeMap<&str, usize> = Default::default();
     for d in &s.strikes_outside_2_percent {
         *causes.entry(d.cause).or_default() += 1;
@@ -578,6 +638,183 @@ fn settled_report(s: &Settled) -> String {
         out += &line("left", &s.left);
     } else {
         out += &line("both legs", &s.both);
+    }
+    out
+}
+
+/// The settled heel strikes of a walk against one law.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LawAgreement {
+    /// Settled heel strikes at which the law resolved.
+    pub strikes: usize,
+    /// Settled heel strikes at which it failed (no mode fits; `law_failures` in the records).
+    pub failed: usize,
+    /// Share of the strikes whose engine heel impulse is within 2 % of the law's.
+    pub heel_within_2_percent_fraction: f64,
+    /// Median |engine − law| / |law| of the heel impulse, a fraction.
+    pub heel_error_median_fraction: f64,
+    /// Per site, the share of the strikes whose engine internal impulse is within 5 % of the
+    /// law's, and the median relative error.
+    pub internal_within_5_percent_fraction: BTreeMap<String, f64>,
+    pub internal_error_median_fraction: BTreeMap<String, f64>,
+    /// The law's own medians: the heel impulse magnitude (`front_heel`) and every site's, N·s.
+    pub impulse_median_n_s: BTreeMap<String, f64>,
+    /// How often the support foot was held, slid, partly lifted or lifted (walking laws only).
+    pub support: BTreeMap<String, usize>,
+}
+
+/// `run.json`'s `settled_cross_check`: the settled heel strikes (the start-up rule of
+/// [`StartUp::DEFAULT`]) against the pinned `engine` law and the walking laws, and the engine's
+/// own medians.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SettledCrossCheck {
+    /// Settled heel strikes.
+    pub strikes: usize,
+    /// The engine's clean impulses' medians: the heel's magnitude (`front_heel`) and every
+    /// site's, N·s.
+    pub engine_impulse_median_n_s: BTreeMap<String, f64>,
+    /// By law name.
+    pub laws: BTreeMap<String, LawAgreement>,
+}
+
+/// One settled strike's impulses under a law: heel and `JOINTS` vectors, N·s.
+type LawVectors = (Vector2<f64>, [Vector2<f64>; 7]);
+
+/// The engine law's vectors of a record, from its record (magnitudes and the internal vectors
+/// are not kept for it: its errors are).
+fn law_vectors(s: &StrikeRecord, law: &str) -> Option<LawVectors> {
+    s.walking_vectors.get(law).copied()
+}
+
+impl SettledCrossCheck {
+    /// The block of `strikes`.
+    pub fn of(strikes: &[StrikeRecord]) -> SettledCrossCheck {
+        let settled: Vec<&StrikeRecord> = strikes
+            .iter()
+            .filter(|s| s.first_contact.is_heel_strike())
+            .filter(|s| StartUp::DEFAULT.is_settled(s.index, s.time_s))
+            .collect();
+        let engine_medians = site_medians(&settled, &|s| {
+            let h = Vector2::from(s.engine_heel_impulse);
+            Some(std::array::from_fn(|k| {
+                if k == 0 { h.norm() } else { s.engine_internal_vectors[k - 1].norm() }
+            }))
+        });
+        let mut laws = BTreeMap::new();
+        laws.insert(Law::Engine.name().to_string(), engine_agreement(&settled));
+        for name in [UNILATERAL, UNILATERAL_RIGID] {
+            laws.insert(name.to_string(), walking_agreement(&settled, name));
+        }
+        SettledCrossCheck {
+            strikes: settled.len(),
+            engine_impulse_median_n_s: engine_medians,
+            laws,
+        }
+    }
+}
+
+/// Medians of `front_heel` and every site of `values` (heel first, then `JOINTS`) over the
+/// strikes where it is Some.
+fn site_medians(
+    strikes: &[&StrikeRecord],
+    values: &dyn Fn(&StrikeRecord) -> Option<[f64; 8]>,
+) -> BTreeMap<String, f64> {
+    let all: Vec<[f64; 8]> = strikes.iter().filter_map(|s| values(s)).collect();
+    if all.is_empty() {
+        return BTreeMap::new();
+    }
+    std::iter::once("front_heel")
+        .chain(JOINTS.iter().copied())
+        .enumerate()
+        .map(|(k, name)| (name.to_string(), median(all.iter().map(|v| v[k]).collect())))
+        .collect()
+}
+
+/// The agreement from each strike's heel error and per-site errors (None: the law failed).
+fn law_agreement(
+    strikes: &[&StrikeRecord],
+    errors: &dyn Fn(&StrikeRecord) -> Option<(f64, [f64; 7])>,
+    impulses: &dyn Fn(&StrikeRecord) -> Option<[f64; 8]>,
+) -> LawAgreement {
+    let e: Vec<(f64, [f64; 7])> = strikes.iter().filter_map(|s| errors(s)).collect();
+    let n = e.len();
+    let share = |within: usize| if n == 0 { f64::NAN } else { within as f64 / n as f64 };
+    let per_site = |f: &dyn Fn(&[f64]) -> f64| -> BTreeMap<String, f64> {
+        JOINTS
+            .iter()
+            .enumerate()
+            .map(|(k, j)| {
+                let v: Vec<f64> = e.iter().map(|x| x.1[k]).collect();
+                (j.to_string(), f(&v))
+            })
+            .collect()
+    };
+    LawAgreement {
+        strikes: n,
+        failed: strikes.len() - n,
+        heel_within_2_percent_fraction: share(
+            e.iter().filter(|x| x.0 <= AGREEMENT_TOLERANCE).count(),
+        ),
+        heel_error_median_fraction: median(e.iter().map(|x| x.0).collect()),
+        internal_within_5_percent_fraction: per_site(&|v| {
+            share(v.iter().filter(|&&x| x <= SITE_AGREEMENT_TOLERANCE).count())
+        }),
+        internal_error_median_fraction: per_site(&|v| median(v.to_vec())),
+        impulse_median_n_s: site_medians(strikes, impulses),
+        support: BTreeMap::new(),
+    }
+}
+
+/// Against the pinned `engine` law, from the records' errors.
+fn engine_agreement(strikes: &[&StrikeRecord]) -> LawAgreement {
+    let law = Law::Engine.name();
+    law_agreement(
+        strikes,
+        &|s| {
+            let e = &s.engine_internal_error;
+            (s.laws.contains_key(law) && !s.engine_law_error.is_nan()).then(|| {
+                let site = |k: usize| e.get(JOINTS[k]).copied().unwrap_or(f64::NAN);
+                (s.engine_law_error, std::array::from_fn(site))
+            })
+        },
+        &|s| {
+            s.laws.get(law).map(|r| {
+                std::array::from_fn(|k| match k {
+                    0 => r.magnitude,
+                    _ => r.internal.get(JOINTS[k - 1]).copied().unwrap_or(f64::NAN),
+                })
+            })
+        },
+    )
+}
+
+/// Against a walking law, from its vectors.
+fn walking_agreement(strikes: &[&StrikeRecord], name: &str) -> LawAgreement {
+    let rel = |a: Vector2<f64>, b: Vector2<f64>| (a - b).norm() / b.norm();
+    let mut out = law_agreement(
+        strikes,
+        &|s| {
+            let (h, internal) = law_vectors(s, name)?;
+            let heel = Vector2::from(s.engine_heel_impulse);
+            Some((
+                rel(heel, h),
+                std::array::from_fn(|k| rel(s.engine_internal_vectors[k], internal[k])),
+            ))
+        },
+        &|s| {
+            let (h, internal) = law_vectors(s, name)?;
+            Some(std::array::from_fn(|k| match k {
+                0 => h.norm(),
+                _ => internal[k - 1].norm(),
+            }))
+        },
+    );
+    for outcome in SupportOutcome::ALL {
+        let count = strikes
+            .iter()
+            .filter(|s| s.unilateral_modes.get(name).is_some_and(|m| m.support == outcome))
+            .count();
+        out.support.insert(outcome.name().to_string(), count);
     }
     out
 }
