@@ -19,7 +19,13 @@
 //!   Delassus matrix, the inelastic modes, the restitution pass (and settle stage), the outputs.
 //!   `pinned`: heel and a pinned support ball (the `engine` law's case); `heel_ball`: heel and a
 //!   unilateral support ball (which lifts); `walking`: heel, support ball and support heel, and
-//!   the support knee on its hyperextension stop.
+//!   the support knee on its hyperextension stop;
+//! - `unilateral_walk/<law>`: both walking laws as a walk's strike takes them
+//!   (`sim::support::WalkingLaws::at`, per law: the input, the support's creep taken out, the
+//!   strike and the reference without the striking foot, the records), from the last strike of
+//!   an 8 s ground walk at 1.2 m/s (heel and support ball with its standing impulse); and
+//!   `unilateral_walk/unilateral` and `unilateral_walk/unilateral_rigid`: the law alone on that
+//!   strike's input (state → every output).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use heelstrike::impulse::internal::newton_euler_internal;
@@ -28,7 +34,11 @@ use heelstrike::impulse::unilateral::{
     Contact, FloatingJoint, FloatingState, Limit, Options, Stop, unilateral,
 };
 use heelstrike::impulse::{FastSystem, ImpactSystem, Law, Role, analyse, evaluate_law};
-use heelstrike::scenario::Scenario;
+use heelstrike::scenario::{Scenario, Surface};
+use heelstrike::sim::setup::{WalkArgs, walk_options};
+use heelstrike::sim::state::posture_of;
+use heelstrike::sim::support::{LawInput, SupportState, WalkingLaws};
+use heelstrike::sim::walk::walk_forks;
 use std::hint::black_box;
 use std::path::Path;
 
@@ -90,9 +100,55 @@ fn unilateral_cases(c: &mut Criterion, s: &Scenario) {
     group.finish();
 }
 
+/// The state before a settled strike of an 8 s ground walk at 1.2 m/s, and the walk's options.
+fn walk_strike() -> (heelstrike::sim::WalkOptions, SupportState) {
+    let mut args = WalkArgs::new(
+        Path::new("gaits/walk.toml"),
+        Path::new("models/so2008.toml"),
+        Surface::Ground,
+        8.0,
+    );
+    args.speed_m_per_s = Some(1.2);
+    let o = walk_options(&args).expect("options");
+    let (_, forks) = walk_forks(&o).expect("walks");
+    let f = forks.last().expect("strikes");
+    let posture = posture_of(&f.before, f.front);
+    (o, SupportState::read(&f.before, f.front, &posture))
+}
+
+fn walking_laws(c: &mut Criterion) {
+    let (o, state) = walk_strike();
+    let mu_e = (o.friction, o.restitution);
+    let mut group = c.benchmark_group("unilateral_walk");
+    group.bench_function("both_laws", |b| {
+        b.iter(|| {
+            WalkingLaws::at(
+                &o.model,
+                black_box(&state),
+                o.surface,
+                mu_e,
+                (1e-4, 6e-4),
+                0.0,
+            )
+        })
+    });
+    for (name, window) in [("unilateral", Some(6e-4)), ("unilateral_rigid", None)] {
+        let input = LawInput::new(&state, o.surface, mu_e, 1e-4, window);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                input
+                    .evaluate(&o.model, black_box(&state.state))
+                    .expect("resolves")
+            })
+        });
+    }
+    group.finish();
+}
+
 fn benches(c: &mut Criterion) {
     let s = scenario();
     unilateral_cases(c, &s);
+    walking_laws(c);
     let v = s.relative_heel_velocity();
     let (e, mu) = (s.restitution, s.friction);
 

@@ -62,7 +62,8 @@ fn every_recorded_strike_is_complete() {
         let lines = std::fs::read_to_string(dir.join("strikes.jsonl")).unwrap();
         assert_eq!(lines.lines().count(), outcome.strikes.len());
         for s in &outcome.strikes {
-            assert_eq!(s.laws.len(), Law::ALL.len());
+            // The run's pinned laws and the two walking laws (`unilateral`, `unilateral_rigid`).
+            assert_eq!(s.laws.len(), Law::ALL.len() + 2);
             for (law, r) in &s.laws {
                 assert!(r.magnitude.is_finite() && r.magnitude > 0.0, "{law}");
                 for j in JOINTS {

@@ -95,7 +95,14 @@ fn the_floating_state_is_the_engines() {
                 let engine = Vector2::new(engine[0], engine[1]) - v_surface;
                 let world_point = body.point(role, local);
                 let ours = body.point_jacobian(role, world_point) * state.state.velocity
-                    - Vector2::new(if belt != 0.0 { state.state.velocity[0] } else { 0.0 }, 0.0)
+                    - Vector2::new(
+                        if belt != 0.0 {
+                            state.state.velocity[0]
+                        } else {
+                            0.0
+                        },
+                        0.0,
+                    )
                     - Vector2::new(state.belt_speed_m_per_s, 0.0);
                 assert!(
                     (ours - engine).norm() < 1e-12,
@@ -109,7 +116,10 @@ fn the_floating_state_is_the_engines() {
             let m = world.mass_matrix();
             let engine = 0.5 * qd.dot(&(&m * &qd));
             let ours = body.kinetic_energy(&state.state.velocity);
-            assert!((ours - engine).abs() < 1e-12 * engine, "{ours} vs {engine} J");
+            assert!(
+                (ours - engine).abs() < 1e-12 * engine,
+                "{ours} vs {engine} J"
+            );
         }
     }
 }
@@ -130,13 +140,18 @@ fn pinned_support_read_off_the_engine_is_the_engine_law() {
         let posture = posture_of(&world, s.front);
         let state = SupportState::read(&world, s.front, &posture);
         let mut input = LawInput::new(&state, surface, (s.friction, s.restitution), 1e-4, None);
-        assert_eq!(input.contacts.len(), 1, "at rest no support point is loaded");
+        assert_eq!(
+            input.contacts.len(),
+            1,
+            "at rest no support point is loaded"
+        );
         let ball = state.points_local[1][1];
         input
             .contacts
             .push(Contact::pinned(Role::SupportFoot, ball));
         let out = input.evaluate(&s.model, &state.state).expect("resolves");
-        let heel_velocity = heelstrike::sim::state::foot_point_velocity(&world, s.front, FootPoint::Heel);
+        let heel_velocity =
+            heelstrike::sim::state::foot_point_velocity(&world, s.front, FootPoint::Heel);
         let closed = ClosedForm::of(
             &s.model,
             &Strike {
@@ -151,15 +166,14 @@ fn pinned_support_read_off_the_engine_is_the_engine_law() {
         let law = &closed.laws[Law::Engine.name()];
         let heel = Vector2::new(law.external[0], law.external[1]);
         let what = format!("{surface:?}");
-        assert!(relative(out.contacts()[0].impulse, heel) < 1e-12, "heel {what}");
-        for k in 0..JOINTS.len() {
+        assert!(
+            relative(out.contacts()[0].impulse, heel) < 1e-12,
+            "heel {what}"
+        );
+        for (k, site) in JOINTS.iter().enumerate() {
             let c = closed.engine_law_internal[k];
-            assert!(
-                relative(out.internal[k], c) < 1e-12,
-                "{what} {}: {} vs {c}",
-                JOINTS[k],
-                out.internal[k]
-            );
+            let ours = out.internal[k];
+            assert!(relative(ours, c) < 1e-12, "{what} {site}: {ours} vs {c}");
         }
     }
 }
@@ -215,7 +229,11 @@ fn support_impulses_meet_the_contact_conditions() {
         let total = standing + Vector2::new(sx + rx, sy + ry);
         let scale = standing.norm().max(1e-3);
         assert!(total.y >= -1e-9 * scale, "strike {}: {total}", s.index);
-        assert!(total.x.abs() <= mu * total.y + 1e-9 * scale, "cone, strike {}", s.index);
+        assert!(
+            total.x.abs() <= mu * total.y + 1e-9 * scale,
+            "cone, strike {}",
+            s.index
+        );
         let rigid = &s.unilateral_modes[UNILATERAL_RIGID].support_impulse;
         assert!(rigid[1] >= -1e-12, "the rigid support pushes: {rigid:?}");
         assert!(rigid[0].abs() <= mu * rigid[1] + 1e-12, "cone: {rigid:?}");
@@ -244,9 +262,19 @@ fn a_failing_law_leaves_null_and_the_summary_goes_on() {
     let posture = posture_of(&world, s.front);
     let mut state = SupportState::read(&world, s.front, &posture);
     state.state.velocity[5] = f64::NAN;
-    let laws = WalkingLaws::at(&s.model, &state, Surface::Ground, (0.8, 0.8), (1e-4, 6e-4), 0.0);
+    let laws = WalkingLaws::at(
+        &s.model,
+        &state,
+        Surface::Ground,
+        (0.8, 0.8),
+        (1e-4, 6e-4),
+        0.0,
+    );
     for (name, result) in &laws.laws {
-        let reason = result.as_ref().err().unwrap_or_else(|| panic!("{name} resolves"));
+        let reason = result
+            .as_ref()
+            .err()
+            .unwrap_or_else(|| panic!("{name} resolves"));
         assert!(reason.contains("not finite"), "{reason}");
     }
     let failed = Laws {
@@ -300,7 +328,10 @@ fn print_walk_tables() {
         serde_json::from_str(&text).expect("run.json parses")
     };
     let all: Vec<serde_json::Value> = runs.iter().map(|r| read(r)).collect();
-    let pct = |v: &serde_json::Value| v.as_f64().map_or("–".into(), |x| format!("{:.0} %", 100.0 * x));
+    let pct = |v: &serde_json::Value| {
+        v.as_f64()
+            .map_or("–".into(), |x| format!("{:.0} %", 100.0 * x))
+    };
     println!("| site | {} |", runs.join(" | "));
     println!("|---|{}", "---|".repeat(runs.len()));
     let c = |r: &serde_json::Value| r["settled_cross_check"]["laws"][UNILATERAL].clone();
@@ -322,7 +353,9 @@ fn print_walk_tables() {
     }
     // Treadmill ÷ ground at 1.2 m/s.
     let ground = &all[1];
-    println!("\n| ratio at 1.2 m/s | site | engine law | unilateral | unilateral_rigid | engine (clean) |");
+    println!(
+        "\n| ratio at 1.2 m/s | site | engine law | unilateral | unilateral_rigid | engine (clean) |"
+    );
     println!("|---|---|---|---|---|---|");
     for (k, name) in [(4, "driven belt"), (6, "20 kg belt"), (7, "200 kg belt")] {
         for site in ["front_heel", "support_knee", "support_ankle"] {

@@ -39,10 +39,23 @@ pub struct Strike {
     pub foot: String,
     /// `heel`, `ball` or `both`.
     pub first_contact: String,
+    /// A law that failed at the strike is `null` in the file and left out here.
+    #[serde(deserialize_with = "resolved_laws")]
     pub laws: BTreeMap<String, StrikeLaw>,
     /// The engine's heel contact impulse over the impact window [x, y], N·s.
     #[serde(rename = "engine_heel_impulse_n_s", alias = "engine_heel_impulse")]
     pub engine_heel_impulse: [f64; 2],
+}
+
+/// The laws of a strike line without the `null`s of the laws that failed there.
+fn resolved_laws<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<BTreeMap<String, StrikeLaw>, D::Error> {
+    let all: BTreeMap<String, Option<StrikeLaw>> = serde::Deserialize::deserialize(d)?;
+    Ok(all
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .collect())
 }
 
 /// One finished walking run of a sweep folder.

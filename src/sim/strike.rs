@@ -1,11 +1,11 @@
 //! One heel strike of a walk: the closed-form analysis at the engine's pre-impact state and the
 //! engine's own impulse over the impact window, side by side.
 
+use super::support::{LawModes, SupportState, WalkingLaws};
 use crate::impulse::{ImpactSystem, JOINTS, Law, Regime, evaluate_law, measure::stack_measure};
 use crate::log::ImpactLaws;
 use crate::model::Model;
 use crate::posture::{Posture, PostureAngle, Side};
-use super::support::{LawModes, SupportState, WalkingLaws};
 use crate::scenario::Surface;
 use nalgebra::Vector2;
 use serde::ser::SerializeMap;
@@ -73,6 +73,14 @@ impl std::ops::Deref for Laws {
     type Target = BTreeMap<String, LawRecord>;
     fn deref(&self) -> &Self::Target {
         &self.resolved
+    }
+}
+
+impl<'a> IntoIterator for &'a Laws {
+    type Item = (&'a String, &'a LawRecord);
+    type IntoIter = std::collections::btree_map::Iter<'a, String, LawRecord>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.resolved.iter()
     }
 }
 

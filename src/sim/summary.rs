@@ -3,13 +3,13 @@
 use super::setup::StepSettings;
 use super::state::SIDES;
 use super::strike::{AGREEMENT_TOLERANCE, Disagreement, StrikeRecord};
+use super::support::{SupportOutcome, UNILATERAL, UNILATERAL_RIGID};
 use super::walk::{WalkData, WalkOptions};
 use crate::engine::{SegmentId, World};
 use crate::impulse::JOINTS;
+use crate::impulse::Law;
 use crate::posture::{PostureAngle, Side};
 use crate::realism::{Agreement, GrfShape, Reference, agreement, grf_shape, normalise};
-use super::support::{SupportOutcome, UNILATERAL, UNILATERAL_RIGID};
-use crate::impulse::Law;
 use crate::scenario::Surface;
 use nalgebra::Vector2;
 use serde::Serialize;
@@ -697,7 +697,11 @@ impl SettledCrossCheck {
         let engine_medians = site_medians(&settled, &|s| {
             let h = Vector2::from(s.engine_heel_impulse);
             Some(std::array::from_fn(|k| {
-                if k == 0 { h.norm() } else { s.engine_internal_vectors[k - 1].norm() }
+                if k == 0 {
+                    h.norm()
+                } else {
+                    s.engine_internal_vectors[k - 1].norm()
+                }
             }))
         });
         let mut laws = BTreeMap::new();
@@ -730,15 +734,24 @@ fn site_medians(
         .collect()
 }
 
+/// A strike's heel error and per-site errors (`JOINTS` order), fractions.
+type StrikeErrors = (f64, [f64; 7]);
+
 /// The agreement from each strike's heel error and per-site errors (None: the law failed).
 fn law_agreement(
     strikes: &[&StrikeRecord],
-    errors: &dyn Fn(&StrikeRecord) -> Option<(f64, [f64; 7])>,
+    errors: &dyn Fn(&StrikeRecord) -> Option<StrikeErrors>,
     impulses: &dyn Fn(&StrikeRecord) -> Option<[f64; 8]>,
 ) -> LawAgreement {
-    let e: Vec<(f64, [f64; 7])> = strikes.iter().filter_map(|s| errors(s)).collect();
+    let e: Vec<StrikeErrors> = strikes.iter().filter_map(|s| errors(s)).collect();
     let n = e.len();
-    let share = |within: usize| if n == 0 { f64::NAN } else { within as f64 / n as f64 };
+    let share = |within: usize| {
+        if n == 0 {
+            f64::NAN
+        } else {
+            within as f64 / n as f64
+        }
+    };
     let per_site = |f: &dyn Fn(&[f64]) -> f64| -> BTreeMap<String, f64> {
         JOINTS
             .iter()
@@ -812,7 +825,11 @@ fn walking_agreement(strikes: &[&StrikeRecord], name: &str) -> LawAgreement {
     for outcome in SupportOutcome::ALL {
         let count = strikes
             .iter()
-            .filter(|s| s.unilateral_modes.get(name).is_some_and(|m| m.support == outcome))
+            .filter(|s| {
+                s.unilateral_modes
+                    .get(name)
+                    .is_some_and(|m| m.support == outcome)
+            })
             .count();
         out.support.insert(outcome.name().to_string(), count);
     }

@@ -9,8 +9,8 @@ use crate::error::Result;
 use crate::impulse::unilateral::{
     Contact, ContactMode, FloatingBody, FloatingJoint, FloatingState, Limit, LimitMode, Options,
     Stop, Unilateral,
-    constraint::{RowVector, Rows},
     body::{BELT_X, Coordinates, TRUNK_ANGLE, TRUNK_X, TRUNK_Y},
+    constraint::{RowVector, Rows},
     unilateral,
 };
 use crate::impulse::{JOINTS, Regime, Role};
@@ -216,13 +216,7 @@ impl LawInput {
         window_s: Option<f64>,
     ) -> LawInput {
         let [front, support] = s.points_local;
-        let mut contacts = vec![Contact::unilateral(
-            Role::FrontFoot,
-            front[0],
-            mu,
-            e,
-            true,
-        )];
+        let mut contacts = vec![Contact::unilateral(Role::FrontFoot, front[0], mu, e, true)];
         let mut names = vec![ContactName::FrontHeel];
         if s.front_ball_in_reach(impact_step_s) {
             contacts.push(Contact::unilateral(Role::FrontFoot, front[1], mu, e, true));
@@ -406,9 +400,8 @@ impl WalkingLaw {
         };
         let inelastic = &strike.inelastic_mode.contacts[..contacts.len()];
         let last = strike.settle_mode.unwrap_or(strike.inelastic_mode).contacts;
-        let is_support = |n: &ContactName| {
-            matches!(n, ContactName::SupportHeel | ContactName::SupportBall)
-        };
+        let is_support =
+            |n: &ContactName| matches!(n, ContactName::SupportHeel | ContactName::SupportBall);
         let support: Vec<ContactMode> = input
             .names
             .iter()
@@ -476,7 +469,10 @@ impl WalkingLaw {
 
 /// What a support foot whose loaded points end in `modes` did.
 fn support_outcome(modes: &[ContactMode]) -> SupportOutcome {
-    let lifted = modes.iter().filter(|&&m| m == ContactMode::Separate).count();
+    let lifted = modes
+        .iter()
+        .filter(|&&m| m == ContactMode::Separate)
+        .count();
     let slides = modes
         .iter()
         .any(|m| matches!(m, ContactMode::SlideForward | ContactMode::SlideBackward));
@@ -508,18 +504,25 @@ impl WalkingLaws {
         (impact_step_s, window_s): (f64, f64),
         belt_drive: f64,
     ) -> WalkingLaws {
+        let preloaded = LawInput::new(s, surface, mu_e, impact_step_s, Some(window_s));
+        // The support's rows, and so the creep taken out, do not depend on the standing impulses.
+        let start = without_support_creep(model, s, &preloaded);
         let law = |window: Option<f64>| {
-            let input = LawInput::new(s, surface, mu_e, impact_step_s, window);
-            let (state, creep) = without_support_creep(model, s, &input)?;
+            let input = match window {
+                Some(_) => preloaded.clone(),
+                None => LawInput::new(s, surface, mu_e, impact_step_s, None),
+            };
+            let (state, creep) = start.clone()?;
             let mut struck = state;
             if let Surface::BeltInertial { mass_kg } = surface {
                 struck.velocity[BELT_X] += belt_drive / mass_kg;
             }
             let strike = input.evaluate(model, &struck).map_err(|e| e.to_string())?;
-            let reference = input.reference();
-            let reference = match reference.contacts.is_empty() && reference.limits.is_empty() {
+            // With the support at rest and no joint at a stop the reference is no impulse at
+            // all (to rounding): it is solved only when a limit may act without the impact.
+            let reference = match input.limits.is_empty() {
                 true => None,
-                false => Some(reference.evaluate(model, &state).map_err(|e| {
+                false => Some(input.reference().evaluate(model, &state).map_err(|e| {
                     format!("reference (without the striking foot's contacts): {e}")
                 })?),
             };
@@ -568,7 +571,8 @@ fn without_support_creep(
         return Ok((state, BTreeMap::new()));
     }
     let contacts: Vec<Contact> = support.iter().map(|(_, c)| *c).collect();
-    let body = FloatingBody::new(model, &s.state, input.options.surface).map_err(|e| e.to_string())?;
+    let body =
+        FloatingBody::new(model, &s.state, input.options.surface).map_err(|e| e.to_string())?;
     let rows = Rows::new(&body, &contacts, &[]);
     let mut qd = s.state.velocity;
     if input.options.surface == Surface::BeltKinematic {

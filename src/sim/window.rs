@@ -254,7 +254,14 @@ impl ImpactWindow {
         let walking = pre.support.as_ref().map(|s| {
             let mu_e = (o.friction, o.restitution);
             let drive = clean.map_or(0.0, |c| c.belt_drive);
-            WalkingLaws::at(&o.model, s, o.surface, mu_e, (self.impact_step_s, window_s), drive)
+            WalkingLaws::at(
+                &o.model,
+                s,
+                o.surface,
+                mu_e,
+                (self.impact_step_s, window_s),
+                drive,
+            )
         });
         StrikeRecord::new(self.index, pre, o.surface, closed, engine, walking)
     }
