@@ -372,29 +372,8 @@ impl StrikeRecord {
             resolved: closed.laws,
             failed: Vec::new(),
         };
-        let (mut law_failures, mut unilateral_modes, mut walking_vectors) =
-            (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
-        for (name, result) in walking.iter().flat_map(|w| &w.laws) {
-            match result {
-                Ok(law) => {
-                    laws.resolved.insert(name.to_string(), law.record.clone());
-                    unilateral_modes.insert(name.to_string(), law.modes.clone());
-                    walking_vectors.insert(name.to_string(), (law.heel, law.internal));
-                }
-                Err(reason) => {
-                    laws.failed.push(name.to_string());
-                    law_failures.insert(name.to_string(), reason.clone());
-                }
-            }
-        }
-        let (unilateral_error, unilateral_internal_error) =
-            match walking_vectors.get(super::support::UNILATERAL) {
-                Some((h, internal)) => (
-                    (heel - h).norm() / h.norm(),
-                    by_site(&|k| (engine.internal[k] - internal[k]).norm() / internal[k].norm()),
-                ),
-                None => (f64::NAN, BTreeMap::new()),
-            };
+        let walking = WalkingParts::of(walking.as_ref(), &mut laws);
+        let (unilateral_error, unilateral_internal_error) = walking.errors(heel, &engine.internal);
         StrikeRecord {
             index,
             time_s: pre.time_s,
@@ -406,7 +385,7 @@ impl StrikeRecord {
             support_ball_loaded: pre.support_ball_loaded,
             heel_gap_m: pre.heel_gap_m,
             laws,
-            law_failures,
+            law_failures: walking.failures,
             first_contact: engine.first_contact,
             engine_clean: engine.clean,
             engine_heel_impulse: pair(heel),
@@ -426,8 +405,61 @@ impl StrikeRecord {
             impulse_measure: closed.impulse_measure,
             unilateral_error,
             unilateral_internal_error,
-            unilateral_modes,
-            walking_vectors,
+            unilateral_modes: walking.modes,
+            walking_vectors: walking.vectors,
+        }
+    }
+}
+
+/// The walking laws' parts of a record.
+struct WalkingParts {
+    failures: BTreeMap<String, String>,
+    modes: BTreeMap<String, LawModes>,
+    vectors: BTreeMap<String, (Vector2<f64>, [Vector2<f64>; 7])>,
+}
+
+impl WalkingParts {
+    /// The parts of `walking`, its resolved laws added to `laws` and its failures listed there.
+    fn of(walking: Option<&WalkingLaws>, laws: &mut Laws) -> WalkingParts {
+        let mut out = WalkingParts {
+            failures: BTreeMap::new(),
+            modes: BTreeMap::new(),
+            vectors: BTreeMap::new(),
+        };
+        for (name, result) in walking.iter().flat_map(|w| &w.laws) {
+            let name = name.to_string();
+            match result {
+                Ok(law) => {
+                    laws.resolved.insert(name.clone(), law.record.clone());
+                    out.modes.insert(name.clone(), law.modes.clone());
+                    out.vectors.insert(name, (law.heel, law.internal));
+                }
+                Err(reason) => {
+                    laws.failed.push(name.clone());
+                    out.failures.insert(name, reason.clone());
+                }
+            }
+        }
+        out
+    }
+
+    /// The engine's heel impulse and internal impulses (`JOINTS` order) against `unilateral`:
+    /// |engine − law| / |law| of the heel and of every site (NaN and none without the law).
+    fn errors(
+        &self,
+        heel: Vector2<f64>,
+        internal: &[Vector2<f64>; 7],
+    ) -> (f64, BTreeMap<String, f64>) {
+        match self.vectors.get(super::support::UNILATERAL) {
+            Some((h, law)) => (
+                (heel - h).norm() / h.norm(),
+                JOINTS
+                    .iter()
+                    .enumerate()
+                    .map(|(k, j)| (j.to_string(), (internal[k] - law[k]).norm() / law[k].norm()))
+                    .collect(),
+            ),
+            None => (f64::NAN, BTreeMap::new()),
         }
     }
 }
