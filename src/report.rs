@@ -212,3 +212,67 @@ pub fn paper_comparison(ground: &Scenario, treadmill: &Scenario) -> String {
     );
     out
 }
+
+/// The laws of [`walks_every_joint`], in its column order.
+const WALK_LAWS: [&str; 3] = ["engine", "unilateral", "unilateral_rigid"];
+
+/// The main job's table of every joint in its walks: per run (`(id, folder)`), its settled heel
+/// strikes' share within 5 % of each law at every site (the heel within 2 %), from the run's
+/// `run.json` (`settled_cross_check`); a run without one is listed as such.
+pub fn walks_every_joint(runs: &[(String, std::path::PathBuf)]) -> String {
+    let mut out = String::from(
+        "Every joint in the walks: settled heel strikes within 5 % of each law per site \
+         (heel: within 2 %), engine / unilateral / unilateral_rigid\n\n",
+    );
+    let _ = write!(out, "{:<36}{:>8}{:>17}", "run", "strikes", "heel");
+    for j in JOINTS {
+        let _ = write!(out, "{j:>17}");
+    }
+    let _ = writeln!(out);
+    for (id, dir) in runs {
+        let file = dir.join("run.json");
+        let block = std::fs::read_to_string(&file)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .map(|v| v["settled_cross_check"].clone())
+            .filter(|c| c.is_object());
+        let Some(c) = block else {
+            let _ = writeln!(
+                out,
+                "{id:<36}  (no settled_cross_check in {})",
+                file.display()
+            );
+            continue;
+        };
+        let cell = |key: &str, site: Option<&str>| -> String {
+            let shares: Vec<String> = WALK_LAWS
+                .iter()
+                .map(|law| {
+                    let a = &c["laws"][law];
+                    let v = match site {
+                        Some(j) => &a[key][j],
+                        None => &a[key],
+                    };
+                    v.as_f64()
+                        .map_or("–".into(), |x| format!("{:.0}", 100.0 * x))
+                })
+                .collect();
+            shares.join("/")
+        };
+        let _ = write!(
+            out,
+            "{id:<36}{:>8}{:>17}",
+            c["strikes"],
+            cell("heel_within_2_percent_fraction", None)
+        );
+        for j in JOINTS {
+            let _ = write!(
+                out,
+                "{:>17}",
+                cell("internal_within_5_percent_fraction", Some(j))
+            );
+        }
+        let _ = writeln!(out);
+    }
+    out
+}

@@ -378,3 +378,38 @@ fn print_walk_tables() {
         }
     }
 }
+
+/// The main job's every-joint table reads a run's `run.json` and lists a run without one.
+#[test]
+fn every_joint_table_reads_run_json() {
+    let dir = std::env::temp_dir().join(format!("walk_unilateral_table_{}", std::process::id()));
+    let run = dir.join("ground");
+    std::fs::create_dir_all(&run).expect("folder");
+    let summary = &ground_walk().summary;
+    std::fs::write(
+        run.join("run.json"),
+        serde_json::to_string(summary).expect("serialises"),
+    )
+    .expect("writes");
+    let runs = [
+        ("ground".to_string(), run.clone()),
+        ("missing".to_string(), dir.join("missing")),
+    ];
+    let table = heelstrike::report::walks_every_joint(&runs);
+    let a = &summary.settled_cross_check.laws[UNILATERAL];
+    let line = table
+        .lines()
+        .find(|l| l.starts_with("ground"))
+        .expect("a line");
+    let share = format!(
+        "{:.0}",
+        100.0 * a.internal_within_5_percent_fraction["support_knee"]
+    );
+    assert!(line.contains(&format!("/{share}/")), "{line}");
+    assert!(
+        table
+            .lines()
+            .any(|l| l.starts_with("missing") && l.contains("no settled"))
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

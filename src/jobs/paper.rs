@@ -2,7 +2,8 @@
 //! ground-versus-treadmill comparison, closed form then walks, with its figures.
 //!
 //! Writes into `out`: `closed_form_comparison.txt`, `closed_form_ground.json`,
-//! `closed_form_treadmill.json`, `walking_comparison.txt`, `walking/` (a sweep folder,
+//! `closed_form_treadmill.json`, `walking_comparison.txt`, `walking_every_joint.txt` (every
+//! site against each law, [`crate::report::walks_every_joint`]), `walking/` (a sweep folder,
 //! [`crate::sweep::paper`]), `figures/`, and the shipped trials: `trials/<name>/` (as
 //! `heelstrike trial` writes them) and `trials_vs_walks.txt` (their heel strikes beside the
 //! simulated walks').
@@ -161,6 +162,11 @@ fn walks(o: &PaperOptions) -> Result<SweepReport> {
         walking_comparison(&o.gait, &o.model, &walking_dir, available_jobs(), policy)?;
     print!("\n{table}");
     write_text(&o.out.join("walking_comparison.txt"), &table)?;
+    let runs: Vec<(String, PathBuf)> = (paper_grid().runs()?.into_iter())
+        .map(|r| (r.id.clone(), run_folder(&walking_dir, &r.id)))
+        .collect();
+    let every = crate::report::walks_every_joint(&runs);
+    write_text(&o.out.join("walking_every_joint.txt"), &every)?;
     let weight = figures::walks::body_weight_n(&Model::load(&o.model)?);
     figures::walk_figures(&walking_dir, weight, &o.out.join("figures"))?;
     Ok(report)
