@@ -413,3 +413,62 @@ fn every_joint_table_reads_run_json() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// In walks the engine's support ball is not at rest before a strike (it creeps, see
+/// docs/engine.md) and the spheres touch off the model points. The pinned law on the engine's
+/// own state at the model points differs from the record's `engine` law (the same points, the
+/// ball taken at rest) only through the creep: under 0.1 % at the heel (measured 0.05 %); at
+/// the touching points it differs by the points (about 1 %, the `engine` law's misfit to the
+/// engine in walks). Both are printed.
+#[test]
+fn pinned_support_in_walks_differs_by_the_creep() {
+    let mut args = WalkArgs::new(
+        Path::new("gaits/walk.toml"),
+        Path::new("models/so2008.toml"),
+        Surface::Ground,
+        6.0,
+    );
+    args.speed_m_per_s = Some(1.2);
+    let o = walk_options(&args).expect("options");
+    let (outcome, forks) = heelstrike::sim::walk::walk_forks(&o).expect("walks");
+    let (mut raw, mut touching) = (Vec::new(), Vec::new());
+    for f in &forks {
+        let record = &outcome.strikes[f.index];
+        let posture = posture_of(&f.before, f.front);
+        let s = SupportState::read(&f.before, f.front, &posture);
+        let law = &record.laws[Law::Engine.name()];
+        let engine_heel = Vector2::new(law.external[0], law.external[1]);
+        for (points, out) in [(false, &mut raw), (true, &mut touching)] {
+            let (heel, ball) = match points {
+                true => (s.points_local[0][0], s.points_local[1][1]),
+                false => (o.model.heel_local(), o.model.ball_local()),
+            };
+            let contacts = [
+                Contact::unilateral(Role::FrontFoot, heel, o.friction, o.restitution, true),
+                Contact::pinned(Role::SupportFoot, ball),
+            ];
+            let input = LawInput {
+                contacts: contacts.to_vec(),
+                names: Vec::new(),
+                limits: Vec::new(),
+                options: heelstrike::impulse::unilateral::Options::on(o.surface),
+            };
+            let r = input.evaluate(&o.model, &s.state).expect("resolves");
+            out.push(relative(r.contacts()[0].impulse, engine_heel));
+        }
+    }
+    raw.sort_by(f64::total_cmp);
+    touching.sort_by(f64::total_cmp);
+    let med = |v: &[f64]| 100.0 * v[v.len() / 2];
+    println!(
+        "pinned law on the engine's state vs the record's engine law, heel: model points median \
+         {:.3} % (max {:.3} %), touching points median {:.3} % (max {:.3} %), {} strikes",
+        med(&raw),
+        100.0 * raw[raw.len() - 1],
+        med(&touching),
+        100.0 * touching[touching.len() - 1],
+        raw.len()
+    );
+    assert!(raw.len() >= 3 && touching.iter().all(|e| e.is_finite()));
+    assert!(raw[raw.len() - 1] < 1e-3, "the creep's share: {raw:?}");
+}
