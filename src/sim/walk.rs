@@ -17,6 +17,7 @@ use super::state::{
     segment_momenta,
 };
 use super::strike::{PreImpact, StrikeRecord};
+use super::support::SupportState;
 use super::window::{ImpactWindow, StepKind, StrikeFork};
 use crate::crosscheck::initial::min_energy_world_velocity;
 use crate::engine::{EngineSettings, FootPoint, SegmentId, SurfaceSpec, World};
@@ -163,6 +164,7 @@ fn pre_impact_of(world: &World, near: bool) -> [PreImpact; 2] {
             support_ball_loaded: world.contact_impulse(support, FootPoint::Ball).normal > 0.0,
             // The surface is the line y = 0.
             heel_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Heel).y,
+            support: near.then(|| SupportState::read(world, front, &posture_of(world, front))),
         }
     })
 }
