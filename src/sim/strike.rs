@@ -375,11 +375,7 @@ impl StrikeRecord {
         engine: EngineImpact,
         walking: Option<WalkingLaws>,
     ) -> StrikeRecord {
-        let mut posture = pre.posture;
-        let posture_deg = PostureAngle::ALL
-            .into_iter()
-            .map(|a| (a.field().to_string(), posture.angle_mut(a).to_degrees()))
-            .collect();
+        let posture_deg = posture_degrees(pre.posture);
         let by_site = |f: &dyn Fn(usize) -> f64| -> BTreeMap<String, f64> {
             (0..JOINTS.len())
                 .map(|k| (JOINTS[k].to_string(), f(k)))
@@ -448,6 +444,14 @@ impl StrikeRecord {
             walking_vectors: walking.vectors,
         }
     }
+}
+
+/// Clinical angles of `posture` by field name, degrees.
+fn posture_degrees(mut posture: Posture) -> BTreeMap<String, f64> {
+    PostureAngle::ALL
+        .into_iter()
+        .map(|a| (a.field().to_string(), posture.angle_mut(a).to_degrees()))
+        .collect()
 }
 
 /// The walking laws' parts of a record.
