@@ -99,16 +99,7 @@ pub fn contacts(world: &World, scenario: &Scenario, hold: SupportHold) -> Vec<Co
 
 /// Every joint within [`AT_STOP_RAD`] of (or past) an end of its range, as a limit at that stop.
 pub fn limits(scenario: &Scenario) -> Vec<Limit> {
-    let p = &scenario.posture;
-    // The floating coordinates: child − parent, the knee's flexion negative.
-    let angles = [
-        p.front_hip,
-        -p.front_knee,
-        p.front_ankle,
-        p.support_hip,
-        -p.support_knee,
-        p.support_ankle,
-    ];
+    let angles = FloatingJoint::angles(&scenario.posture);
     FloatingJoint::ALL
         .iter()
         .zip(angles)

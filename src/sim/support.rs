@@ -76,20 +76,6 @@ fn segment_of(joint: FloatingJoint, front: Side) -> SegmentId {
     }
 }
 
-/// Each joint's coordinate of `posture` (child − parent angle, rad), [`FloatingJoint::ALL`]
-/// order: hip flexion +, knee flexion −, ankle dorsiflexion +.
-pub fn joint_coordinates(posture: &Posture) -> [f64; 6] {
-    let p = posture;
-    [
-        p.front_hip,
-        -p.front_knee,
-        p.front_ankle,
-        p.support_hip,
-        -p.support_knee,
-        p.support_ankle,
-    ]
-}
-
 /// The stop a joint at coordinate `q` moving at `rate` is at, if any: within
 /// [`STOP_TOLERANCE_RAD`] of an end of `range` (or past it) and not moving away.
 pub fn stop_of(q: f64, rate: f64, range: [f64; 2]) -> Option<Stop> {
@@ -116,7 +102,7 @@ impl SupportState {
         velocity[TRUNK_Y] = qd[1];
         velocity[TRUNK_ANGLE] = qd[2];
         let model = world.model();
-        let q = joint_coordinates(posture);
+        let q = FloatingJoint::angles(posture);
         let mut stops = [None; 6];
         for (k, joint) in FloatingJoint::ALL.into_iter().enumerate() {
             let dof = layout

@@ -38,6 +38,20 @@ pub enum FloatingJoint {
 }
 
 impl FloatingJoint {
+    /// Each joint's coordinate of `posture` (child − parent angle, rad), [`FloatingJoint::ALL`]
+    /// order: hip flexion +, knee flexion −, ankle dorsiflexion +.
+    pub fn angles(posture: &Posture) -> [f64; 6] {
+        let p = posture;
+        [
+            p.front_hip,
+            -p.front_knee,
+            p.front_ankle,
+            p.support_hip,
+            -p.support_knee,
+            p.support_ankle,
+        ]
+    }
+
     /// The six joints in coordinate order.
     pub const ALL: [FloatingJoint; 6] = [
         FloatingJoint::FrontHip,
