@@ -104,8 +104,8 @@ pub struct Unanalysed {
 pub struct SecondImpacts {
     /// Later impacts analysed (every contact after the first).
     pub count: usize,
-    /// Of them, per contact (`second`, `third`, …).
-    pub by_contact: BTreeMap<String, usize>,
+    /// Of them, per contact (`second`, `third`, …, in that order).
+    pub by_contact: BTreeMap<Impact, usize>,
     /// Of them, the ones the heel began (first contact `heel` or `both`).
     pub heel_first: usize,
     /// Strikes followed by at least one later impact, and the first impacts analysed.
@@ -211,7 +211,7 @@ impl SecondImpacts {
         let delays: Vec<f64> = later.iter().filter_map(first_time).collect();
         let mut by_contact = BTreeMap::new();
         for s in later {
-            *by_contact.entry(s.impact.name()).or_insert(0) += 1;
+            *by_contact.entry(s.impact).or_insert(0) += 1;
         }
         let mut strikes: Vec<usize> = later.iter().filter_map(|s| s.first_strike_index).collect();
         strikes.dedup();
@@ -269,7 +269,7 @@ impl SecondImpacts {
         let contacts: Vec<String> = self
             .by_contact
             .iter()
-            .map(|(name, n)| format!("{n} {name}"))
+            .map(|(impact, n)| format!("{n} {}", impact.name()))
             .collect();
         let mut out = format!(
             "  second impacts: {} ({}) after {} of {} strikes, {:.1} ms after the strike \
