@@ -7,7 +7,7 @@ use super::numbers::{Numbers, series, surface_key};
 use super::palette;
 use super::render::{DrawResult, Figure};
 use super::sites::{HEEL, site_label, site_point};
-use super::stick::{draw_arrow, draw_body, draw_surface, equal_aspect, y_range};
+use super::stick::{draw_arrow, draw_body, draw_surface, equal_aspect, world_chart, y_range};
 use crate::impulse::{JOINTS, Law, analyse};
 use crate::posture::PosturePoints;
 use crate::scenario::{Scenario, Surface};
@@ -178,20 +178,7 @@ fn draw_panel<DB: DrawingBackend>(cell: &DrawingArea<DB, Shift>, p: &Panel) -> D
             p.heel_velocity.x, p.heel_velocity.y, p.belt_velocity.x, p.restitution
         ),
     };
-    let mut chart = ChartBuilder::on(cell)
-        .caption(law_title(p.law), (F, palette::CAPTION))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(55)
-        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("x, forward (m)")
-        .y_desc("y, up (m)")
-        .axis_desc_style((F, palette::AXIS))
-        .label_style((F, palette::TICK))
-        .draw()?;
+    let mut chart = world_chart(cell, law_title(p.law), (xr, yr))?;
     chart.draw_series(std::iter::once(Text::new(
         surface,
         (xr.0 + 0.03, yr.1 - 0.03),

@@ -6,7 +6,7 @@ use super::font::FAMILY as F;
 use super::numbers::Numbers;
 use super::palette;
 use super::render::{DrawResult, Figure, render};
-use super::stick::{draw_body, draw_surface, equal_aspect, y_range};
+use super::stick::{draw_body, draw_surface, equal_aspect, world_chart, y_range};
 use crate::error::Result;
 use crate::optimise::Problem;
 use crate::optimise::report::OptimumReport;
@@ -268,23 +268,8 @@ impl Figure for StickFigures {
         for (cell, (name, points, value)) in cells.iter().zip(&self.panels) {
             let y = y_range(points, -0.2, 1.55, 0.2);
             let (xr, yr) = equal_aspect((-0.6, 0.85), y, 700.0 - 80.0, 760.0 - 110.0);
-            let mut chart = ChartBuilder::on(cell)
-                .caption(
-                    format!("{name}: objective {value:.4} {}", self.unit),
-                    (F, palette::CAPTION),
-                )
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(55)
-                .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-            chart
-                .configure_mesh()
-                .disable_mesh()
-                .x_desc("x, forward (m)")
-                .y_desc("y, up (m)")
-                .axis_desc_style((F, palette::AXIS))
-                .label_style((F, palette::TICK))
-                .draw()?;
+            let caption = format!("{name}: objective {value:.4} {}", self.unit);
+            let mut chart = world_chart(cell, &caption, (xr, yr))?;
             draw_surface(&mut chart, xr, self.surface, self.belt_velocity_x)?;
             draw_body(&mut chart, points)?;
         }

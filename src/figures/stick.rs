@@ -1,16 +1,42 @@
 //! The stick figure and the surface it stands on, drawn in world metres on a chart (support ball
 //! at the origin, x forward, y up), plus the arrow and equal-aspect helpers the body figures share.
 
+use super::font::FAMILY as F;
 use super::palette;
 use super::render::DrawResult;
 use crate::posture::PosturePoints;
 use crate::scenario::Surface;
 use nalgebra::Vector2;
+use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// A chart in world metres.
 pub type WorldChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A body panel's chart on `cell`: `caption`, x from `x.0` to `x.1` and y likewise (m, from
+/// [`equal_aspect`]), labelled axes, no mesh.
+pub fn world_chart<'a, DB: DrawingBackend>(
+    cell: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    (x, y): ((f64, f64), (f64, f64)),
+) -> Result<WorldChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut chart = ChartBuilder::on(cell)
+        .caption(caption, (F, palette::CAPTION))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x, forward (m)")
+        .y_desc("y, up (m)")
+        .axis_desc_style((F, palette::AXIS))
+        .label_style((F, palette::TICK))
+        .draw()?;
+    Ok(chart)
+}
 
 fn xy(p: Vector2<f64>) -> (f64, f64) {
     (p.x, p.y)

@@ -16,7 +16,7 @@
 //!   landing step, and analysed there with its own pair of forks (`sim::walk`).
 
 use super::strike::{Impact, StrikeRecord};
-use super::summary::{SITE_AGREEMENT_TOLERANCE, internal_within};
+use super::summary::{SITE_AGREEMENT_TOLERANCE, internal_within, median};
 use crate::impulse::{JOINTS, Law};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -143,21 +143,6 @@ pub struct SecondImpacts {
     /// Share within 5 % of the `engine` law, per site, a fraction.
     #[serde(rename = "internal_within_5_percent_fraction")]
     pub internal_within_5_percent: BTreeMap<String, f64>,
-}
-
-/// The median of the finite values (NaN for none).
-fn median(mut v: Vec<f64>) -> f64 {
-    v.retain(|x| x.is_finite());
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 /// Magnitude of a record's `engine` law heel impulse, N·s (NaN without the law).
