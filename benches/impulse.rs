@@ -102,13 +102,7 @@ fn unilateral_cases(c: &mut Criterion, s: &Scenario) {
 
 /// The state before a settled strike of an 8 s ground walk at 1.2 m/s, and the walk's options.
 fn walk_strike() -> (heelstrike::sim::WalkOptions, SupportState) {
-    let mut args = WalkArgs::new(
-        Path::new("gaits/walk.toml"),
-        Path::new("models/so2008.toml"),
-        Surface::Ground,
-        8.0,
-    );
-    args.speed_m_per_s = Some(1.2);
+    let args = WalkArgs::default_walk(Surface::Ground, 8.0, 1.2);
     let o = walk_options(&args).expect("options");
     let (_, forks) = walk_forks(&o).expect("walks");
     let f = forks.last().expect("strikes");

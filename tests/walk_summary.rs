@@ -161,13 +161,7 @@ fn a_sweep_row_carries_and_flags_the_side_split() {
 
 #[test]
 fn a_short_walk_states_its_start_up_and_its_sides() {
-    let mut args = WalkArgs::new(
-        Path::new("gaits/walk.toml"),
-        Path::new("models/so2008.toml"),
-        Surface::Ground,
-        8.0,
-    );
-    args.speed_m_per_s = Some(1.2);
+    let mut args = WalkArgs::default_walk(Surface::Ground, 8.0, 1.2);
     args.step = StepSettings::FAST;
     let options = walk_options(&args).expect("options");
     let dir = std::env::temp_dir().join(format!("heelstrike-summary-{}", std::process::id()));

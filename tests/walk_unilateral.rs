@@ -31,13 +31,7 @@ use std::sync::OnceLock;
 fn ground_walk() -> &'static WalkOutcome {
     static WALK: OnceLock<WalkOutcome> = OnceLock::new();
     WALK.get_or_init(|| {
-        let mut args = WalkArgs::new(
-            Path::new("gaits/walk.toml"),
-            Path::new("models/so2008.toml"),
-            Surface::Ground,
-            8.0,
-        );
-        args.speed_m_per_s = Some(1.2);
+        let args = WalkArgs::default_walk(Surface::Ground, 8.0, 1.2);
         let options = walk_options(&args).expect("options");
         walk(&options, None).expect("walks")
     })
@@ -422,13 +416,7 @@ fn every_joint_table_reads_run_json() {
 /// engine in walks). Both are printed.
 #[test]
 fn pinned_support_in_walks_differs_by_the_creep() {
-    let mut args = WalkArgs::new(
-        Path::new("gaits/walk.toml"),
-        Path::new("models/so2008.toml"),
-        Surface::Ground,
-        6.0,
-    );
-    args.speed_m_per_s = Some(1.2);
+    let args = WalkArgs::default_walk(Surface::Ground, 6.0, 1.2);
     let o = walk_options(&args).expect("options");
     let (outcome, forks) = heelstrike::sim::walk::walk_forks(&o).expect("walks");
     let (mut raw, mut touching) = (Vec::new(), Vec::new());

@@ -265,6 +265,24 @@ impl<'a> WalkArgs<'a> {
             mcap: false,
         }
     }
+
+    /// The default walk (`gaits/walk.toml` on `models/so2008.toml`) of `duration_s` on
+    /// `surface` at `speed_m_per_s`, otherwise as [`WalkArgs::new`].
+    pub fn default_walk(
+        surface: Surface,
+        duration_s: f64,
+        speed_m_per_s: f64,
+    ) -> WalkArgs<'static> {
+        WalkArgs {
+            speed_m_per_s: Some(speed_m_per_s),
+            ..WalkArgs::new(
+                Path::new("gaits/walk.toml"),
+                Path::new("models/so2008.toml"),
+                surface,
+                duration_s,
+            )
+        }
+    }
 }
 
 /// Checks the numbers of a walk against the ranges of [`crate::input`]; returns the
