@@ -88,6 +88,12 @@ fn physics_with(settings: &EngineSettings) -> PhysicsWorld {
     if !settings.ccd {
         params.max_ccd_substeps = 0;
     }
+    // One contact stiffness for every surface: rapier softens a contact between two dynamic
+    // bodies (the inertial belt's link and a foot) by `contact_softness` (30 Hz) but one with a
+    // fixed body (the ground, the driven belt) by the stiffer `static_contact_softness` (60 Hz);
+    // the softer belt contact spread the support's impulse past the impact window
+    // (docs/engine.md, "Every joint in walks").
+    params.contact_softness = params.static_contact_softness;
     physics
 }
 
