@@ -2,6 +2,8 @@
 
 pub mod controller;
 pub mod params;
+pub mod scaling;
 
 pub use controller::{BodyState, Controller, JointTorques, LegMode, LegState, Strike};
 pub use params::Gait;
+pub use scaling::{BodyScale, ReferenceBody};

@@ -41,6 +41,10 @@ pub struct Gait {
     pub torque_limits: TorqueLimits,
     /// Balance feedback.
     pub balance: Balance,
+    /// The body the gains and clamps are for; on another body they scale
+    /// ([`super::scaling`]). Without it they are used as written on every body.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<super::scaling::ReferenceBody>,
 }
 
 /// SIMBICON's walking states: after a heel strike the new swing leg is in `early` for
@@ -239,6 +243,9 @@ impl Gait {
         self.states.check(file)?;
         self.gains.check(file)?;
         self.torque_limits.check(file)?;
+        if let Some(body) = &self.body {
+            body.check(file)?;
+        }
         self.balance.check(file)
     }
 

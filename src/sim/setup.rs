@@ -322,8 +322,13 @@ fn check_walk_args(a: &WalkArgs, speed: f64) -> Result<f64> {
 
 /// Loads and checks everything a walk needs.
 pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
-    let gait = Gait::load(a.gait)?;
     let model = Model::load(a.model)?;
+    walk_options_on(a, model, &a.model.display().to_string())
+}
+
+/// As [`walk_options`], on `model` (named `model_label` in errors) instead of `a.model`.
+pub fn walk_options_on(a: &WalkArgs, model: Model, model_label: &str) -> Result<WalkOptions> {
+    let gait = Gait::load(a.gait)?;
     let speed = a.speed_m_per_s.unwrap_or(gait.speed_m_per_s);
     let restitution = check_walk_args(a, speed)?;
     let start = Scenario::load(Path::new(START_POSTURE))?;
@@ -331,7 +336,7 @@ pub fn walk_options(a: &WalkArgs) -> Result<WalkOptions> {
     let start_posture =
         close_posture(&model, start.posture, start.solved).map_err(|p| Error::Posture {
             file: START_POSTURE.into(),
-            reason: format!("on {}: {p}", a.model.display()),
+            reason: format!("on {model_label}: {p}"),
         })?;
     Ok(WalkOptions {
         model,

@@ -153,6 +153,10 @@ pub struct RunSettings {
     /// Share of the simulated time stepped at the engine's own settings (1 without `coarse`).
     pub fine_time_fraction: f64,
     pub window_steps: usize,
+    /// The factors the gait's gains and clamps were scaled by for this body (a gait with
+    /// `[body]` on another body), else absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub body_scale: Option<crate::gait::BodyScale>,
 }
 
 impl RunSummary {
@@ -392,6 +396,10 @@ impl RunSettings {
                 1.0
             },
             window_steps: o.window_steps,
+            body_scale: o.gait.body.and_then(|reference| {
+                let body = crate::gait::ReferenceBody::of(&o.model);
+                (body != reference).then(|| crate::gait::BodyScale::between(&reference, &body))
+            }),
         }
     }
 }
@@ -583,6 +591,12 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         s.strikes,
         s.strikes_within_2_percent
     );
+    if let Some(b) = &s.settings.body_scale {
+        out += &format!(
+            "gait scaled to this body: leg kp and clamps ×{:.3}, kd ×{:.3}, torso ×{:.3}, c_d ×{:.3}\n",
+            b.stiffness, b.damping, b.torso, b.placement
+        );
+    }
     out += &internal_report(s);
     out += &settled_cross_check_report(&s.settled_cross_check);
     let mut causes: BTreeMap<&str, usize> = Default::default();

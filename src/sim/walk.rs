@@ -385,7 +385,7 @@ impl WalkData {
         let hip = world.point_world(SegmentId::Thigh(Side::Right), Vector2::zeros());
         // The position hold is for a treadmill deck only.
         let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
-        let mut controller = Controller::new(&o.gait, o.speed_m_per_s, hold_x);
+        let mut controller = Controller::new(&o.gait.for_body(&o.model), o.speed_m_per_s, hold_x);
         controller.set_phase(0, 0.0, LegMode::Stance);
         let (log, files) = match out {
             Some(dir) => output_files(dir, o.mcap)?,

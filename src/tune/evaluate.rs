@@ -7,7 +7,8 @@ use super::recipe::{Recipe, TuneScenario};
 use super::target::TargetKind;
 use crate::error::Result;
 use crate::gait::Gait;
-use crate::sim::setup::{WalkArgs, walk_options};
+use crate::model::winter_model;
+use crate::sim::setup::{WalkArgs, walk_options, walk_options_on};
 use crate::sim::{WalkOptions, walk};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -58,7 +59,6 @@ pub struct Evaluator {
     pub recipe: Recipe,
     start: GaitValue,
     options: Vec<WalkOptions>,
-    mass_kg: f64,
 }
 
 impl TuneScenario {
@@ -70,8 +70,11 @@ impl TuneScenario {
             }
             s => s.name().to_string(),
         };
+        let body = self.body.map_or(String::new(), |b| {
+            format!(" winter {} m {} kg", b.height_m, b.mass_kg)
+        });
         format!(
-            "{surface} {:.2} m/s {} s {}",
+            "{surface} {:.2} m/s {} s {}{body}",
             self.speed_m_per_s, self.duration_s, self.step_name
         )
     }
@@ -84,21 +87,27 @@ impl Evaluator {
             .scenarios
             .iter()
             .map(|s| {
-                walk_options(&WalkArgs {
+                let args = WalkArgs {
                     speed_m_per_s: Some(s.speed_m_per_s),
                     restitution: s.restitution,
                     step: s.step,
                     ..WalkArgs::new(gait_file, model_file, s.surface, s.duration_s)
-                })
+                };
+                match s.body {
+                    Some(b) => walk_options_on(
+                        &args,
+                        winter_model(b.height_m, b.mass_kg)?,
+                        &format!("the Winter body of {} m, {} kg", b.height_m, b.mass_kg),
+                    ),
+                    None => walk_options(&args),
+                }
             })
             .collect::<Result<Vec<_>>>()?;
         let start = GaitValue::of(&options[0].gait);
-        let mass_kg = options[0].model.total_mass();
         Ok(Evaluator {
             recipe,
             start,
             options,
-            mass_kg,
         })
     }
 
@@ -166,7 +175,12 @@ impl Evaluator {
             ..o.clone()
         };
         match walk(&options, None) {
-            Ok(outcome) => Observed::of(&outcome.summary, gait, self.mass_kg),
+            // The torque clamps the walk ran with are the gait's scaled to the body.
+            Ok(outcome) => Observed::of(
+                &outcome.summary,
+                &gait.for_body(&o.model),
+                o.model.total_mass(),
+            ),
             Err(_) => Observed::failed(s.speed_m_per_s, s.duration_s),
         }
     }

@@ -63,6 +63,16 @@ struct ScenarioFile {
     #[serde(default = "default_step")]
     step: String,
     restitution: Option<f64>,
+    body: Option<WinterBody>,
+}
+
+/// A body made from Winter's table for a scenario (`body = { height_m, mass_kg }`), as
+/// `heelstrike winter-model` makes it.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WinterBody {
+    pub height_m: f64,
+    pub mass_kg: f64,
 }
 
 fn default_step() -> String {
@@ -82,6 +92,8 @@ pub struct TuneScenario {
     pub step: StepSettings,
     /// `None`: the paper's value for the surface.
     pub restitution: Option<f64>,
+    /// `None`: the search's model (`--model`).
+    pub body: Option<WinterBody>,
 }
 
 /// A checked recipe.
@@ -287,7 +299,25 @@ fn scenario(file: &Path, i: usize, s: &ScenarioFile) -> Result<TuneScenario> {
     if let Some(e) = s.restitution {
         range("restitution", e, 0.0, 1.0)?;
     }
+    if let Some(b) = s.body {
+        crate::model::winter_model(b.height_m, b.mass_kg).map_err(|e| match e {
+            Error::Argument {
+                argument,
+                value,
+                reason,
+            } => {
+                let name = if argument == "height" {
+                    "body.height_m"
+                } else {
+                    "body.mass_kg"
+                };
+                Error::invalid(file, field(name), value, reason)
+            }
+            e => e,
+        })?;
+    }
     Ok(TuneScenario {
+        body: s.body,
         surface,
         speed_m_per_s: s.speed_m_per_s,
         duration_s: s.duration_s,
