@@ -81,6 +81,24 @@ fn the_test_recipe_itself_loads() {
     assert_eq!(r.scenarios[0].step_name, "default");
 }
 
+/// The second stage's recipe walks Winter bodies of 1.50 to 2.00 m besides the paper's body.
+#[test]
+fn the_any_body_recipe_spans_the_heights() {
+    let r = Recipe::load(Path::new("gaits/tune/any_body.toml"), &start()).unwrap();
+    let heights: Vec<f64> = r
+        .scenarios
+        .iter()
+        .filter_map(|s| s.body.map(|b| b.height_m))
+        .collect();
+    assert_eq!(heights, [1.5, 1.81, 2.0]);
+    assert!(r.scenarios.iter().any(|s| s.body.is_none()));
+    assert!(
+        r.scenarios
+            .iter()
+            .any(|s| s.label().contains("winter 1.5 m"))
+    );
+}
+
 /// The shipped recipe loads against the default gait and weights every target of issue 14.
 #[test]
 fn the_shipped_recipe_states_every_target() {
@@ -107,7 +125,27 @@ fn the_shipped_recipe_states_every_target() {
 #[test]
 fn bad_recipes_name_the_file_the_field_and_the_value() {
     type Edit = Box<dyn Fn(String) -> String>;
-    let cases: [(&str, Edit, &str, &str); 8] = [
+    let body = |b: &'static str| -> Edit {
+        Box::new(move |s| {
+            s.replace(
+                "duration_s = 2.0\n",
+                &format!("duration_s = 2.0\nbody = {b}\n"),
+            )
+        })
+    };
+    let cases: [(&str, Edit, &str, &str); 10] = [
+        (
+            "body-height-in-cm",
+            body("{ height_m = 175.0, mass_kg = 70.0 }"),
+            "scenarios[0].body.height_m",
+            "175",
+        ),
+        (
+            "body-no-mass",
+            body("{ height_m = 1.75, mass_kg = -70.0 }"),
+            "scenarios[0].body.mass_kg",
+            "-70",
+        ),
         (
             "unknown-path",
             Box::new(|s| s.replace("gains.knee.kd", "gains.knee.kx")),

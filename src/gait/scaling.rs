@@ -198,6 +198,19 @@ mod tests {
         assert_eq!(g.states.early_s, gait.states.early_s);
     }
 
+    /// A `[body]` with a number ≤ 0 is refused, naming the field and the value.
+    #[test]
+    fn a_bad_reference_names_its_field() {
+        let text = std::fs::read_to_string("gaits/walk.toml").expect("gait");
+        let text = format!(
+            "{text}\n[body]\nmass_kg = 82.0\nleg_length_m = -0.9\ntrunk_inertia_at_hip_kg_m2 = 6.0\n"
+        );
+        let file = std::env::temp_dir().join("heelstrike-bad-body.toml");
+        std::fs::write(&file, text).expect("writes");
+        let e = Gait::load(&file).expect_err("refused").to_string();
+        assert!(e.contains("body.leg_length_m") && e.contains("-0.9"), "{e}");
+    }
+
     /// The reference numbers of the paper's body: 82 kg, leg 0.443 + 0.445 + 0.0706 m, trunk
     /// 0.1 + 56.252 × (0.626 × 0.521)² kg·m² about the hip.
     #[test]
