@@ -84,7 +84,9 @@ fn the_test_recipe_itself_loads() {
 /// The second stage's recipe walks Winter bodies of 1.50 to 2.00 m besides the paper's body.
 #[test]
 fn the_any_body_recipe_spans_the_heights() {
-    let r = Recipe::load(Path::new("gaits/tune/any_body.toml"), &start()).unwrap();
+    let start = Gait::load(Path::new("gaits/tune/any_body_start.toml")).unwrap();
+    assert!(start.body.is_some() && start.states.by_speed.is_some());
+    let r = Recipe::load(Path::new("gaits/tune/any_body.toml"), &start).unwrap();
     let heights: Vec<f64> = r
         .scenarios
         .iter()

@@ -94,13 +94,25 @@ pub struct Controller {
     last_time: Option<f64>,
     /// Knee and ankle damping left to the engine's implicit joint dampers.
     implicit_damping: bool,
+    /// The factor on the states' times and the curves' time axes at this speed
+    /// (`[states.by_speed]`, else 1).
+    time_scale: f64,
+    /// Added to every swing state's swing-hip target at this speed, rad.
+    swing_hip_offset: f64,
 }
 
 impl Controller {
     /// A controller for `gait` at `speed` (m/s relative to the surface). `hold_x` (world x, m)
     /// enables the treadmill position hold. Set the start with [`Controller::set_phase`].
     pub fn new(gait: &Gait, speed: f64, hold_x: Option<f64>) -> Controller {
+        let (time_scale, swing_hip_offset) = gait
+            .states
+            .by_speed
+            .as_ref()
+            .map_or((1.0, 0.0), |b| b.at(speed));
         Controller {
+            time_scale,
+            swing_hip_offset,
             gait: gait.clone(),
             speed,
             hold_x,
@@ -202,12 +214,17 @@ impl Controller {
 
     /// Time since the swing leg lifted off: since the last strike, less the double support.
     fn swing_time(&self, time: f64) -> f64 {
-        time - self.last_strike - self.gait.states.push_off_s.max(0.0)
+        time - self.last_strike - self.push_off_s()
+    }
+
+    /// The double support at this speed, s.
+    fn push_off_s(&self) -> f64 {
+        self.gait.states.push_off_s.max(0.0) * self.time_scale
     }
 
     /// Whether the swing leg is in SIMBICON's late (foot-placement) state.
     fn late(&self, time: f64) -> bool {
-        self.swing_time(time) >= self.gait.states.early_s
+        self.swing_time(time) >= self.gait.states.early_s * self.time_scale
     }
 
     /// Updates the state machine and returns the accepted heel strike, if any. SIMBICON
@@ -224,7 +241,7 @@ impl Controller {
         }
         if let Some(trail) = self.push_off_leg {
             // End of double support: the trailing leg lifts into the early swing.
-            if s.time - self.last_strike >= st.push_off_s {
+            if s.time - self.last_strike >= self.push_off_s() {
                 self.mode[trail] = LegMode::Swing;
                 self.push_off_leg = None;
             }
@@ -233,7 +250,7 @@ impl Controller {
         let swing = LEGS.into_iter().find(|&l| self.mode[l] == LegMode::Swing)?;
         if s.legs[swing].touchdown && self.swing_time(s.time) >= st.min_swing_s {
             self.mode[swing] = LegMode::Stance;
-            if st.push_off_s > 0.0 {
+            if self.push_off_s() > 0.0 {
                 // Double support: the trailing leg stays down (in stance) and pushes off.
                 self.push_off_leg = Some(1 - swing);
             } else {
@@ -301,9 +318,10 @@ impl Controller {
     /// (the same without double support), degrees.
     fn targets(&self, s: &BodyState) -> Targets {
         let st = &self.gait.states;
-        let since = s.time - self.last_strike;
+        // On the curves' and states' own clock: real time ÷ the speed's time scale.
+        let since = (s.time - self.last_strike) / self.time_scale;
         // The swing states run from the lift-off (the strike, without double support).
-        let swing_since = self.swing_time(s.time);
+        let swing_since = self.swing_time(s.time) / self.time_scale;
         let state = match st.terminal {
             Some(terminal) if swing_since >= st.early_s + st.late_s => terminal,
             _ if self.late(s.time) => st.late,
@@ -386,6 +404,7 @@ impl Controller {
         let d = s.com_x - s.legs[stance].ankle_x;
         let sw = &s.legs[swing];
         let hip_t = t.state.swing_hip_deg.to_radians()
+            + self.swing_hip_offset
             + t.state.c_d * d
             + t.state.c_v * s.com_vx
             + st.speed_gain * (s.com_vx - v_d);
@@ -695,5 +714,86 @@ mod tests {
             }
         }
         assert!(checked > 100, "{checked} swing steps");
+    }
+
+    /// A speed's time scale k is the gait with every state time and curve time multiplied by
+    /// k: two gaits, one with `[states.by_speed]`, one rewritten by hand, give the same strikes
+    /// and torques over the same states; the swing-hip offset moves only the swing hip.
+    #[test]
+    fn a_speeds_time_scale_is_the_gait_with_its_times_stretched() {
+        use crate::gait::params::BySpeed;
+        let k = 1.25;
+        let base = with_push_off(default_gait(), 0.08);
+        let mut tabled = base.clone();
+        tabled.states.by_speed = Some(BySpeed {
+            time_scale: Some(vec![[0.8, 1.4], [1.6, 1.1]]),
+            swing_hip_offset_deg: None,
+        });
+        // 1.4 at 0.8 m/s to 1.1 at 1.6 m/s: 1.25 at 1.2 m/s.
+        assert!((tabled.states.by_speed.as_ref().unwrap().at(1.2).0 - k).abs() < 1e-12);
+        let mut stretched = base.clone();
+        let st = &mut stretched.states;
+        st.early_s *= k;
+        st.late_s *= k;
+        st.push_off_s *= k;
+        let c = st.curves.as_mut().unwrap();
+        for curve in [&mut c.stance_knee_deg, &mut c.stance_ankle_deg] {
+            for p in curve.iter_mut() {
+                p[0] *= k;
+            }
+        }
+        let mut a = Controller::new(&tabled, 1.2, None);
+        let mut b = Controller::new(&stretched, 1.2, None);
+        a.set_phase(0, 0.0, LegMode::Stance);
+        b.set_phase(0, 0.0, LegMode::Stance);
+        let mut strikes = 0;
+        for i in 0..3000 {
+            let time = i as f64 * 1e-3;
+            let swing = LEGS.into_iter().find(|&l| a.mode(l) == LegMode::Swing);
+            let mut down = [true, true];
+            if let Some(l) = swing {
+                down[l] = (time % 0.55) > 0.5;
+            }
+            let s = body(time, down);
+            let (sa, sb) = (a.update(&s), b.update(&s));
+            assert_eq!(sa, sb, "strike at {time} s");
+            strikes += sa.is_some() as usize;
+            let (ta, tb) = (a.torques(&s), b.torques(&s));
+            for leg in LEGS {
+                for j in 0..3 {
+                    let (x, y) = (ta.legs[leg][j], tb.legs[leg][j]);
+                    assert!(
+                        (x - y).abs() <= 1e-9 * (1.0 + y.abs()),
+                        "{time} s: {x} vs {y}"
+                    );
+                }
+            }
+        }
+        assert!(strikes >= 4, "{strikes} strikes");
+        // An offset of 5° changes the swing hip's target by 5°: its torque by kp × 5° unless
+        // clamped, and nothing at the knees and ankles.
+        let mut offset = base.clone();
+        offset.states.by_speed = Some(BySpeed {
+            time_scale: None,
+            swing_hip_offset_deg: Some(vec![[1.2, 5.0]]),
+        });
+        let mut a = Controller::new(&base, 1.2, None);
+        let mut b = Controller::new(&offset, 1.2, None);
+        a.set_phase(0, 0.0, LegMode::Stance);
+        b.set_phase(0, 0.0, LegMode::Stance);
+        let s = body(0.2, [true, false]);
+        a.update(&s);
+        b.update(&s);
+        let (ta, tb) = (a.torques(&s), b.torques(&s));
+        let swing = LEGS
+            .into_iter()
+            .find(|&l| a.mode(l) == LegMode::Swing)
+            .unwrap();
+        let kp = base.gains.swing_hip.kp;
+        let want = ta.legs[swing][0] + kp * 5f64.to_radians();
+        let lim = base.torque_limits.hip_n_m;
+        assert!((tb.legs[swing][0] - want.clamp(-lim, lim)).abs() < 1e-9);
+        assert_eq!(ta.legs[swing][1..], tb.legs[swing][1..]);
+        assert_eq!(ta.legs[1 - swing][1..], tb.legs[1 - swing][1..]);
     }
 }

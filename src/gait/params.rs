@@ -94,6 +94,86 @@ pub struct States {
     /// Targets of the trailing leg in double support (required when `push_off_s` > 0).
     #[serde(default)]
     pub push_off: Option<PushOffTargets>,
+    /// Tables over the walk's target speed (`[states.by_speed]`): how the states' timing and
+    /// the foot placement change with speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub by_speed: Option<BySpeed>,
+}
+
+/// Tables over the target speed, `[m/s, value]` points, speeds strictly increasing, linear in
+/// between and held beyond the ends. A walk reads them once, at its target speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BySpeed {
+    /// A factor on the states' times (`early_s`, `late_s`, `push_off_s`) and on the time axis
+    /// of every curve: > 1 a slower rhythm, a lower cadence. Not on `min_swing_s` (a guard
+    /// against a foot that scuffs, not a phase).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_scale: Option<Curve>,
+    /// Degrees added to the swing-hip target of every swing state: a longer (+) or shorter
+    /// step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swing_hip_offset_deg: Option<Curve>,
+}
+
+impl BySpeed {
+    /// (time factor, swing-hip offset in rad) at `speed` (m/s).
+    pub fn at(&self, speed: f64) -> (f64, f64) {
+        let k = self.time_scale.as_ref().map_or(1.0, |c| sample(c, speed));
+        let hip = self
+            .swing_hip_offset_deg
+            .as_ref()
+            .map_or(0.0, |c| sample(c, speed).to_radians());
+        (k, hip)
+    }
+
+    /// Each table: at least one point, speeds in (0, 10] m/s strictly increasing, factors in
+    /// [0.25, 4], offsets within ±45°.
+    fn check(&self, file: &Path) -> Result<()> {
+        let tables = [
+            (
+                "states.by_speed.time_scale",
+                &self.time_scale,
+                0.25,
+                4.0,
+                "a factor in [0.25, 4]",
+            ),
+            (
+                "states.by_speed.swing_hip_offset_deg",
+                &self.swing_hip_offset_deg,
+                -45.0,
+                45.0,
+                "an angle within ±45°",
+            ),
+        ];
+        for (field, table, lo, hi, what) in tables {
+            let Some(t) = table else { continue };
+            if t.is_empty() {
+                return Err(Error::invalid(
+                    file,
+                    field,
+                    "0 points",
+                    "give at least one [m/s, value] point",
+                ));
+            }
+            for (i, p) in t.iter().enumerate() {
+                let faster = i == 0 || p[0] > t[i - 1][0];
+                if !(p[0].is_finite() && p[0] > 0.0 && p[0] <= 10.0 && faster) {
+                    let why = "speeds must be in (0, 10] m/s and increase strictly";
+                    return Err(Error::invalid(file, format!("{field}[{i}][0]"), p[0], why));
+                }
+                if !(p[1].is_finite() && (lo..=hi).contains(&p[1])) {
+                    return Err(Error::invalid(
+                        file,
+                        format!("{field}[{i}][1]"),
+                        p[1],
+                        format!("must be {what}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The trailing (push-off) leg in double support, clinical degrees. Its hip tracks a world-frame
@@ -299,6 +379,9 @@ impl States {
                 ));
             }
             None => {}
+        }
+        if let Some(b) = &self.by_speed {
+            b.check(file)?;
         }
         if let Some(sc) = &self.curves {
             sc.check(file)?;
