@@ -11,6 +11,7 @@ pub mod state;
 pub mod strike;
 pub mod summary;
 pub mod support;
+pub mod torque;
 pub mod walk;
 pub mod window;
 

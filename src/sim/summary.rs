@@ -124,6 +124,9 @@ pub struct RunSummary {
     /// Largest |torque| applied at any hip, knee and ankle over the run (explicit torque plus
     /// any implicit damper's), N·m: within the gait's limits unless a damper added to them.
     pub peak_joint_torque_n_m: PeakTorque,
+    /// The applied torques after the start-up (from the first settled strike): 10 ms-mean and
+    /// raw peaks and the time on the clamps (`sim::torque`); absent without settled strikes.
+    pub settled_torque: Option<crate::sim::torque::SettledTorque>,
     /// Over the right-heel cycles that begin at a settled strike.
     pub realism: Option<Realism>,
     /// Vertical ground reaction under the right foot over its stances that begin at a settled
@@ -141,6 +144,8 @@ pub struct RunSummary {
 #[derive(Debug, Clone, Serialize)]
 pub struct RunSettings {
     pub model: String,
+    /// The body's mass, kg.
+    pub body_mass_kg: f64,
     pub gait: String,
     pub surface: Surface,
     pub speed_m_per_s: f64,
@@ -177,6 +182,9 @@ impl RunSummary {
         // The controller's accepted strike times come one step after the pre-impact state of
         // the same strike: every one from the first settled record's time on is settled.
         let from = settled.settled_from_s.unwrap_or(f64::INFINITY);
+        let settled_torque = settled
+            .settled_from_s
+            .and_then(|from| d.torque_trace.settled(from));
         let after =
             |times: &[f64]| -> Vec<f64> { times.iter().copied().filter(|&t| t >= from).collect() };
         let right = after(&d.strike_times[0]);
@@ -203,6 +211,7 @@ impl RunSummary {
             cadence_steps_per_min: cadence(&all),
             settled,
             peak_joint_torque_n_m: d.peak_torque,
+            settled_torque,
             realism: realism(&d.reference, &d.samples, &right),
             vertical_grf: grf_shape(&d.right_grf, &right, &all, weight),
             settings: RunSettings::of(d, o),
@@ -383,6 +392,7 @@ impl RunSettings {
         let simulated_s = d.world.time_s();
         RunSettings {
             model: o.model.name.clone(),
+            body_mass_kg: o.model.total_mass(),
             gait: o.gait.description.clone(),
             surface: o.surface,
             speed_m_per_s: o.speed_m_per_s,
@@ -608,6 +618,23 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
     }
     out += &settled_report(&s.settled);
     out += &s.second_impacts.report();
+    if let Some(t) = &s.settled_torque {
+        let kg = s.settings.body_mass_kg;
+        let (p, c) = (&t.peak_10ms_n_m, &t.at_clamp_fraction);
+        out += &format!(
+            "  joint torques after the start-up (10 ms means): peaks hip {:.0}, knee {:.0}, ankle {:.0} N·m \
+             ({:.2} / {:.2} / {:.2} N·m/kg); on the clamp {:.1} / {:.1} / {:.1} % of the time\n",
+            p.hip,
+            p.knee,
+            p.ankle,
+            p.hip / kg,
+            p.knee / kg,
+            p.ankle / kg,
+            100.0 * c.hip,
+            100.0 * c.knee,
+            100.0 * c.ankle
+        );
+    }
     if let Some(g) = &s.vertical_grf {
         out += &format!(
             "  vertical GRF (right stances, 10 ms means): first peak {:.2} BW, valley {:.2}, \

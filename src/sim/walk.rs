@@ -351,6 +351,8 @@ pub(super) struct WalkData {
     pub right_grf: Vec<(f64, f64)>,
     /// Peaks after every engine step (`advance`).
     pub peak_torque: PeakTorque,
+    /// The applied torques in 10 ms bins (`advance`).
+    pub torque_trace: crate::sim::torque::TorqueTrace,
     pub limit_excursion: LimitExcursion,
     /// Steps taken at the strike settings' dt (`advance`).
     pub fine_ticks: u64,
@@ -425,6 +427,9 @@ impl WalkData {
             // Grown as the walk goes: nothing reserved in proportion to the duration asked.
             right_grf: Vec::new(),
             peak_torque: PeakTorque::default(),
+            torque_trace: crate::sim::torque::TorqueTrace::new(
+                &o.gait.for_body(&o.model).torque_limits,
+            ),
             limit_excursion: LimitExcursion::default(),
             fine_ticks: 0,
             status: Status::Completed,
@@ -753,6 +758,7 @@ impl WalkData {
             foot_normal_impulse(world, Side::Right) / world.last_step_s(),
         ));
         self.peak_torque.add(world);
+        self.torque_trace.add(world, world.last_step_s());
         self.limit_excursion.add(world);
         if let Some(log) = self.log.as_mut() {
             log.after_step(world)?;
