@@ -40,6 +40,11 @@ pub struct SupportState {
     pub support_impulse: [Vector2<f64>; 2],
     /// Length of that step, s.
     pub step_s: f64,
+    /// Contact impulse on the support foot's heel and ball over the clean measurement's window
+    /// in its reference fork (the window stepped without the striking foot's contacts: what
+    /// the support carried with no impact), [`FootPoint::ALL`] order, N·s; `None` until the
+    /// window is measured, or without a fork.
+    pub window_support_impulse: Option<[Vector2<f64>; 2]>,
     /// The stop each joint is at, [`FloatingJoint::ALL`] order.
     pub stops: [Option<Stop>; 6],
     /// Height of the striking ball's contact sphere above the surface, m, and the ball's
@@ -129,6 +134,7 @@ impl SupportState {
             },
             support_impulse: POINTS.map(loaded),
             step_s: world.last_step_s(),
+            window_support_impulse: None,
             stops,
             front_ball_gap_m: world.contact_sphere_lowest_point(front, FootPoint::Ball).y,
             front_ball_vy_m_per_s: ball_v.y,
@@ -148,11 +154,15 @@ impl SupportState {
     }
 
     /// The standing impulse of support point `k` ([`FootPoint::ALL`] order) over a window of
-    /// `window_s`: its contact force in the step before × the window (x tangential, y normal,
-    /// N·s), brought inside the cone of friction `mu` where the engine's clamp left it a
+    /// `window_s` (x tangential, y normal, N·s): what the point carried over the window in the
+    /// clean measurement's reference fork, else its contact force in the step before × the
+    /// window; brought inside the cone of friction `mu` where the engine's clamp left it a
     /// rounding outside.
     pub fn standing_impulse(&self, k: usize, window_s: f64, mu: f64) -> Vector2<f64> {
-        let p = self.support_impulse[k] * (window_s / self.step_s);
+        let p = match self.window_support_impulse {
+            Some(w) => w[k],
+            None => self.support_impulse[k] * (window_s / self.step_s),
+        };
         let limit = mu * p.y.max(0.0);
         Vector2::new(p.x.clamp(-limit, limit), p.y.max(0.0))
     }

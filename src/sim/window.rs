@@ -72,6 +72,9 @@ pub struct CleanImpulse {
     /// The inertial belt's drive impulse on the belt over the window, strike − reference, N·s
     /// along x (0 elsewhere): the drive's response to the impact's change of belt speed.
     pub belt_drive: f64,
+    /// The reference's contact impulse on the support foot's heel and ball over the window
+    /// ([`FootPoint::ALL`] order): the support's standing load with no impact, N·s.
+    pub support_reference_points: [Vector2<f64>; 2],
 }
 
 /// The sums of one world of the pair over the window.
@@ -80,6 +83,7 @@ struct PairSide {
     heel: Vector2<f64>,
     front_foot: Vector2<f64>,
     support: Vector2<f64>,
+    support_points: [Vector2<f64>; 2],
     drive: f64,
 }
 
@@ -89,6 +93,9 @@ impl PairSide {
         self.heel += self.world.contact_impulse(front, FootPoint::Heel).on_body;
         self.front_foot += foot_impulse(&self.world, front);
         self.support += foot_impulse(&self.world, front.other());
+        for (k, p) in FootPoint::ALL.into_iter().enumerate() {
+            self.support_points[k] += self.world.contact_impulse(front.other(), p).on_body;
+        }
         self.drive += self.world.last_drive_impulse();
     }
 }
@@ -112,6 +119,7 @@ pub fn clean_impulse_steps(
         heel: Vector2::zeros(),
         front_foot: Vector2::zeros(),
         support: Vector2::zeros(),
+        support_points: [Vector2::zeros(); 2],
         drive: 0.0,
     };
     let mut strike = side(before.fork());
@@ -138,6 +146,7 @@ pub fn clean_impulse_steps(
             internal: internal_impulses(&change, front, front_foot),
             window_s: strike.world.time_s() - start_s,
             belt_drive: strike.drive - reference.drive,
+            support_reference_points: reference.support_points,
         });
     }
     out
@@ -266,6 +275,9 @@ impl ImpactWindow {
         };
         let window_s = clean.map_or(elapsed, |c| c.window_s);
         let walking = pre.support.as_ref().map(|s| {
+            let mut s = *s;
+            s.window_support_impulse = clean.map(|c| c.support_reference_points);
+            let s = &s;
             let mu_e = (o.friction, o.restitution);
             let drive = clean.map_or(0.0, |c| c.belt_drive);
             WalkingLaws::at(
