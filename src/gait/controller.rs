@@ -542,8 +542,12 @@ mod tests {
 
     use crate::gait::params::PushOffTargets;
 
+    /// The default gait without its speed tables (they have their own test), so that times
+    /// and targets read as written.
     fn default_gait() -> Gait {
-        Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads")
+        let mut gait = Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads");
+        gait.states.by_speed = None;
+        gait
     }
 
     fn with_push_off(mut gait: Gait, push_off_s: f64) -> Gait {

@@ -618,14 +618,22 @@ mod tests {
         );
     }
 
+    /// `text` with `line` inserted after its first line that starts with `start`.
+    fn after_line(text: &str, start: &str, line: &str) -> String {
+        let mut out: Vec<&str> = text.lines().collect();
+        let at = out.iter().position(|l| l.starts_with(start)).expect(start);
+        out.insert(at + 1, line);
+        out.join("\n")
+    }
+
     #[test]
     fn per_role_gains_are_optional_and_checked_by_name() {
         assert_eq!(default_gait().gains.swing_knee, None);
         let text = std::fs::read_to_string("gaits/walk.toml").unwrap();
-        let text = text.replace(
-            "ankle = { kp = 300.0, kd = 30.0 }",
-            "ankle = { kp = 300.0, kd = 30.0 }\nswing_knee = { kp = 80.0, kd = 4.0 }\n\
-             swing_ankle = { kp = 30.0, kd = -1.0 }",
+        let text = after_line(
+            &text,
+            "ankle = {",
+            "swing_knee = { kp = 80.0, kd = 4.0 }\nswing_ankle = { kp = 30.0, kd = -1.0 }",
         );
         let gait: Gait = toml::from_str(&text).unwrap();
         assert_eq!(gait.gains.swing_knee, Some(Pd { kp: 80.0, kd: 4.0 }));
@@ -650,7 +658,7 @@ mod tests {
             "[gains]",
             "[states.push_off]\nhip_deg = 10.0\nknee_deg = 35.0\nankle_deg = -20.0\n\n[gains]",
         );
-        let text = text.replace("late_s = 0.0587", "late_s = 0.0587\npush_off_s = 0.08");
+        let text = after_line(&text, "late_s = ", "push_off_s = 0.08");
         let gait: Gait = toml::from_str(&text).unwrap();
         gait.validate(Path::new("g.toml")).unwrap();
         let st = gait.states;

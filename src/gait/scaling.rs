@@ -202,6 +202,7 @@ mod tests {
     #[test]
     fn a_bad_reference_names_its_field() {
         let text = std::fs::read_to_string("gaits/walk.toml").expect("gait");
+        let text = text.split("\n[body]").next().expect("text").to_string();
         let text = format!(
             "{text}\n[body]\nmass_kg = 82.0\nleg_length_m = -0.9\ntrunk_inertia_at_hip_kg_m2 = 6.0\n"
         );
