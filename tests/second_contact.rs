@@ -13,16 +13,17 @@ use heelstrike::sim::{StrikeRecord, WalkOptions, WalkOutcome, walk};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// The default gait at [`SPEED_M_PER_S`] on `surface`.
 fn options(surface: Surface, restitution: Option<f64>, duration_s: f64) -> WalkOptions {
-    let mut args = WalkArgs::new(
-        Path::new("gaits/walk.toml"),
-        Path::new("models/so2008.toml"),
-        surface,
-        duration_s,
-    );
+    let mut args = WalkArgs::default_walk(surface, duration_s, SPEED_M_PER_S);
     args.restitution = restitution;
     walk_options(&args).expect("options")
 }
+
+/// The default gait bounces most at its fastest: over 20 s at 1.6 m/s on the ground (e 0.8) a
+/// later impact follows 38 of 41 strikes; at 1.2 m/s, where the heel comes down at 0.22 m/s
+/// (median) instead of 0.43, 3 of 42.
+const SPEED_M_PER_S: f64 = 1.6;
 
 fn out_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("heelstrike-second-{name}-{}", std::process::id()));
@@ -71,18 +72,19 @@ fn check_numbering(o: &WalkOutcome, dt_s: f64) -> Vec<f64> {
 
 #[test]
 fn a_bouncing_heel_lands_again_within_milliseconds() {
+    // e 0.8 on both: at the belt's own 0.68 a later impact follows 4 of 12 strikes in 6 s.
     for (surface, name) in [
         (Surface::Ground, "ground"),
         (Surface::BeltKinematic, "belt"),
     ] {
-        let o = options(surface, None, 6.0);
+        let o = options(surface, Some(0.8), 6.0);
         let dir = out_dir(name);
         let outcome = walk(&o, Some(&dir)).expect("walks");
         assert!(outcome.strikes.len() >= 10, "{name}");
         let delays = check_numbering(&outcome, o.step.dt_s);
-        // Measured over 20 s at 1.2 m/s: after 19 (belt, e 0.68) to 33 (ground, e 0.8) of 43
-        // strikes, 1.1–10.6 ms later (median 1.1 and 2.0 ms): the leg drives the rebounding
-        // foot back, long before a free flight (2·e·v/g ≈ 65 ms) would end.
+        // Measured over 6 s at 1.6 m/s, e 0.8: after 9 (ground) and 10 (belt) of 12 strikes,
+        // 1.1–3.6 ms later (median 1.1 ms): the leg drives the rebounding foot back, long
+        // before a free flight (2·e·v/g ≈ 70 ms) would end.
         assert!(delays.len() >= 3, "{name}: {} later impacts", delays.len());
         let longest = delays.iter().copied().fold(0.0, f64::max);
         let mut sorted = delays.clone();
