@@ -325,9 +325,19 @@ fn terms_read_their_settings_and_their_scales() {
 
 #[test]
 fn gait_paths_read_and_write_nested_fields() {
-    let mut v = GaitValue::of(&start());
-    assert_eq!(v.get("gains.knee.kd"), Some(30.0));
-    assert_eq!(v.get("states.curves.stance_knee_deg[1][1]"), Some(12.0));
+    let gait = start();
+    let mut v = GaitValue::of(&gait);
+    assert_eq!(v.get("gains.knee.kd"), Some(gait.gains.knee.kd));
+    let curves = gait.states.curves.as_ref().unwrap();
+    assert_eq!(
+        v.get("states.curves.stance_knee_deg[1][1]"),
+        Some(curves.stance_knee_deg[1][1])
+    );
+    let tables = gait.states.by_speed.as_ref().unwrap();
+    assert_eq!(
+        v.get("states.by_speed.time_scale[2][1]"),
+        Some(tables.time_scale.as_ref().unwrap()[2][1])
+    );
     assert_eq!(v.get("gains.knee"), None, "a table is not a number");
     assert_eq!(v.get("states.curves.stance_knee_deg[9][1]"), None);
     v.set("states.curves.stance_knee_deg[1][1]", 8.5).unwrap();
