@@ -29,7 +29,7 @@ fn settled_peaks_lie_under_the_clamps_and_clamps_out_of_reach_are_never_met() {
     assert_eq!(Some(t.from_s), w.summary.settled.settled_from_s);
     let whole = &w.summary.peak_joint_torque_n_m;
     let whole = [whole.hip, whole.knee, whole.ankle];
-    for j in 0..3 {
+    for (j, whole) in whole.into_iter().enumerate() {
         let (mean, raw, clamp) = (
             joints(&t.peak_10ms_n_m)[j],
             joints(&t.peak_n_m)[j],
@@ -44,7 +44,7 @@ fn settled_peaks_lie_under_the_clamps_and_clamps_out_of_reach_are_never_met() {
             "joint {j}: {raw} above {clamp}"
         );
         assert!(
-            raw <= whole[j] + 1e-9,
+            raw <= whole + 1e-9,
             "the settled peak is within the whole run's"
         );
         let f = joints(&t.at_clamp_fraction)[j];

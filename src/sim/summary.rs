@@ -618,23 +618,7 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
     }
     out += &settled_report(&s.settled);
     out += &s.second_impacts.report();
-    if let Some(t) = &s.settled_torque {
-        let kg = s.settings.body_mass_kg;
-        let (p, c) = (&t.peak_10ms_n_m, &t.at_clamp_fraction);
-        out += &format!(
-            "  joint torques after the start-up (10 ms means): peaks hip {:.0}, knee {:.0}, ankle {:.0} N·m \
-             ({:.2} / {:.2} / {:.2} N·m/kg); on the clamp {:.1} / {:.1} / {:.1} % of the time\n",
-            p.hip,
-            p.knee,
-            p.ankle,
-            p.hip / kg,
-            p.knee / kg,
-            p.ankle / kg,
-            100.0 * c.hip,
-            100.0 * c.knee,
-            100.0 * c.ankle
-        );
-    }
+    out += &torque_report(s);
     if let Some(g) = &s.vertical_grf {
         out += &format!(
             "  vertical GRF (right stances, 10 ms means): first peak {:.2} BW, valley {:.2}, \
@@ -654,6 +638,28 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         }
     }
     out
+}
+
+/// The settled joint torques' report line (empty without settled strikes).
+fn torque_report(s: &RunSummary) -> String {
+    let Some(t) = &s.settled_torque else {
+        return String::new();
+    };
+    let kg = s.settings.body_mass_kg;
+    let (p, c) = (&t.peak_10ms_n_m, &t.at_clamp_fraction);
+    format!(
+        "  joint torques after the start-up (10 ms means): peaks hip {:.0}, knee {:.0}, ankle {:.0} N·m \
+         ({:.2} / {:.2} / {:.2} N·m/kg); on the clamp {:.1} / {:.1} / {:.1} % of the time\n",
+        p.hip,
+        p.knee,
+        p.ankle,
+        p.hip / kg,
+        p.knee / kg,
+        p.ankle / kg,
+        100.0 * c.hip,
+        100.0 * c.knee,
+        100.0 * c.ankle
+    )
 }
 
 /// The settled strikes' lines of [`walk_report`]: the start-up, then both legs together, or

@@ -80,9 +80,9 @@ impl TorqueTrace {
                 clamped[j] |= tau.abs() >= self.clamps[j] * (1.0 - AT_CLAMP_FRACTION);
             }
         }
-        for j in 0..3 {
-            if clamped[j] {
-                bin.at_clamp_s[j] += step_s;
+        for (time, clamped) in bin.at_clamp_s.iter_mut().zip(clamped) {
+            if clamped {
+                *time += step_s;
             }
         }
     }

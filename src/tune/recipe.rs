@@ -300,21 +300,7 @@ fn scenario(file: &Path, i: usize, s: &ScenarioFile) -> Result<TuneScenario> {
         range("restitution", e, 0.0, 1.0)?;
     }
     if let Some(b) = s.body {
-        crate::model::winter_model(b.height_m, b.mass_kg).map_err(|e| match e {
-            Error::Argument {
-                argument,
-                value,
-                reason,
-            } => {
-                let name = if argument == "height" {
-                    "body.height_m"
-                } else {
-                    "body.mass_kg"
-                };
-                Error::invalid(file, field(name), value, reason)
-            }
-            e => e,
-        })?;
+        check_body(file, i, b)?;
     }
     Ok(TuneScenario {
         body: s.body,
@@ -325,6 +311,26 @@ fn scenario(file: &Path, i: usize, s: &ScenarioFile) -> Result<TuneScenario> {
         step,
         restitution: s.restitution,
     })
+}
+
+/// A scenario's Winter body can be made: its height and mass within `winter-model`'s ranges.
+fn check_body(file: &Path, i: usize, b: WinterBody) -> Result<()> {
+    crate::model::winter_model(b.height_m, b.mass_kg).map_err(|e| match e {
+        Error::Argument {
+            argument,
+            value,
+            reason,
+        } => {
+            let name = if argument == "height" {
+                "height_m"
+            } else {
+                "mass_kg"
+            };
+            Error::invalid(file, format!("scenarios[{i}].body.{name}"), value, reason)
+        }
+        e => e,
+    })?;
+    Ok(())
 }
 
 /// The target `targets.<name>`: a known name, `weight` > 0, and only its own settings.
