@@ -387,7 +387,9 @@ impl WalkData {
         let hip = world.point_world(SegmentId::Thigh(Side::Right), Vector2::zeros());
         // The position hold is for a treadmill deck only.
         let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
-        let mut controller = Controller::new(&o.gait.for_body(&o.model), o.speed_m_per_s, hold_x);
+        // The gait as this body walks it (gains and clamps scaled to it, `gait::scaling`).
+        let gait = o.gait.for_body(&o.model);
+        let mut controller = Controller::new(&gait, o.speed_m_per_s, hold_x);
         controller.set_phase(0, 0.0, LegMode::Stance);
         let (log, files) = match out {
             Some(dir) => output_files(dir, o.mcap)?,
@@ -427,9 +429,7 @@ impl WalkData {
             // Grown as the walk goes: nothing reserved in proportion to the duration asked.
             right_grf: Vec::new(),
             peak_torque: PeakTorque::default(),
-            torque_trace: crate::sim::torque::TorqueTrace::new(
-                &o.gait.for_body(&o.model).torque_limits,
-            ),
+            torque_trace: crate::sim::torque::TorqueTrace::new(&gait.torque_limits),
             limit_excursion: LimitExcursion::default(),
             fine_ticks: 0,
             status: Status::Completed,

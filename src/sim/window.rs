@@ -82,17 +82,21 @@ struct PairSide {
     world: World,
     heel: Vector2<f64>,
     front_foot: Vector2<f64>,
-    support: Vector2<f64>,
+    /// On the support foot's heel and ball ([`FootPoint::ALL`] order).
     support_points: [Vector2<f64>; 2],
     drive: f64,
 }
 
 impl PairSide {
+    /// On the whole support foot.
+    fn support(&self) -> Vector2<f64> {
+        self.support_points[0] + self.support_points[1]
+    }
+
     fn step(&mut self, kind: StepKind, front: Side) {
         kind.take(&mut self.world);
         self.heel += self.world.contact_impulse(front, FootPoint::Heel).on_body;
         self.front_foot += foot_impulse(&self.world, front);
-        self.support += foot_impulse(&self.world, front.other());
         for (k, p) in FootPoint::ALL.into_iter().enumerate() {
             self.support_points[k] += self.world.contact_impulse(front.other(), p).on_body;
         }
@@ -118,7 +122,6 @@ pub fn clean_impulse_steps(
         world,
         heel: Vector2::zeros(),
         front_foot: Vector2::zeros(),
-        support: Vector2::zeros(),
         support_points: [Vector2::zeros(); 2],
         drive: 0.0,
     };
@@ -142,7 +145,7 @@ pub fn clean_impulse_steps(
         out.push(CleanImpulse {
             heel: strike.heel - reference.heel,
             front_foot,
-            support: strike.support - reference.support,
+            support: strike.support() - reference.support(),
             internal: internal_impulses(&change, front, front_foot),
             window_s: strike.world.time_s() - start_s,
             belt_drive: strike.drive - reference.drive,
