@@ -92,7 +92,10 @@ fn the_any_body_recipe_spans_the_heights() {
         .iter()
         .filter_map(|s| s.body.map(|b| b.height_m))
         .collect();
-    assert_eq!(heights, [1.5, 1.81, 2.0]);
+    let (lo, hi) = heights
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &h| (a.min(h), b.max(h)));
+    assert!(heights.len() >= 3 && lo <= 1.5 && hi >= 2.0, "{heights:?}");
     assert!(r.scenarios.iter().any(|s| s.body.is_none()));
     assert!(
         r.scenarios

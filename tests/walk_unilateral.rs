@@ -248,6 +248,29 @@ fn ground_walk_meets_the_five_percent_target() {
     }
 }
 
+/// At 1.6 m/s the push-off loads the support ball near its friction cone: with the standing
+/// impulse the engine's reference fork measured over the window, the law holds the ball where
+/// the engine holds it, and every site meets the target (with the step before's force × the
+/// window instead, the law let the ball slide at one strike in three: the support contact 70 %
+/// within 5 %, docs/engine.md).
+#[test]
+fn a_push_off_load_near_the_cone_holds_as_in_the_engine() {
+    let args = WalkArgs::default_walk(Surface::Ground, 10.0, 1.6);
+    let walked = walk(&walk_options(&args).expect("options"), None).expect("walks");
+    let a = &walked.summary.settled_cross_check.laws[UNILATERAL];
+    assert!(a.strikes >= 8 && a.failed == 0, "{a:?}");
+    assert_eq!(
+        a.support.get("slides").copied().unwrap_or(0),
+        0,
+        "{:?}",
+        a.support
+    );
+    for j in JOINTS {
+        let f = a.internal_within_5_percent_fraction[j];
+        assert!(f >= 0.95, "{j}: {f}");
+    }
+}
+
 /// A law that fails is `null` in the record with its reason, and the summary counts it.
 #[test]
 fn a_failing_law_leaves_null_and_the_summary_goes_on() {

@@ -588,21 +588,37 @@ mod tests {
         }
     }
 
-    /// Runs both controllers over the same states (1 ms steps, a touchdown of the swing leg every
-    /// 0.45 s) and returns whether every strike and torque agreed, bit for bit.
-    fn agree(a: &mut Controller, b: &mut Controller) {
-        for i in 0..2000 {
+    /// Runs both controllers over the same synthetic states, `steps` of 1 ms, the swing leg
+    /// (of `a`) touching down in the last 50 ms of every `period_s`; `each` sees the time, both
+    /// strikes, both torques and `a`.
+    fn side_by_side(
+        a: &mut Controller,
+        b: &mut Controller,
+        steps: usize,
+        period_s: f64,
+        mut each: impl FnMut(f64, [Option<Strike>; 2], [JointTorques; 2], &Controller),
+    ) {
+        for i in 0..steps {
             let time = i as f64 * 1e-3;
             let swing = LEGS.into_iter().find(|&l| a.mode(l) == LegMode::Swing);
             let mut down = [true, true];
             if let Some(l) = swing {
-                down[l] = (time % 0.45) > 0.4;
+                down[l] = (time % period_s) > period_s - 0.05;
             }
             let s = body(time, down);
-            assert_eq!(a.update(&s), b.update(&s), "strike at {time} s");
-            assert_eq!(a.torques(&s), b.torques(&s), "torques at {time} s");
-            assert_eq!(a.push_off_leg(), None);
+            let strikes = [a.update(&s), b.update(&s)];
+            each(time, strikes, [a.torques(&s), b.torques(&s)], a);
         }
+    }
+
+    /// Runs both controllers over the same states (a touchdown every 0.45 s) and checks that
+    /// every strike and torque agrees, bit for bit.
+    fn agree(a: &mut Controller, b: &mut Controller) {
+        side_by_side(a, b, 2000, 0.45, |time, [sa, sb], [ta, tb], a| {
+            assert_eq!(sa, sb, "strike at {time} s");
+            assert_eq!(ta, tb, "torques at {time} s");
+            assert_eq!(a.push_off_leg(), None);
+        });
     }
 
     #[test]
@@ -751,18 +767,9 @@ mod tests {
         a.set_phase(0, 0.0, LegMode::Stance);
         b.set_phase(0, 0.0, LegMode::Stance);
         let mut strikes = 0;
-        for i in 0..3000 {
-            let time = i as f64 * 1e-3;
-            let swing = LEGS.into_iter().find(|&l| a.mode(l) == LegMode::Swing);
-            let mut down = [true, true];
-            if let Some(l) = swing {
-                down[l] = (time % 0.55) > 0.5;
-            }
-            let s = body(time, down);
-            let (sa, sb) = (a.update(&s), b.update(&s));
+        side_by_side(&mut a, &mut b, 3000, 0.55, |time, [sa, sb], [ta, tb], _| {
             assert_eq!(sa, sb, "strike at {time} s");
             strikes += sa.is_some() as usize;
-            let (ta, tb) = (a.torques(&s), b.torques(&s));
             for leg in LEGS {
                 for j in 0..3 {
                     let (x, y) = (ta.legs[leg][j], tb.legs[leg][j]);
@@ -772,7 +779,7 @@ mod tests {
                     );
                 }
             }
-        }
+        });
         assert!(strikes >= 4, "{strikes} strikes");
         // An offset of 5° changes the swing hip's target by 5°: its torque by kp × 5° unless
         // clamped, and nothing at the knees and ankles.

@@ -88,14 +88,18 @@ impl Gait {
     /// This gait for `model`: with a `[body]` reference, gains, clamps and c_d scaled
     /// ([`BodyScale`]); without one, unchanged. The reference body's gait is returned as is.
     pub fn for_body(&self, model: &Model) -> Gait {
-        let Some(reference) = self.body else {
-            return self.clone();
-        };
-        let body = ReferenceBody::of(model);
-        if body == reference {
-            return self.clone();
+        match self.body_scale(model) {
+            Some(s) => self.scaled(&s),
+            None => self.clone(),
         }
-        self.scaled(&BodyScale::between(&reference, &body))
+    }
+
+    /// The factors that carry this gait to `model`: `None` without a `[body]` reference or
+    /// when `model` is the reference.
+    pub fn body_scale(&self, model: &Model) -> Option<BodyScale> {
+        let reference = self.body?;
+        let body = ReferenceBody::of(model);
+        (body != reference).then(|| BodyScale::between(&reference, &body))
     }
 
     /// This gait with every gain, clamp and c_d multiplied by `s`.

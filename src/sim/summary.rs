@@ -406,10 +406,7 @@ impl RunSettings {
                 1.0
             },
             window_steps: o.window_steps,
-            body_scale: o.gait.body.and_then(|reference| {
-                let body = crate::gait::ReferenceBody::of(&o.model);
-                (body != reference).then(|| crate::gait::BodyScale::between(&reference, &body))
-            }),
+            body_scale: o.gait.body_scale(&o.model),
         }
     }
 }
