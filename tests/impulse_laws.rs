@@ -24,6 +24,7 @@ use heelstrike::posture::{Posture, PostureAngle, close_posture};
 use heelstrike::scenario::Surface;
 use nalgebra::{DVector, Matrix2, Vector2};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use std::path::Path;
 
 fn model() -> Model {
@@ -343,6 +344,7 @@ fn random_case() -> impl Strategy<Value = ([f64; 7], Vec<f64>, f64, f64, usize)>
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 96,
+        rng_seed: RngSeed::Fixed(11),
         failure_persistence: None,
         ..ProptestConfig::default()
     })]

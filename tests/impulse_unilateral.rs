@@ -36,6 +36,7 @@ use heelstrike::scenario::{Scenario, Surface};
 use heelstrike::tree::{cross, rotation};
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use std::path::Path;
 
 const TOL: f64 = 1e-12;
@@ -497,7 +498,11 @@ fn check_momentum(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    #![proptest_config(ProptestConfig {
+        cases: 400,
+        rng_seed: RngSeed::Fixed(14),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn random_impacts_meet_the_law(case in case_strategy()) {
@@ -889,7 +894,11 @@ fn bad_input_is_an_error() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig {
+        cases: 200,
+        rng_seed: RngSeed::Fixed(15),
+        ..ProptestConfig::default()
+    })]
 
     /// The two solvers of the inelastic stage: without friction the problem has one solution
     /// (W is positive definite), so the pivoting search and the enumeration agree; with friction

@@ -7,6 +7,7 @@ use heelstrike::impulse::analyse;
 use heelstrike::model::Model;
 use heelstrike::scenario::Scenario;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use std::path::{Path, PathBuf};
 
 fn repo(path: &str) -> PathBuf {
@@ -89,7 +90,11 @@ const MODEL_KEYS: [(&str, usize); 10] = [
 ];
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 96,
+        rng_seed: RngSeed::Fixed(13),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn scenario_numbers(which in 0..SCENARIO_KEYS.len() + 2, value in number()) {

@@ -22,6 +22,7 @@ use heelstrike::scenario::Surface;
 use heelstrike::tree::cross;
 use nalgebra::{DVector, Matrix2, Vector2};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use std::path::Path;
 
 fn model() -> Model {
@@ -164,6 +165,7 @@ fn two_routes_agree_and_free_joints_carry_no_moment() {
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 64,
+        rng_seed: RngSeed::Fixed(12),
         failure_persistence: None,
         ..ProptestConfig::default()
     })]

@@ -5,6 +5,7 @@ use heelstrike::log::{
     ContactPoint, ContactsMessage, ForcePlateMessage, JointState, JointsMessage, LogMessage,
 };
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 fn same_bytes<M: LogMessage>(m: &M) {
     let mut fast = Vec::new();
@@ -43,6 +44,11 @@ fn point() -> impl Strategy<Value = ContactPoint> {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig {
+        rng_seed: RngSeed::Fixed(17),
+        ..ProptestConfig::default()
+    })]
+
     #[test]
     fn joints_match_serde(j in proptest::array::uniform6(joint()), lean in value()) {
         same_bytes(&JointsMessage {

@@ -121,9 +121,10 @@ const PIVOTS: usize = 8;
 
 /// The inelastic stage from row velocities `v`: the pivoting search ([`pivoting`]), then, if it
 /// cycles or runs out, every mode in preference order ([`enumerate`]); the first solution that
-/// meets every condition, or the number of modes tried when none does.
+/// meets every condition, or the number of modes tried when none does. A solution with active
+/// limits is then tried with them all free ([`released`]).
 pub fn inelastic(rows: &Rows<'_>, contacts: &[Contact], v: &RowVector) -> Result<Solution, usize> {
-    match pivoting(rows, contacts, v) {
+    let found = match pivoting(rows, contacts, v) {
         Ok(s) => Ok(s),
         Err(pivots) => enumerate(rows, contacts, v)
             .map_err(|n| n + pivots)
@@ -131,6 +132,24 @@ pub fn inelastic(rows: &Rows<'_>, contacts: &[Contact], v: &RowVector) -> Result
                 s.tried += pivots;
                 s
             }),
+    };
+    found.map(|s| released(rows, contacts, v, s))
+}
+
+/// `found` with every active limit freed, if that mode also meets every condition, else `found`.
+/// With sliding friction the problem can have two solutions with the same contact modes, one
+/// with a limit at rest on its stop and one with it leaving the stop; the search may meet
+/// either first, and a limit is to act only when the impact needs it.
+fn released(rows: &Rows<'_>, contacts: &[Contact], v: &RowVector, found: Solution) -> Solution {
+    let limits = &found.mode.limits[..rows.limits];
+    if !limits.contains(&LimitMode::Active) {
+        return found;
+    }
+    let mut mode = found.mode;
+    mode.limits = [LimitMode::Free; MAX_LIMITS];
+    match candidate(rows, contacts, v, &mode, &Scales::of(rows, v)) {
+        Some(c) if c.admissible => c.solution(found.tried + 1),
+        _ => found,
     }
 }
 
