@@ -108,8 +108,16 @@ fn the_any_body_recipe_spans_the_heights() {
 #[test]
 fn the_shipped_recipe_states_every_target() {
     let r = Recipe::load(Path::new("gaits/tune/realism.toml"), &start()).unwrap();
+    // The torques are weighted as the whole run's raw peaks or as the settled 10 ms peaks.
+    let torques = [TargetKind::Torque, TargetKind::SettledTorque];
     for kind in TargetKind::ALL {
-        assert!(r.targets.iter().any(|t| t.kind == kind), "{}", kind.name());
+        let weighted = |k: TargetKind| r.targets.iter().any(|t| t.kind == k);
+        let stated = if torques.contains(&kind) {
+            torques.into_iter().any(weighted)
+        } else {
+            weighted(kind)
+        };
+        assert!(stated, "{}", kind.name());
     }
     let speeds: Vec<f64> = r.scenarios.iter().map(|s| s.speed_m_per_s).collect();
     assert!(speeds.contains(&0.8) && speeds.contains(&1.6));
@@ -245,6 +253,8 @@ fn human() -> Observed {
         grf_bw: [1.15, 0.72, 1.12],
         torque_n_m_per_kg: [1.0, 0.8, 1.5],
         torque_of_limit: [0.4, 0.4, 0.7],
+        settled_torque_n_m_per_kg: [0.9, 0.7, 1.4],
+        settled_at_clamp_fraction: [0.0, 0.0, 0.0],
         heel_impulse_asymmetry_fraction: 0.02,
         winter: [[4.0, 0.96], [5.0, 0.95], [5.5, 0.92]],
     }
@@ -259,6 +269,7 @@ fn worse(kind: TargetKind, o: &mut Observed, k: f64) {
         TargetKind::HeelFirst => o.heel_first_fraction = 0.95 - 0.1 * k,
         TargetKind::Grf => o.grf_bw[1] = 0.6 - 0.1 * k,
         TargetKind::Torque => o.torque_n_m_per_kg[2] = 2.0 + 0.3 * k,
+        TargetKind::SettledTorque => o.settled_torque_n_m_per_kg[0] = 1.8 + 0.3 * k,
         TargetKind::Symmetry => o.heel_impulse_asymmetry_fraction = 0.05 + 0.05 * k,
         TargetKind::Speed => o.mean_speed_m_per_s = 1.2 * (0.98 - 0.02 * k),
         TargetKind::Winter => o.winter[1] = [6.0 + k, 0.95],
@@ -321,6 +332,15 @@ fn terms_read_their_settings_and_their_scales() {
     o = human();
     o.torque_of_limit = [1.0, 1.0, 1.0];
     assert!((term(&Target::new(TargetKind::Torque, 1.0), &o) - 3.0).abs() < 1e-9);
+    // Settled: the hip's 10 ms peak at twice its limit costs 1; 1.5 % of the time on the ankle's
+    // clamp, half a percent over the allowed 1 %, costs 0.5; all the time on a clamp at most 1.
+    let settled = Target::new(TargetKind::SettledTorque, 1.0);
+    o = human();
+    o.settled_torque_n_m_per_kg[0] = 3.6;
+    o.settled_at_clamp_fraction[2] = 0.015;
+    assert!((term(&settled, &o) - 1.5).abs() < 1e-9);
+    o.settled_at_clamp_fraction = [1.0, 1.0, 1.0];
+    assert!((term(&settled, &o) - 4.0).abs() < 1e-9);
     // A failed candidate is a fall at 0 s: the largest fall term.
     let fall = Target::new(TargetKind::Fall, 1.0);
     assert_eq!(term(&fall, &Observed::failed(1.2, 10.0)), 2.0);

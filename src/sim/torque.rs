@@ -136,6 +136,13 @@ pub struct JointValues {
     pub ankle: f64,
 }
 
+impl JointValues {
+    /// `[hip, knee, ankle]`.
+    pub fn as_array(&self) -> [f64; 3] {
+        [self.hip, self.knee, self.ankle]
+    }
+}
+
 /// The applied joint torques after the start-up.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SettledTorque {

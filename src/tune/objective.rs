@@ -4,6 +4,7 @@
 
 use super::target::{Target, TargetKind};
 use crate::gait::Gait;
+use crate::sim::torque::{JointValues, SettledTorque};
 use crate::sim::{RunSummary, Status};
 
 /// A term whose number the walk did not produce (no settled strike, no full stance) counts this.
@@ -38,6 +39,10 @@ pub struct Observed {
     pub torque_n_m_per_kg: [f64; 3],
     /// Peak |torque| over the gait's limit at hip, knee, ankle.
     pub torque_of_limit: [f64; 3],
+    /// After the start-up: peak |10 ms mean torque| per body mass, N·m/kg, and the share of the
+    /// time on a clamp, at hip, knee, ankle.
+    pub settled_torque_n_m_per_kg: [f64; 3],
+    pub settled_at_clamp_fraction: [f64; 3],
     pub heel_impulse_asymmetry_fraction: f64,
     /// RMS (degrees) and correlation against Winter at hip, knee, ankle.
     pub winter: [[f64; 2]; 3],
@@ -60,6 +65,8 @@ impl Observed {
             grf_bw: nan3,
             torque_n_m_per_kg: nan3,
             torque_of_limit: nan3,
+            settled_torque_n_m_per_kg: nan3,
+            settled_at_clamp_fraction: nan3,
             heel_impulse_asymmetry_fraction: f64::NAN,
             winter: [[f64::NAN; 2]; 3],
         }
@@ -82,6 +89,11 @@ impl Observed {
                 .map_or([f64::NAN; 2], |a| [a.rms, a.correlation])
         };
         let strikes = settled.both.strikes;
+        let settled_torque = |f: fn(&SettledTorque) -> JointValues| {
+            s.settled_torque
+                .as_ref()
+                .map_or([f64::NAN; 3], |t| f(t).as_array())
+        };
         Observed {
             speed_m_per_s: s.settings.speed_m_per_s,
             duration_s: s.settings.duration_s,
@@ -98,6 +110,8 @@ impl Observed {
             grf_bw: grf,
             torque_n_m_per_kg: peaks.map(|p| p / mass_kg),
             torque_of_limit: [0, 1, 2].map(|k| peaks[k] / limits[k]),
+            settled_torque_n_m_per_kg: settled_torque(|t| t.peak_10ms_n_m).map(|p| p / mass_kg),
+            settled_at_clamp_fraction: settled_torque(|t| t.at_clamp_fraction),
             heel_impulse_asymmetry_fraction: settled.heel_impulse_asymmetry_fraction,
             winter: [joint("hip"), joint("knee"), joint("ankle")],
         }
@@ -161,6 +175,7 @@ pub fn term(t: &Target, o: &Observed) -> f64 {
                 + band(second, peaks[0], peaks[1], GRF_SCALE_BW)
         }
         TargetKind::Torque => torque_term(t, o),
+        TargetKind::SettledTorque => settled_torque_term(t, o),
         TargetKind::Symmetry => {
             let max = t.get("max_fraction");
             band(o.heel_impulse_asymmetry_fraction, 0.0, max, max)
@@ -189,6 +204,24 @@ fn torque_term(t: &Target, o: &Observed) -> f64 {
         .map(|k| {
             band(o.torque_n_m_per_kg[k], 0.0, limits[k], limits[k])
                 + band(o.torque_of_limit[k], 0.0, clamp, (1.0 - clamp).max(1e-3)).min(1.0)
+        })
+        .sum()
+}
+
+/// Per joint after the start-up: the peak 10 ms mean per kg above its limit (relative to the
+/// limit), plus the share of the time on a clamp above `max_at_clamp_fraction`, in percent of
+/// the time, at most 1.
+fn settled_torque_term(t: &Target, o: &Observed) -> f64 {
+    let limits = [
+        t.get("hip_n_m_per_kg"),
+        t.get("knee_n_m_per_kg"),
+        t.get("ankle_n_m_per_kg"),
+    ];
+    let max_at_clamp = t.get("max_at_clamp_fraction");
+    (0..3)
+        .map(|k| {
+            band(o.settled_torque_n_m_per_kg[k], 0.0, limits[k], limits[k])
+                + band(o.settled_at_clamp_fraction[k], 0.0, max_at_clamp, 0.01).min(1.0)
         })
         .sum()
 }

@@ -17,6 +17,9 @@ pub enum TargetKind {
     Grf,
     /// Peak joint torques per kg under limits, and not riding the gait's torque clamps.
     Torque,
+    /// The same after the start-up: peaks of 10 ms means per kg under limits, and the share of
+    /// the settled time spent on a clamp under a fraction.
+    SettledTorque,
     /// Left and right median heel impulses within a fraction of each other.
     Symmetry,
     /// Mean speed within a fraction of the target.
@@ -29,13 +32,14 @@ pub enum TargetKind {
 
 impl TargetKind {
     /// Every target, in the order of the terms in the outputs.
-    pub const ALL: [TargetKind; 10] = [
+    pub const ALL: [TargetKind; 11] = [
         TargetKind::Cadence,
         TargetKind::HeelVerticalVelocity,
         TargetKind::KneeAtContact,
         TargetKind::HeelFirst,
         TargetKind::Grf,
         TargetKind::Torque,
+        TargetKind::SettledTorque,
         TargetKind::Symmetry,
         TargetKind::Speed,
         TargetKind::Winter,
@@ -51,6 +55,7 @@ impl TargetKind {
             TargetKind::HeelFirst => "heel_first",
             TargetKind::Grf => "grf",
             TargetKind::Torque => "torque",
+            TargetKind::SettledTorque => "settled_torque",
             TargetKind::Symmetry => "symmetry",
             TargetKind::Speed => "speed",
             TargetKind::Winter => "winter",
@@ -80,6 +85,12 @@ impl TargetKind {
                 ("knee_n_m_per_kg", 1.5),
                 ("ankle_n_m_per_kg", 2.0),
                 ("clamp_fraction", 0.98),
+            ],
+            TargetKind::SettledTorque => &[
+                ("hip_n_m_per_kg", 1.8),
+                ("knee_n_m_per_kg", 1.5),
+                ("ankle_n_m_per_kg", 2.0),
+                ("max_at_clamp_fraction", 0.01),
             ],
             TargetKind::Symmetry => &[("max_fraction", 0.05)],
             TargetKind::Speed => &[("tolerance_fraction", 0.02)],
