@@ -104,6 +104,33 @@ fn the_any_body_recipe_spans_the_heights() {
     );
 }
 
+/// The double-support stages load against their starts (each start's value inside every
+/// bound), score the torques after the start-up, and free the push-off phase.
+#[test]
+fn the_double_support_recipes_load_against_their_starts() {
+    for (recipe, start) in [
+        (
+            "gaits/tune/double_support.toml",
+            "gaits/tune/double_support_start.toml",
+        ),
+        (
+            "gaits/tune/symmetric.toml",
+            "gaits/tune/double_support_best.toml",
+        ),
+    ] {
+        let start = Gait::load(Path::new(start)).unwrap();
+        assert!(start.states.push_off_s > 0.0 && start.states.push_off.is_some());
+        let r = Recipe::load(Path::new(recipe), &start).unwrap();
+        let kinds: Vec<TargetKind> = r.targets.iter().map(|t| t.kind).collect();
+        assert!(kinds.contains(&TargetKind::SettledTorque), "{recipe}");
+        assert!(!kinds.contains(&TargetKind::Torque), "{recipe}");
+        assert!(
+            r.parameters.iter().any(|p| p.path == "states.push_off_s"),
+            "{recipe}"
+        );
+    }
+}
+
 /// The shipped recipe loads against the default gait and weights every target of issue 14.
 #[test]
 fn the_shipped_recipe_states_every_target() {
