@@ -194,35 +194,36 @@ pub fn term(t: &Target, o: &Observed) -> f64 {
 /// Per joint: the peak per kg above its limit (relative to the limit), plus a ramp from 0 at
 /// `clamp_fraction` of the gait's clamp to 1 at the clamp.
 fn torque_term(t: &Target, o: &Observed) -> f64 {
-    let limits = [
-        t.get("hip_n_m_per_kg"),
-        t.get("knee_n_m_per_kg"),
-        t.get("ankle_n_m_per_kg"),
-    ];
     let clamp = t.get("clamp_fraction");
-    (0..3)
-        .map(|k| {
-            band(o.torque_n_m_per_kg[k], 0.0, limits[k], limits[k])
-                + band(o.torque_of_limit[k], 0.0, clamp, (1.0 - clamp).max(1e-3)).min(1.0)
-        })
-        .sum()
+    let on_clamp =
+        |k: usize| band(o.torque_of_limit[k], 0.0, clamp, (1.0 - clamp).max(1e-3)).min(1.0);
+    joint_torque_terms(t, &o.torque_n_m_per_kg, on_clamp)
 }
 
 /// Per joint after the start-up: the peak 10 ms mean per kg above its limit (relative to the
 /// limit), plus the share of the time on a clamp above `max_at_clamp_fraction`, in percent of
 /// the time, at most 1.
 fn settled_torque_term(t: &Target, o: &Observed) -> f64 {
+    let max_at_clamp = t.get("max_at_clamp_fraction");
+    let on_clamp =
+        |k: usize| band(o.settled_at_clamp_fraction[k], 0.0, max_at_clamp, 0.01).min(1.0);
+    joint_torque_terms(t, &o.settled_torque_n_m_per_kg, on_clamp)
+}
+
+/// Σ over hip, knee, ankle of the peak per kg above the target's limit (relative to the limit)
+/// plus the joint's clamp term.
+fn joint_torque_terms(
+    t: &Target,
+    peaks_n_m_per_kg: &[f64; 3],
+    on_clamp: impl Fn(usize) -> f64,
+) -> f64 {
     let limits = [
         t.get("hip_n_m_per_kg"),
         t.get("knee_n_m_per_kg"),
         t.get("ankle_n_m_per_kg"),
     ];
-    let max_at_clamp = t.get("max_at_clamp_fraction");
     (0..3)
-        .map(|k| {
-            band(o.settled_torque_n_m_per_kg[k], 0.0, limits[k], limits[k])
-                + band(o.settled_at_clamp_fraction[k], 0.0, max_at_clamp, 0.01).min(1.0)
-        })
+        .map(|k| band(peaks_n_m_per_kg[k], 0.0, limits[k], limits[k]) + on_clamp(k))
         .sum()
 }
 
