@@ -6,7 +6,7 @@ use heelstrike::gait::params::Pd;
 use heelstrike::impulse::{JOINTS, Law, Regime};
 use heelstrike::scenario::Surface;
 use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
-use heelstrike::sim::{FirstContact, PeakTorque, Status, walk};
+use heelstrike::sim::{FirstContact, JointValues, Status, walk};
 use std::path::Path;
 
 fn args(surface: Surface, duration_s: f64) -> WalkArgs<'static> {
@@ -203,7 +203,7 @@ fn walks_ten_seconds_on_the_ground_and_the_driven_belt() {
 
 /// Explicit torques are clamped at the gait's limits, and an implicit damper is asked for only
 /// where its PD is inside the limit: every torque applied (damper included) is within the limit.
-fn within_torque_limits(gait: &heelstrike::gait::params::Gait, peak: &PeakTorque, name: &str) {
+fn within_torque_limits(gait: &heelstrike::gait::params::Gait, peak: &JointValues, name: &str) {
     let lim = &gait.torque_limits;
     for (joint, p, l) in [
         ("hip", peak.hip, lim.hip_n_m),

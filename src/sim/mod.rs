@@ -17,6 +17,5 @@ pub mod window;
 
 pub use cli::{SimulateArgs, StepArgs, simulate};
 pub use strike::{FirstContact, StrikeRecord};
-pub use walk::{
-    LimitExcursion, PeakTorque, RunSummary, Status, WalkOptions, WalkOutcome, walk, walk_report,
-};
+pub use torque::JointValues;
+pub use walk::{LimitExcursion, RunSummary, Status, WalkOptions, WalkOutcome, walk, walk_report};

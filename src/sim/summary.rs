@@ -12,35 +12,11 @@ use crate::impulse::Law;
 use crate::posture::{PostureAngle, Side};
 use crate::realism::{Agreement, GrfShape, Reference, agreement, grf_shape, normalise};
 use crate::scenario::Surface;
+use crate::sim::torque::JointValues;
 use nalgebra::Vector2;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write;
-
-/// Largest |joint torque| per joint kind over a run, N·m.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct PeakTorque {
-    pub hip: f64,
-    pub knee: f64,
-    pub ankle: f64,
-}
-
-impl PeakTorque {
-    /// Takes in the torques of the step just taken.
-    pub(super) fn add(&mut self, world: &World) {
-        for side in SIDES {
-            self.hip = self
-                .hip
-                .max(world.joint_torque(SegmentId::Thigh(side)).abs());
-            self.knee = self
-                .knee
-                .max(world.joint_torque(SegmentId::Shank(side)).abs());
-            self.ankle = self
-                .ankle
-                .max(world.joint_torque(SegmentId::Foot(side)).abs());
-        }
-    }
-}
 
 /// Largest excursion past a joint limit per joint kind over a run, at the ends of steps, rad
 /// (0: every hip, knee and ankle stayed within its range).
@@ -123,7 +99,7 @@ pub struct RunSummary {
     pub settled: Settled,
     /// Largest |torque| applied at any hip, knee and ankle over the run (explicit torque plus
     /// any implicit damper's), N·m: within the gait's limits unless a damper added to them.
-    pub peak_joint_torque_n_m: PeakTorque,
+    pub peak_joint_torque_n_m: JointValues,
     /// The applied torques after the start-up (from the first settled strike): 10 ms-mean and
     /// raw peaks and the time on the clamps (`sim::torque`); absent without settled strikes.
     pub settled_torque: Option<crate::sim::torque::SettledTorque>,
@@ -210,7 +186,7 @@ impl RunSummary {
             internal_within_5_percent: internal_within(strikes, SITE_AGREEMENT_TOLERANCE),
             cadence_steps_per_min: cadence(&all),
             settled,
-            peak_joint_torque_n_m: d.peak_torque,
+            peak_joint_torque_n_m: d.torque_trace.peak(),
             settled_torque,
             realism: realism(&d.reference, &d.samples, &right),
             vertical_grf: grf_shape(&d.right_grf, &right, &all, weight),

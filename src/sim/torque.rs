@@ -87,6 +87,13 @@ impl TorqueTrace {
         }
     }
 
+    /// Largest |torque| of a step over the whole walk, N·m.
+    pub fn peak(&self) -> JointValues {
+        JointValues::from_array(std::array::from_fn(|j| {
+            self.bins.iter().map(|b| b.peak[j]).fold(0.0, f64::max)
+        }))
+    }
+
     /// The statistics of the bins that start at or after `from_s` (the settled part); `None`
     /// when there is none.
     pub fn settled(&self, from_s: f64) -> Option<SettledTorque> {
@@ -114,16 +121,8 @@ impl TorqueTrace {
             from_s,
             peak_10ms_n_m: per_joint(&mean_peak, f64::max),
             peak_n_m: per_joint(&|b, j| b.peak[j], f64::max),
-            at_clamp_fraction: JointValues {
-                hip: at_clamp.hip / span,
-                knee: at_clamp.knee / span,
-                ankle: at_clamp.ankle / span,
-            },
-            clamp_n_m: JointValues {
-                hip: self.clamps[0],
-                knee: self.clamps[1],
-                ankle: self.clamps[2],
-            },
+            at_clamp_fraction: JointValues::from_array(at_clamp.as_array().map(|t| t / span)),
+            clamp_n_m: JointValues::from_array(self.clamps),
         })
     }
 }
@@ -137,6 +136,11 @@ pub struct JointValues {
 }
 
 impl JointValues {
+    /// From `[hip, knee, ankle]`.
+    pub fn from_array([hip, knee, ankle]: [f64; 3]) -> JointValues {
+        JointValues { hip, knee, ankle }
+    }
+
     /// `[hip, knee, ankle]`.
     pub fn as_array(&self) -> [f64; 3] {
         [self.hip, self.knee, self.ankle]

@@ -33,9 +33,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 pub use super::setup::{Coarse, WarmUp};
-pub use super::summary::{
-    LimitExcursion, PeakTorque, Realism, RunSettings, RunSummary, Status, walk_report,
-};
+pub use super::summary::{LimitExcursion, Realism, RunSettings, RunSummary, Status, walk_report};
 
 /// Everything a walk needs.
 #[derive(Debug, Clone)]
@@ -349,9 +347,7 @@ pub(super) struct WalkData {
     pub samples: Vec<(f64, [[f64; 3]; 2])>,
     /// (time, right foot's vertical force, N) after every engine step (`advance`).
     pub right_grf: Vec<(f64, f64)>,
-    /// Peaks after every engine step (`advance`).
-    pub peak_torque: PeakTorque,
-    /// The applied torques in 10 ms bins (`advance`).
+    /// The applied torques in 10 ms bins, with each step's peak (`advance`).
     pub torque_trace: crate::sim::torque::TorqueTrace,
     pub limit_excursion: LimitExcursion,
     /// Steps taken at the strike settings' dt (`advance`).
@@ -428,7 +424,6 @@ impl WalkData {
             samples: Vec::new(),
             // Grown as the walk goes: nothing reserved in proportion to the duration asked.
             right_grf: Vec::new(),
-            peak_torque: PeakTorque::default(),
             torque_trace: crate::sim::torque::TorqueTrace::new(&gait.torque_limits),
             limit_excursion: LimitExcursion::default(),
             fine_ticks: 0,
@@ -757,7 +752,6 @@ impl WalkData {
             world.time_s(),
             foot_normal_impulse(world, Side::Right) / world.last_step_s(),
         ));
-        self.peak_torque.add(world);
         self.torque_trace.add(world, world.last_step_s());
         self.limit_excursion.add(world);
         if let Some(log) = self.log.as_mut() {

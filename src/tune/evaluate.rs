@@ -176,11 +176,7 @@ impl Evaluator {
         };
         match walk(&options, None) {
             // The torque clamps the walk ran with are the gait's scaled to the body.
-            Ok(outcome) => Observed::of(
-                &outcome.summary,
-                &gait.for_body(&o.model),
-                o.model.total_mass(),
-            ),
+            Ok(outcome) => Observed::of(&outcome.summary, &gait.for_body(&o.model)),
             Err(_) => Observed::failed(s.speed_m_per_s, s.duration_s),
         }
     }

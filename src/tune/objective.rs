@@ -72,8 +72,9 @@ impl Observed {
         }
     }
 
-    /// What `s` (a walk of `gait` by a body of `mass_kg`) showed.
-    pub fn of(s: &RunSummary, gait: &Gait, mass_kg: f64) -> Observed {
+    /// What `s` (a walk of `gait`, scaled to the walk's body) showed.
+    pub fn of(s: &RunSummary, gait: &Gait) -> Observed {
+        let mass_kg = s.settings.body_mass_kg;
         let settled = &s.settled;
         let t = s.peak_joint_torque_n_m;
         let peaks = [t.hip, t.knee, t.ankle];
