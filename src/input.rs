@@ -26,6 +26,8 @@ pub const RESTITUTION: RangeInclusive<f64> = 0.0..=1.0;
 pub const DURATION_S: RangeInclusive<f64> = 0.001..=3600.0;
 /// Engine time step, s.
 pub const DT_S: RangeInclusive<f64> = 1.0e-6..=0.01;
+/// Natural frequency of the contacts' softness, Hz.
+pub const CONTACT_FREQUENCY_HZ: RangeInclusive<f64> = 1.0..=10000.0;
 /// Solver substeps per step, and relax sweeps per substep.
 pub const SOLVER_ITERATIONS: RangeInclusive<u64> = 1..=64;
 /// Steps of an impact window.
@@ -196,6 +198,11 @@ pub fn duration_arg(text: &str) -> std::result::Result<f64, String> {
 /// Parses a time-step flag, s ([`DT_S`]).
 pub fn dt_arg(text: &str) -> std::result::Result<f64, String> {
     number_in(text, &DT_S, "s")
+}
+
+/// Parses a contact-frequency flag, Hz ([`CONTACT_FREQUENCY_HZ`]).
+pub fn contact_hz_arg(text: &str) -> std::result::Result<f64, String> {
+    number_in(text, &CONTACT_FREQUENCY_HZ, "Hz")
 }
 
 /// Parses a belt-mass flag, kg ([`BELT_MASS_KG`]).

@@ -496,6 +496,14 @@ const CASES: &[Case] = &[
         names: &["--relax", "1000000"],
     },
     Case {
+        args: &["simulate", "--contact-hz", "0"],
+        names: &["--contact-hz", "'0'"],
+    },
+    Case {
+        args: &["simulate", "--contact-hz", "nan"],
+        names: &["--contact-hz", "nan"],
+    },
+    Case {
         args: &["simulate", "--window-steps", "-3"],
         names: &["--window-steps", "-3"],
     },
@@ -562,6 +570,10 @@ const CASES: &[Case] = &[
     Case {
         args: &["crosscheck", "{S}", "--dt", "1e-3,0"],
         names: &["--dt", "'0'"],
+    },
+    Case {
+        args: &["crosscheck", "{S}", "--contact-hz", "-60"],
+        names: &["--contact-hz", "-60"],
     },
     Case {
         args: &["crosscheck", "{S}", "--window-steps", "1000000000"],

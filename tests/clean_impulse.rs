@@ -10,6 +10,7 @@ use heelstrike::posture::Side;
 use heelstrike::scenario::Surface;
 use heelstrike::sim::setup::{WalkArgs, walk_options};
 use heelstrike::sim::state::segment_momenta;
+use heelstrike::sim::summary::StartUp;
 use heelstrike::sim::walk::walk_forks;
 use heelstrike::sim::window::{CleanImpulse, StepKind, StrikeFork, clean_impulse_steps};
 use heelstrike::sim::{StrikeRecord, WalkOptions};
@@ -24,6 +25,21 @@ fn options(duration_s: f64) -> WalkOptions {
         duration_s,
     ))
     .expect("options")
+}
+
+/// The settled strikes' forks of a walk on the ground (after the start-up every summary drops):
+/// from rest, the first strikes change the held support ball's friction force for good (at the
+/// default gait's first, its tangential-to-normal ratio goes from 0.12 in the reference to
+/// −0.03), and the pair drifts apart by about 0.06 N·s a step (docs/engine.md, "Contact
+/// stiffness"), so the window's own effect is measured after the start-up.
+fn settled_strikes(duration_s: f64) -> (Vec<StrikeRecord>, Vec<StrikeFork>) {
+    let (records, forks) = strikes(duration_s);
+    let settled: Vec<StrikeFork> = forks
+        .into_iter()
+        .filter(|f| StartUp::DEFAULT.is_settled(f.index, records[f.index].time_s))
+        .collect();
+    assert!(settled.len() >= 3, "{} settled strikes", settled.len());
+    (records, settled)
 }
 
 /// The heel strikes of a short walk on the ground, with the world before each impact step.
@@ -175,7 +191,7 @@ fn changes(a: &CleanImpulse, b: &CleanImpulse) -> Vec<(String, f64)> {
 
 #[test]
 fn doubling_or_halving_the_window_changes_the_impulsive_part_by_under_one_percent() {
-    let (records, forks) = strikes(3.0);
+    let (records, forks) = settled_strikes(6.5);
     let mut worst = 0.0_f64;
     for f in &forks {
         // The impact step, then the default window's 1 step, doubled to 2 (`window_steps`).
@@ -202,7 +218,7 @@ fn doubling_or_halving_the_window_changes_the_impulsive_part_by_under_one_percen
 fn the_impact_step_alone_misses_the_supports_share() {
     // rapier's restitution pass leaves the support out: its share of the impact arrives in the
     // next step, which is why the pair runs one step past the impact step.
-    let (_, forks) = strikes(3.0);
+    let (_, forks) = settled_strikes(6.5);
     for f in &forks {
         let steps = f.clean_steps(2);
         let (alone, settled) = (steps[0].internal[0].norm(), steps[1].internal[0].norm());

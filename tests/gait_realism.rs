@@ -9,8 +9,8 @@ use heelstrike::sim::setup::{WalkArgs, walk_options};
 use heelstrike::sim::{Status, walk};
 use std::path::Path;
 
-/// The realism targets on the ground at 1.2 and 1.4 m/s for `gaits/walk_realism.toml`:
-/// over a 14 s walk from rest (8 or more right-heel cycles after the summary's start-up of 4 s)
+/// The realism targets on the ground at 1.2 and 1.4 m/s for `gaits/walk_realism.toml`,
+/// on the contacts it was tuned on (`--contact-hz 60`, its header): over a 14 s walk from rest (8 or more right-heel cycles after the summary's start-up of 4 s)
 /// every joint's mean cycle
 /// is within 7° RMS of Winter's with a correlation of at least 0.85, and the first vertical-GRF
 /// peak of a stance lies at 1.0–1.3 body weights, with two humps in every stance.
@@ -24,6 +24,7 @@ fn the_realism_gait_follows_winters_curves_at_1_2_and_1_4_m_per_s() {
             14.0,
         );
         a.speed_m_per_s = Some(speed);
+        a.step.contact_frequency_hz = 60.0;
         let outcome = walk(&walk_options(&a).expect("options"), None).expect("runs");
         let s = &outcome.summary;
         assert_eq!(s.status, Status::Completed, "{speed} m/s: {:?}", s.status);

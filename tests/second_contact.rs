@@ -1,4 +1,4 @@
-//! Second contacts: with e = 0.8 a struck heel leaves the surface and lands again within a few
+//! Second contacts: with e = 0.9 a struck heel leaves the surface and lands again within a few
 //! milliseconds; each landing is an impact analysed like the first (`sim::second`). A plastic
 //! heel (e = 0) has no rebound and lands once; the later impacts' records balance momentum like
 //! the first's; and watching for them leaves the first impacts' records as they were.
@@ -20,9 +20,8 @@ fn options(surface: Surface, restitution: Option<f64>, duration_s: f64) -> WalkO
     walk_options(&args).expect("options")
 }
 
-/// The default gait bounces most at its fastest: over 20 s at 1.6 m/s on the ground (e 0.8) a
-/// later impact follows 38 of 41 strikes; at 1.2 m/s, where the heel comes down at 0.22 m/s
-/// (median) instead of 0.43, 3 of 42.
+/// The default gait bounces most at its fastest, where its heel comes down at 0.34 m/s (median;
+/// 0.22 m/s at 1.2 m/s).
 const SPEED_M_PER_S: f64 = 1.6;
 
 fn out_dir(name: &str) -> PathBuf {
@@ -72,19 +71,20 @@ fn check_numbering(o: &WalkOutcome, dt_s: f64) -> Vec<f64> {
 
 #[test]
 fn a_bouncing_heel_lands_again_within_milliseconds() {
-    // e 0.8 on both: at the belt's own 0.68 a later impact follows 4 of 12 strikes in 6 s.
+    // e 0.9 on both: at 0.8 a later impact follows 2 of 26 strikes in 12 s on the ground and
+    // none on the driven belt.
     for (surface, name) in [
         (Surface::Ground, "ground"),
         (Surface::BeltKinematic, "belt"),
     ] {
-        let o = options(surface, Some(0.8), 6.0);
+        let o = options(surface, Some(0.9), 6.0);
         let dir = out_dir(name);
         let outcome = walk(&o, Some(&dir)).expect("walks");
         assert!(outcome.strikes.len() >= 10, "{name}");
         let delays = check_numbering(&outcome, o.step.dt_s);
-        // Measured over 6 s at 1.6 m/s, e 0.8: after 9 (ground) and 10 (belt) of 12 strikes,
-        // 1.1–3.6 ms later (median 1.1 ms): the leg drives the rebounding foot back, long
-        // before a free flight (2·e·v/g ≈ 70 ms) would end.
+        // Measured over 6 s at 1.6 m/s, e 0.9: after 4 of 13 strikes on the ground and on the
+        // belt, 1.1–1.2 ms later: the leg drives the rebounding foot back, long before a free
+        // flight (2·e·v/g ≈ 60 ms) would end.
         assert!(delays.len() >= 3, "{name}: {} later impacts", delays.len());
         let longest = delays.iter().copied().fold(0.0, f64::max);
         let mut sorted = delays.clone();

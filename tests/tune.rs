@@ -30,7 +30,7 @@ sigma = 0.2
 
 [[parameters]]
 path = "states.early_s"
-min = 0.25
+min = 0.22
 max = 0.36
 
 [[parameters]]
@@ -116,6 +116,10 @@ fn the_double_support_recipes_load_against_their_starts() {
         (
             "gaits/tune/symmetric.toml",
             "gaits/tune/double_support_best.toml",
+        ),
+        (
+            "gaits/tune/stiff_contact.toml",
+            "gaits/tune/symmetric_best.toml",
         ),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
@@ -206,7 +210,7 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
         ),
         (
             "start-outside",
-            Box::new(|s| s.replace("min = 0.25\nmax = 0.36", "min = 0.35\nmax = 0.36")),
+            Box::new(|s| s.replace("min = 0.22\nmax = 0.36", "min = 0.35\nmax = 0.36")),
             "parameters[0].min",
             "0.35",
         ),

@@ -271,15 +271,16 @@ fn fastest_preset_walks_its_gait_within_the_torque_limits() {
 }
 
 /// `gaits/walk_double_support.toml` (the README's gait with a push-off phase) at the default
-/// steps, on the ground and the driven belt.
+/// steps on the contacts it was tuned on (`--contact-hz 60`, its header), on the ground and the
+/// driven belt.
 #[test]
 fn double_support_gait_walks_at_the_default_steps() {
+    let step = StepSettings {
+        contact_frequency_hz: 60.0,
+        ..StepSettings::DEFAULT
+    };
     for surface in [Surface::Ground, Surface::BeltKinematic] {
-        walks_at_preset(
-            "gaits/walk_double_support.toml",
-            StepSettings::DEFAULT,
-            surface,
-        );
+        walks_at_preset("gaits/walk_double_support.toml", step, surface);
     }
 }
 

@@ -18,7 +18,7 @@ use heelstrike::sim::state::posture_of;
 use heelstrike::sim::strike::{ClosedForm, Laws, Strike};
 use heelstrike::sim::summary::SettledCrossCheck;
 use heelstrike::sim::support::{
-    LawInput, SupportState, UNILATERAL, UNILATERAL_RIGID, WalkingLaws, stop_of,
+    LawInput, SupportOutcome, SupportState, UNILATERAL, UNILATERAL_RIGID, WalkingLaws, stop_of,
 };
 use heelstrike::sim::walk::walk;
 use heelstrike::sim::{StrikeRecord, WalkOutcome};
@@ -248,27 +248,67 @@ fn ground_walk_meets_the_five_percent_target() {
     }
 }
 
-/// At 1.6 m/s the push-off loads the support ball near its friction cone: with the standing
-/// impulse the engine's reference fork measured over the window, the law holds the ball where
-/// the engine holds it, and every site meets the target (with the step before's force × the
-/// window instead, the law let the ball slide at one strike in three: the support contact 70 %
-/// within 5 %, docs/engine.md).
+/// At 1.6 m/s the push-off loads the support ball up to its friction cone at the impact. With
+/// the standing impulse the engine's reference fork measured over the window, the law lets the
+/// ball slide exactly at the strikes where the engine's own support impulse (standing + clean)
+/// reaches the cone (|t| = μ·n: the engine's ball slides too) and holds it where the engine's
+/// stays inside; every site meets the target. (With the step before's force × the window as the
+/// standing impulse instead, the law let the ball slide where the engine held it: the support
+/// contact 70 % within 5 %, docs/engine.md.)
 #[test]
-fn a_push_off_load_near_the_cone_holds_as_in_the_engine() {
+fn a_push_off_load_on_the_cone_slides_where_the_engines_does() {
     let args = WalkArgs::default_walk(Surface::Ground, 10.0, 1.6);
-    let walked = walk(&walk_options(&args).expect("options"), None).expect("walks");
+    let options = walk_options(&args).expect("options");
+    let walked = walk(&options, None).expect("walks");
+    let mu = options.friction;
+    let records = settled(&walked);
+    let mut on_cone = 0;
+    for s in &records {
+        let uni = &s.unilateral_modes[UNILATERAL];
+        let standing = uni
+            .standing
+            .values()
+            .fold(Vector2::zeros(), |a, p| a + Vector2::new(p[0], p[1]));
+        let [ex, ey] = s.engine_support_impulse;
+        let engine = standing + Vector2::new(ex, ey);
+        let engine_slides = engine.x.abs() >= mu * engine.y * (1.0 - 1e-6);
+        assert_eq!(
+            uni.support == SupportOutcome::Slides,
+            engine_slides,
+            "strike {}: the engine's support t/n = {:.6} (μ = {mu}), the law's {:?}",
+            s.index,
+            engine.x / engine.y,
+            uni.support
+        );
+        on_cone += usize::from(engine_slides);
+    }
+    println!("{on_cone} of {} settled strikes on the cone", records.len());
     let a = &walked.summary.settled_cross_check.laws[UNILATERAL];
     assert!(a.strikes >= 8 && a.failed == 0, "{a:?}");
-    assert_eq!(
-        a.support.get("slides").copied().unwrap_or(0),
-        0,
-        "{:?}",
-        a.support
-    );
     for j in JOINTS {
         let f = a.internal_within_5_percent_fraction[j];
         assert!(f >= 0.95, "{j}: {f}");
     }
+}
+
+/// Rapier's own contact softness (60 Hz) leaves the engine's support behind the rigid law by a
+/// floor of about 0.002 N·s of normal impulse, which a slow walk's gentle strike (0.03 N·s at the
+/// support contact) feels most; the walks' 120 Hz contacts remove most of it (docs/engine.md,
+/// "Contact stiffness"). The same 10 s walk on the driven belt at 0.8 m/s at both.
+#[test]
+fn stiffer_contacts_bring_the_slow_walks_support_to_the_law() {
+    let median_support_error = |hz: f64| {
+        let mut args = WalkArgs::default_walk(Surface::BeltKinematic, 10.0, 0.8);
+        args.step.contact_frequency_hz = hz;
+        let walked = walk(&walk_options(&args).expect("options"), None).expect("walks");
+        let a = &walked.summary.settled_cross_check.laws[UNILATERAL];
+        assert!(a.strikes >= 6 && a.failed == 0, "{hz} Hz: {a:?}");
+        a.internal_error_median_fraction["support_contact"]
+    };
+    let (soft, stiff) = (median_support_error(60.0), median_support_error(120.0));
+    println!("support contact, median error: 60 Hz {soft:.4}, 120 Hz {stiff:.4}");
+    assert!(stiff < 0.01, "120 Hz: {stiff}");
+    assert!(stiff < soft / 3.0, "60 Hz {soft}, 120 Hz {stiff}");
 }
 
 /// A law that fails is `null` in the record with its reason, and the summary counts it.

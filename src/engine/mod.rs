@@ -37,7 +37,10 @@ pub use layout::Layout;
 pub use material::ContactMaterial;
 pub use placement::{Placement, SegmentPose};
 pub use segment::SegmentId;
-pub use settings::{EngineSettings, GRAVITY_M_PER_S2, LIMIT_SAFETY_RAD};
+pub use settings::{
+    EngineSettings, GRAVITY_M_PER_S2, LIMIT_SAFETY_RAD, RAPIER_CONTACT_FREQUENCY_HZ,
+    WALK_CONTACT_FREQUENCY_HZ,
+};
 pub use spec::SurfaceSpec;
 pub use support_hold::SupportHold;
 pub use world::World;

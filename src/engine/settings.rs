@@ -31,6 +31,9 @@ pub struct EngineSettings {
     pub friction_in_bias_pass: bool,
     /// Radius of the heel and ball contact spheres, m.
     pub contact_radius_m: f64,
+    /// Natural frequency of every contact's softness, Hz (rapier's soft-constraint spring, at
+    /// its damping ratio ζ = 10), between a foot and any surface alike.
+    pub contact_frequency_hz: f64,
     /// Gravity, world frame, m/s².
     pub gravity_m_per_s2: Vector2<f64>,
     /// How the support foot's ball is held.
@@ -53,6 +56,16 @@ pub struct EngineSettings {
     /// walk's instructions, and no bit of its 14 benchmark runs changes (docs/benchmarks.md).
     pub limits_near_only: bool,
 }
+
+/// [`EngineSettings::contact_frequency_hz`] of the engine's default settings (the single-impact
+/// cross-check's), Hz: rapier's own `static_contact_softness`, its softness against a fixed body.
+pub const RAPIER_CONTACT_FREQUENCY_HZ: f64 = 60.0;
+
+/// [`EngineSettings::contact_frequency_hz`] of every walk's step presets, Hz. At rapier's 60 Hz
+/// the support foot took 0.0015–0.0024 N·s more normal impulse at a strike than the rigid law,
+/// 4–6 % of a slow walk's support impulse; at 120 Hz the support contact's median error falls
+/// about tenfold (docs/engine.md, "Contact stiffness").
+pub const WALK_CONTACT_FREQUENCY_HZ: f64 = 120.0;
 
 /// Standard gravity used everywhere (the engine's world and every body weight), m/s².
 pub const GRAVITY_M_PER_S2: f64 = 9.81;
@@ -77,6 +90,7 @@ impl Default for EngineSettings {
             impact_relax_iterations: 128,
             friction_in_bias_pass: false,
             contact_radius_m: 0.005,
+            contact_frequency_hz: RAPIER_CONTACT_FREQUENCY_HZ,
             gravity_m_per_s2: Vector2::new(0.0, -GRAVITY_M_PER_S2),
             support: SupportHold::Surface,
             drive: DriveSettings::default(),

@@ -25,6 +25,12 @@ pub fn check_settings(settings: &EngineSettings) -> Result<()> {
             settings.contact_radius_m
         )));
     }
+    if !settings.contact_frequency_hz.is_finite() || settings.contact_frequency_hz <= 0.0 {
+        return Err(Error::Engine(format!(
+            "contact frequency {} Hz must be a finite number > 0",
+            settings.contact_frequency_hz
+        )));
+    }
     if !settings.gravity_m_per_s2.iter().all(|g| g.is_finite()) {
         return Err(Error::Engine("gravity must be finite".into()));
     }

@@ -88,11 +88,11 @@ fn physics_with(settings: &EngineSettings) -> PhysicsWorld {
     if !settings.ccd {
         params.max_ccd_substeps = 0;
     }
-    // One contact stiffness for every surface: rapier softens a contact between two dynamic
-    // bodies (the inertial belt's link and a foot) by `contact_softness` (30 Hz) but one with a
-    // fixed body (the ground, the driven belt) by the stiffer `static_contact_softness` (60 Hz);
-    // the softer belt contact spread the support's impulse past the impact window
-    // (docs/engine.md, "Every joint in walks").
+    // One contact stiffness for every surface, the settings': rapier softens a contact between
+    // two dynamic bodies (the inertial belt's link and a foot) by `contact_softness` (30 Hz) and
+    // one with a fixed body by `static_contact_softness` (60 Hz), both softer than a strike's
+    // rigid law assumes (docs/engine.md, "Contact stiffness").
+    params.static_contact_softness.natural_frequency = settings.contact_frequency_hz;
     params.contact_softness = params.static_contact_softness;
     physics
 }

@@ -544,9 +544,12 @@ mod tests {
 
     /// The default gait without its speed tables (they have their own test), so that times
     /// and targets read as written.
+    /// The default gait without its push-off phase and speed tables.
     fn default_gait() -> Gait {
         let mut gait = Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads");
         gait.states.by_speed = None;
+        gait.states.push_off_s = 0.0;
+        gait.states.push_off = None;
         gait
     }
 

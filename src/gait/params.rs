@@ -610,6 +610,7 @@ mod tests {
     #[test]
     fn a_push_off_time_needs_push_off_targets() {
         let mut gait = default_gait();
+        gait.states.push_off = None;
         gait.states.push_off_s = 0.1;
         let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
         assert!(
@@ -630,10 +631,8 @@ mod tests {
     fn per_role_gains_are_optional_and_checked_by_name() {
         assert_eq!(default_gait().gains.swing_knee, None);
         let text = std::fs::read_to_string("gaits/walk.toml").unwrap();
-        let text = after_line(
-            &text,
-            "ankle = {",
-            "swing_knee = { kp = 80.0, kd = 4.0 }\nswing_ankle = { kp = 30.0, kd = -1.0 }",
+        let text = format!(
+            "{text}\n[gains.swing_knee]\nkp = 80.0\nkd = 4.0\n\n[gains.swing_ankle]\nkp = 30.0\nkd = -1.0\n"
         );
         let gait: Gait = toml::from_str(&text).unwrap();
         assert_eq!(gait.gains.swing_knee, Some(Pd { kp: 80.0, kd: 4.0 }));
@@ -653,18 +652,23 @@ mod tests {
 
     #[test]
     fn push_off_fields_are_optional_in_the_file() {
+        // The default has a push-off phase; without its two optional fields they default.
         let text = std::fs::read_to_string("gaits/walk.toml").unwrap();
-        let text = text.replace(
-            "[gains]",
-            "[states.push_off]\nhip_deg = 10.0\nknee_deg = 35.0\nankle_deg = -20.0\n\n[gains]",
-        );
-        let text = after_line(&text, "late_s = ", "push_off_s = 0.08");
+        let kept: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.starts_with("hip_gain_scale") && !l.starts_with("torso_share"))
+            .collect();
+        let gait: Gait = toml::from_str(&kept.join("\n")).unwrap();
+        gait.validate(Path::new("g.toml")).unwrap();
+        let po = gait.states.push_off.unwrap();
+        assert_eq!((po.hip_gain_scale, po.torso_share), (1.0, 0.0));
+        assert!(gait.states.push_off_s > 0.0);
+        // A gait with neither field has no push-off.
+        let text = std::fs::read_to_string("gaits/walk_fastest.toml").unwrap();
+        assert!(!text.contains("push_off"));
+        let text = after_line(&text, "late_s = ", "push_off_s = 0.0");
         let gait: Gait = toml::from_str(&text).unwrap();
         gait.validate(Path::new("g.toml")).unwrap();
-        let st = gait.states;
-        assert_eq!(st.push_off_s, 0.08);
-        let po = st.push_off.unwrap();
-        assert_eq!((po.hip_gain_scale, po.torso_share), (1.0, 0.0));
-        assert!(default_gait().states.push_off.is_none());
+        assert!(gait.states.push_off.is_none() && gait.states.push_off_s == 0.0);
     }
 }

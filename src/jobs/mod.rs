@@ -114,6 +114,10 @@ pub struct CrosscheckOptions {
     /// Relax (unbiased) sweeps per substep, 1 to 64 [default: the engine's, 8].
     #[arg(long, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     pub relax: Option<usize>,
+    /// Natural frequency of the heel's (and a contact support's) softness, Hz, in [1, 10000]
+    /// [default: rapier's, 60; walks use 120] (docs/engine.md, "Contact stiffness").
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::input::contact_hz_arg)]
+    pub contact_hz: Option<f64>,
     /// Also write the cross-check as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -130,6 +134,7 @@ pub fn crosscheck(o: &CrosscheckOptions) -> Result<()> {
     let settings = &mut options.settings;
     settings.substeps = o.substeps.unwrap_or(settings.substeps);
     settings.relax_iterations = o.relax.unwrap_or(settings.relax_iterations);
+    settings.contact_frequency_hz = o.contact_hz.unwrap_or(settings.contact_frequency_hz);
     settings.support = match o.support {
         Support::Pin => SupportHold::Pin,
         Support::Contact => SupportHold::Surface,

@@ -47,6 +47,10 @@ pub struct StepArgs {
     /// (stable at long steps) [default: explicit; --fast, --fastest: implicit].
     #[arg(long, value_enum)]
     pub damping: Option<Damping>,
+    /// Natural frequency of every contact's softness, Hz, in [1, 10000] [default: 120; rapier's
+    /// own is 60 against a fixed body] (docs/engine.md, "Contact stiffness").
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::input::contact_hz_arg)]
+    pub contact_hz: Option<f64>,
     /// Step the engine on a fixed grid even when a heel lands late in a step (without the
     /// short aligning step before each impact).
     #[arg(long)]
@@ -74,6 +78,7 @@ impl StepArgs {
                 .damping
                 .map_or(preset.implicit_damping, |d| d == Damping::Implicit),
             align_impacts: !self.no_impact_alignment,
+            contact_frequency_hz: self.contact_hz.unwrap_or(preset.contact_frequency_hz),
             ..preset
         })
     }

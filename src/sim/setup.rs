@@ -1,7 +1,7 @@
 //! Building a walk's options from files and command-line values, with the argument checks.
 
 use super::walk::WalkOptions;
-use crate::engine::EngineSettings;
+use crate::engine::{EngineSettings, WALK_CONTACT_FREQUENCY_HZ};
 use crate::error::{Error, Result};
 use crate::gait::Gait;
 use crate::impulse::Law;
@@ -119,6 +119,8 @@ pub struct StepSettings {
     /// engine's impact begins at the start of a step (see `docs/engine.md`). Not in `run.json`.
     #[serde(skip)]
     pub align_impacts: bool,
+    /// Natural frequency of every contact's softness, Hz (`EngineSettings::contact_frequency_hz`).
+    pub contact_frequency_hz: f64,
 }
 
 fn is_true(b: &bool) -> bool {
@@ -152,6 +154,7 @@ impl StepSettings {
             // at −23°, striking at +11°) touched 2.7 mm from the model heel and its strike
             // impulse was 10–13 % off the closed form; 0.5 mm spheres leave 0.3 mm.
             contact_radius_m: 0.0005,
+            contact_frequency_hz: self.contact_frequency_hz,
             ccd: self.ccd,
             limits_near_only: self.limits_near_only,
             ..EngineSettings::default()
@@ -174,6 +177,7 @@ impl StepSettings {
         ccd: true,
         limits_near_only: false,
         align_impacts: true,
+        contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
     };
     /// `--fast`: as the default at strikes; away from them 1.5 ms steps of 2 substeps of 1 sweep
     /// (1 ms steps over the first second, the start from rest: 1.5 ms steps fell there at
@@ -202,6 +206,7 @@ impl StepSettings {
         ccd: false,
         limits_near_only: true,
         align_impacts: true,
+        contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
     };
 
     /// `--fastest`: 4 ms steps of 1 substep of 1 sweep away from strikes (from the start, no
@@ -224,6 +229,7 @@ impl StepSettings {
         ccd: false,
         limits_near_only: true,
         align_impacts: true,
+        contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
     };
 }
 
