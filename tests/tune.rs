@@ -135,6 +135,41 @@ fn the_double_support_recipes_load_against_their_starts() {
     }
 }
 
+/// The recipes searched on rapier's 60 Hz contacts say so, and every scenario of theirs walks on
+/// them; the fifth stage's walk on the walks' 120 Hz.
+#[test]
+fn recipes_carry_the_contacts_they_were_searched_on() {
+    for (recipe, start, hz) in [
+        ("gaits/tune/realism.toml", "gaits/walk.toml", 60.0),
+        (
+            "gaits/tune/any_body.toml",
+            "gaits/tune/any_body_start.toml",
+            60.0,
+        ),
+        (
+            "gaits/tune/double_support.toml",
+            "gaits/tune/double_support_start.toml",
+            60.0,
+        ),
+        (
+            "gaits/tune/symmetric.toml",
+            "gaits/tune/double_support_best.toml",
+            60.0,
+        ),
+        (
+            "gaits/tune/stiff_contact.toml",
+            "gaits/tune/symmetric_best.toml",
+            120.0,
+        ),
+    ] {
+        let start = Gait::load(Path::new(start)).unwrap();
+        let r = Recipe::load(Path::new(recipe), &start).unwrap();
+        for s in &r.scenarios {
+            assert_eq!(s.step.contact_frequency_hz, hz, "{recipe}");
+        }
+    }
+}
+
 /// The shipped recipe loads against the default gait and weights every target of issue 14.
 #[test]
 fn the_shipped_recipe_states_every_target() {
@@ -177,7 +212,7 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             )
         })
     };
-    let cases: [(&str, Edit, &str, &str); 10] = [
+    let cases: [(&str, Edit, &str, &str); 11] = [
         (
             "body-height-in-cm",
             body("{ height_m = 175.0, mass_kg = 70.0 }"),
@@ -231,6 +266,17 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             Box::new(|s| s.replace("speed = { weight = 1.0 }", "speed = { weight = -1.0 }")),
             "targets.speed.weight",
             "-1",
+        ),
+        (
+            "contact-stiffness-zero",
+            Box::new(|s| {
+                s.replace(
+                    "description = \"test\"",
+                    "description = \"test\"\ncontact_hz = 0.0",
+                )
+            }),
+            "contact_hz",
+            "0",
         ),
         (
             "no-scenarios",

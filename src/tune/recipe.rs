@@ -17,6 +17,9 @@ use std::path::{Path, PathBuf};
 struct RecipeFile {
     #[serde(default)]
     description: String,
+    /// Natural frequency of the contacts' softness in every scenario, Hz (without it, the
+    /// walks' `WALK_CONTACT_FREQUENCY_HZ`): the searches made on rapier's 60 Hz contacts say so.
+    contact_hz: Option<f64>,
     search: Search,
     #[serde(default)]
     parameters: Vec<Parameter>,
@@ -124,12 +127,22 @@ impl Recipe {
                 "give at least one scenario",
             ));
         }
-        let scenarios = raw
+        let mut scenarios = raw
             .scenarios
             .iter()
             .enumerate()
             .map(|(i, s)| scenario(file, i, s))
             .collect::<Result<Vec<_>>>()?;
+        if let Some(hz) = raw.contact_hz {
+            let range = crate::input::CONTACT_FREQUENCY_HZ;
+            if !range.contains(&hz) {
+                let why = format!("must be in [{}, {}] Hz", range.start(), range.end());
+                return Err(Error::invalid(file, "contact_hz", hz, why));
+            }
+            for s in &mut scenarios {
+                s.step.contact_frequency_hz = hz;
+            }
+        }
         let targets = raw
             .targets
             .iter()
