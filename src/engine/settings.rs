@@ -62,7 +62,7 @@ pub struct EngineSettings {
 pub const RAPIER_CONTACT_FREQUENCY_HZ: f64 = 60.0;
 
 /// [`EngineSettings::contact_frequency_hz`] of every walk's step presets, Hz. At rapier's 60 Hz
-/// the support foot took 0.0015–0.0024 N·s more normal impulse at a strike than the rigid law,
+/// the support foot took 0.0014–0.0024 N·s more normal impulse at a strike than the rigid law,
 /// 4–6 % of a slow walk's support impulse; at 120 Hz the support contact's median error falls
 /// about tenfold (docs/engine.md, "Contact stiffness").
 pub const WALK_CONTACT_FREQUENCY_HZ: f64 = 120.0;

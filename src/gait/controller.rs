@@ -542,9 +542,8 @@ mod tests {
 
     use crate::gait::params::PushOffTargets;
 
-    /// The default gait without its speed tables (they have their own test), so that times
-    /// and targets read as written.
-    /// The default gait without its push-off phase and speed tables.
+    /// The default gait without its push-off phase (the push-off tests add their own) and its
+    /// speed tables (they have their own test), so that times and targets read as written.
     fn default_gait() -> Gait {
         let mut gait = Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads");
         gait.states.by_speed = None;
