@@ -12,10 +12,12 @@
 //! ≤ 2.4e-14 s. With the gains as written the same two bodies part by 0.27 s, 7.3 m/s and 37°.
 //! Something in the engine has an absolute scale; rapier's multibody step checks its implicit
 //! update against an energy margin of 1e-2 × the kinetic energy + 1e-8 J, whose 1e-8 J does not
-//! scale with the body, and how far a walk carries such a difference depends on the gait. So
-//! the test asks for the same walk at a resolution a walk's numbers are read at: strikes within
-//! 0.1 ms (a fifth of a step), heel velocities within 1 mm/s, postures within 0.01°, impulses
-//! within 0.1 %, and the unscaled pair at least 1000 times further apart.
+//! scale with the body (it weighs most where the kinetic energy is small, as at the start from
+//! rest; the walks part by 8e-6 s already at their first strike), and how far a
+//! walk carries such a difference depends on the gait and the contacts: the same gait on rapier's
+//! 60 Hz contacts parts by 2.5e-6 s. The bounds are the measured parting with a margin of about
+//! 2, as before this gait (then 1e-5 s, 1e-5 m/s, 1e-3°, 1e-4), and the unscaled pair must be at
+//! least 1000 times further apart.
 
 use heelstrike::gait::{BodyScale, Gait, ReferenceBody};
 use heelstrike::model::{Model, winter_model};
@@ -78,9 +80,8 @@ fn bodies_that_differ_only_in_mass_walk_the_same_walk() {
     assert!(light.strikes.len() >= 3, "{} strikes", light.strikes.len());
     let scaled = parting(&light, &heavy, 2.0).expect("the same strikes");
     println!("scaled pair parts by {scaled:?}");
-    // A walk's reading resolution (see the module doc); measured: 1.1e-5 s, 5.9e-5 m/s,
-    // 9.0e-4°, 9.5e-5.
-    let bounds = [1e-4, 1e-3, 1e-2, 1e-3];
+    // Measured: 1.1e-5 s, 5.9e-5 m/s, 9.0e-4°, 9.5e-5 (see the module doc).
+    let bounds = [2e-5, 1e-4, 2e-3, 2e-4];
     for (i, (x, bound)) in scaled.iter().zip(bounds).enumerate() {
         assert!(*x < bound, "quantity {i}: the walks part by {x}");
     }

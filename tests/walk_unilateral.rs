@@ -18,7 +18,8 @@ use heelstrike::sim::state::posture_of;
 use heelstrike::sim::strike::{ClosedForm, Laws, Strike};
 use heelstrike::sim::summary::SettledCrossCheck;
 use heelstrike::sim::support::{
-    LawInput, SupportOutcome, SupportState, UNILATERAL, UNILATERAL_RIGID, WalkingLaws, stop_of,
+    LawInput, LawModes, SupportOutcome, SupportState, UNILATERAL, UNILATERAL_RIGID, WalkingLaws,
+    stop_of,
 };
 use heelstrike::sim::walk::walk;
 use heelstrike::sim::{StrikeRecord, WalkOutcome};
@@ -172,6 +173,14 @@ fn pinned_support_read_off_the_engine_is_the_engine_law() {
     }
 }
 
+/// The support points' standing impulses summed [x, y], N·s.
+fn standing_total(modes: &LawModes) -> Vector2<f64> {
+    modes
+        .standing
+        .values()
+        .fold(Vector2::zeros(), |a, p| a + Vector2::new(p[0], p[1]))
+}
+
 fn settled(outcome: &WalkOutcome) -> Vec<&StrikeRecord> {
     outcome
         .strikes
@@ -215,10 +224,7 @@ fn support_impulses_meet_the_contact_conditions() {
     for s in &outcome.strikes {
         let uni = &s.unilateral_modes[UNILATERAL];
         let [sx, sy] = uni.support_impulse;
-        let standing = uni
-            .standing
-            .values()
-            .fold(Vector2::zeros(), |a, p| a + Vector2::new(p[0], p[1]));
+        let standing = standing_total(uni);
         let [rx, ry] = uni.reference_support;
         let total = standing + Vector2::new(sx + rx, sy + ry);
         let scale = standing.norm().max(1e-3);
@@ -265,10 +271,7 @@ fn a_push_off_load_on_the_cone_slides_where_the_engines_does() {
     let mut on_cone = 0;
     for s in &records {
         let uni = &s.unilateral_modes[UNILATERAL];
-        let standing = uni
-            .standing
-            .values()
-            .fold(Vector2::zeros(), |a, p| a + Vector2::new(p[0], p[1]));
+        let standing = standing_total(uni);
         let [ex, ey] = s.engine_support_impulse;
         let engine = standing + Vector2::new(ex, ey);
         let engine_slides = engine.x.abs() >= mu * engine.y * (1.0 - 1e-6);
