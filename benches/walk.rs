@@ -1,10 +1,11 @@
 //! A 60 s walk on the ground at 1.2 m/s, on one thread: the default gait at the default step
-//! settings without and with the MCAP log and at `--fast`, and `gaits/walk_fastest.toml` at
-//! `--fastest` (docs/benchmarks.md). Ten samples of one walk each.
+//! settings without and with the MCAP log, at the default's earlier coarse steps and at
+//! `--fast`, and `gaits/walk_fastest.toml` at `--fastest` (docs/benchmarks.md). Ten samples of
+//! one walk each.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use heelstrike::scenario::Surface;
-use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
+use heelstrike::sim::setup::{Coarse, StepSettings, WalkArgs, walk_options};
 use heelstrike::sim::{Status, walk};
 use std::path::Path;
 use std::time::Duration;
@@ -26,6 +27,19 @@ fn walk_60_s(c: &mut Criterion) {
             "gaits/walk.toml",
             StepSettings::DEFAULT,
             true,
+        ),
+        (
+            "default of the earlier coarse steps (2,4,4), no log",
+            "gaits/walk.toml",
+            StepSettings {
+                coarse: Some(Coarse {
+                    multiple: 2,
+                    substeps: 4,
+                    relax_iterations: 4,
+                }),
+                ..StepSettings::DEFAULT
+            },
+            false,
         ),
         ("fast, no log", "gaits/walk.toml", StepSettings::FAST, false),
         (

@@ -6,6 +6,7 @@
 use heelstrike::error::Error;
 use heelstrike::gait::Gait;
 use heelstrike::jobs::tune::{TuneOptions, tune};
+use heelstrike::sim::setup::StepSettings;
 use heelstrike::tune::Recipe;
 use heelstrike::tune::objective::{MISSING, Observed, human_cadence, term};
 use heelstrike::tune::path::GaitValue;
@@ -138,7 +139,7 @@ fn the_double_support_recipes_load_against_their_starts() {
 /// The recipes searched on rapier's 60 Hz contacts say so, and every scenario of theirs walks on
 /// them; the fifth stage's walk on the walks' 120 Hz.
 #[test]
-fn recipes_carry_the_contacts_they_were_searched_on() {
+fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     for (recipe, start, hz) in [
         ("gaits/tune/realism.toml", "gaits/walk.toml", 60.0),
         (
@@ -161,12 +162,31 @@ fn recipes_carry_the_contacts_they_were_searched_on() {
             "gaits/tune/symmetric_best.toml",
             120.0,
         ),
+        (
+            "gaits/tune/long_push_off.toml",
+            "gaits/tune/long_push_off_start.toml",
+            120.0,
+        ),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
         let r = Recipe::load(Path::new(recipe), &start).unwrap();
         for s in &r.scenarios {
             assert_eq!(s.step.contact_frequency_hz, hz, "{recipe}");
+            // Searched on the default preset's earlier coarse steps (1 ms, 4 substeps of 4
+            // sweeps), which the recipe names; its fast scenarios keep the fast preset's.
+            let coarse = s.step.coarse.unwrap();
+            let (m, sub, relax) = (coarse.multiple, coarse.substeps, coarse.relax_iterations);
+            match s.step_name.as_str() {
+                "default" => assert_eq!((m, sub, relax), (2, 4, 4), "{recipe}"),
+                _ => assert_eq!(Some(coarse), StepSettings::FAST.coarse, "{recipe}"),
+            }
         }
+    }
+    // A recipe that names no coarse steps walks its default scenarios on today's preset.
+    let start = Gait::load(Path::new("gaits/tune/long_push_off_best.toml")).unwrap();
+    let r = Recipe::load(Path::new("gaits/tune/fast_knee.toml"), &start).unwrap();
+    for s in r.scenarios.iter().filter(|s| s.step_name == "default") {
+        assert_eq!(s.step.coarse, StepSettings::DEFAULT.coarse);
     }
 }
 
@@ -212,7 +232,7 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             )
         })
     };
-    let cases: [(&str, Edit, &str, &str); 11] = [
+    let cases: [(&str, Edit, &str, &str); 12] = [
         (
             "body-height-in-cm",
             body("{ height_m = 175.0, mass_kg = 70.0 }"),
@@ -277,6 +297,17 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             }),
             "contact_hz",
             "0",
+        ),
+        (
+            "coarse-steps-two-numbers",
+            Box::new(|s| {
+                s.replace(
+                    "description = \"test\"",
+                    "description = \"test\"\ndefault_coarse = \"2,4\"",
+                )
+            }),
+            "default_coarse",
+            "2,4",
         ),
         (
             "no-scenarios",

@@ -31,7 +31,7 @@ pub struct StepArgs {
     #[arg(long, allow_negative_numbers = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     pub relax: Option<usize>,
     /// Steps away from heel strikes: `M,S,R` = M × dt with S substeps of R relax sweeps, or
-    /// `none` [default: 2,4,4; --fast: 3,2,1, and 2,2,1 over the first second unless
+    /// `none` [default: 2,3,2; --fast: 3,2,1, and 2,2,1 over the first second unless
     /// --coarse is given; --fastest: 8,1,1].
     #[arg(long)]
     pub coarse: Option<String>,

@@ -161,16 +161,16 @@ impl StepSettings {
         }
     }
 
-    /// The default: 0.5 ms steps of 4 substeps of 8 relax sweeps at strikes, 1 ms steps of 4
-    /// substeps of 4 sweeps away from them (docs/benchmarks.md: speed and cross-check).
+    /// The default: 0.5 ms steps of 4 substeps of 8 relax sweeps at strikes, 1 ms steps of 3
+    /// substeps of 2 sweeps away from them (docs/benchmarks.md: speed and cross-check).
     pub const DEFAULT: StepSettings = StepSettings {
         dt_s: 5e-4,
         substeps: 4,
         relax_iterations: 8,
         coarse: Some(Coarse {
             multiple: 2,
-            substeps: 4,
-            relax_iterations: 4,
+            substeps: 3,
+            relax_iterations: 2,
         }),
         warm_up: None,
         implicit_damping: false,

@@ -20,6 +20,10 @@ struct RecipeFile {
     /// Natural frequency of the contacts' softness in every scenario, Hz (without it, the
     /// walks' `WALK_CONTACT_FREQUENCY_HZ`): the searches made on rapier's 60 Hz contacts say so.
     contact_hz: Option<f64>,
+    /// Coarse steps (`M,S,R`, as `simulate --coarse`) of the scenarios at the default steps
+    /// (without it, the default preset's): the searches made before the default preset's
+    /// coarse steps changed say theirs.
+    default_coarse: Option<String>,
     search: Search,
     #[serde(default)]
     parameters: Vec<Parameter>,
@@ -141,6 +145,19 @@ impl Recipe {
             }
             for s in &mut scenarios {
                 s.step.contact_frequency_hz = hz;
+            }
+        }
+        if let Some(text) = &raw.default_coarse {
+            let coarse: crate::sim::setup::Coarse = text.parse().map_err(|_| {
+                Error::invalid(
+                    file,
+                    "default_coarse",
+                    text,
+                    "must be M,S,R (three integers ≥ 1)",
+                )
+            })?;
+            for s in scenarios.iter_mut().filter(|s| s.step_name == "default") {
+                s.step.coarse = Some(coarse);
             }
         }
         let targets = raw
