@@ -6,18 +6,19 @@
 //! Without the scaling the lighter body walks a different walk.
 //!
 //! "The same" is not to rounding: over the strikes of 2 s the 55 and 110 kg walks of the default
-//! gait part by 1.1e-5 s in strike time, 5.9e-5 m/s in heel velocity, 9.0e-4° in posture and
-//! 9.5e-5 of the heel impulse (the earlier default, on rapier's 60 Hz contacts: 3.2e-6 s,
-//! 2.1e-6 m/s, 1.9e-4°, 3.7e-5), while a 1e-13 change of one gain moved the strike times by
-//! ≤ 2.4e-14 s. With the gains as written the same two bodies part by 0.27 s, 7.3 m/s and 37°.
+//! gait part by 1.2e-6 s in strike time, 2.4e-6 m/s in heel velocity, 4.9e-5° in posture and
+//! 3.4e-5 of the heel impulse (on the default's earlier coarse steps, 4 substeps of 4 sweeps:
+//! 1.1e-5 s, 5.9e-5 m/s, 9.0e-4°, 9.5e-5; the earlier default gait on rapier's 60 Hz contacts:
+//! 3.2e-6 s, 2.1e-6 m/s, 1.9e-4°, 3.7e-5), while a 1e-13 change of one gain moved the strike
+//! times by ≤ 2.4e-14 s. With the gains as written the same two bodies do not even strike alike
+//! (3 strikes against 6 in the 2 s; with the earlier steps they parted by 0.27 s, 7.3 m/s, 37°).
 //! Something in the engine has an absolute scale; rapier's multibody step checks its implicit
 //! update against an energy margin of 1e-2 × the kinetic energy + 1e-8 J, whose 1e-8 J does not
 //! scale with the body (it weighs most where the kinetic energy is small, as at the start from
 //! rest; the walks part by 8e-6 s already at their first strike), and how far a
 //! walk carries such a difference depends on the gait and the contacts: the same gait on rapier's
 //! 60 Hz contacts parts by 2.5e-6 s. The bounds are the measured parting with a margin of about
-//! 2, as before this gait (then 1e-5 s, 1e-5 m/s, 1e-3°, 1e-4), and the unscaled pair must be at
-//! least 1000 times further apart.
+//! 2, and the unscaled pair must strike differently or be at least 1000 times further apart.
 
 use heelstrike::gait::{BodyScale, Gait, ReferenceBody};
 use heelstrike::model::{Model, winter_model};
@@ -80,8 +81,8 @@ fn bodies_that_differ_only_in_mass_walk_the_same_walk() {
     assert!(light.strikes.len() >= 3, "{} strikes", light.strikes.len());
     let scaled = parting(&light, &heavy, 2.0).expect("the same strikes");
     println!("scaled pair parts by {scaled:?}");
-    // Measured: 1.1e-5 s, 5.9e-5 m/s, 9.0e-4°, 9.5e-5 (see the module doc).
-    let bounds = [2e-5, 1e-4, 2e-3, 2e-4];
+    // Measured: 1.2e-6 s, 2.4e-6 m/s, 4.9e-5°, 3.4e-5 (see the module doc).
+    let bounds = [3e-6, 5e-6, 1e-4, 7e-5];
     for (i, (x, bound)) in scaled.iter().zip(bounds).enumerate() {
         assert!(*x < bound, "quantity {i}: the walks part by {x}");
     }
