@@ -28,6 +28,8 @@ pub const DURATION_S: RangeInclusive<f64> = 0.001..=3600.0;
 pub const DT_S: RangeInclusive<f64> = 1.0e-6..=0.01;
 /// Natural frequency of the contacts' softness, Hz.
 pub const CONTACT_FREQUENCY_HZ: RangeInclusive<f64> = 1.0..=10000.0;
+/// A fixed touchdown margin of a walk's steps, m (`StepSettings::touchdown_margin_m`).
+pub const TOUCHDOWN_MARGIN_M: RangeInclusive<f64> = 0.001..=0.05;
 /// Solver substeps per step, and relax sweeps per substep.
 pub const SOLVER_ITERATIONS: RangeInclusive<u64> = 1..=64;
 /// Steps of an impact window.
@@ -203,6 +205,11 @@ pub fn dt_arg(text: &str) -> std::result::Result<f64, String> {
 /// Parses a contact-frequency flag, Hz ([`CONTACT_FREQUENCY_HZ`]).
 pub fn contact_hz_arg(text: &str) -> std::result::Result<f64, String> {
     number_in(text, &CONTACT_FREQUENCY_HZ, "Hz")
+}
+
+/// Parses a touchdown-margin flag, m ([`TOUCHDOWN_MARGIN_M`]).
+pub fn touchdown_margin_arg(text: &str) -> std::result::Result<f64, String> {
+    number_in(text, &TOUCHDOWN_MARGIN_M, "m")
 }
 
 /// Parses a belt-mass flag, kg ([`BELT_MASS_KG`]).

@@ -504,6 +504,10 @@ const CASES: &[Case] = &[
         names: &["--contact-hz", "nan"],
     },
     Case {
+        args: &["simulate", "--touchdown-margin", "0.5"],
+        names: &["--touchdown-margin", "0.5"],
+    },
+    Case {
         args: &["simulate", "--window-steps", "-3"],
         names: &["--window-steps", "-3"],
     },

@@ -136,58 +136,69 @@ fn the_double_support_recipes_load_against_their_starts() {
     }
 }
 
-/// The recipes searched on rapier's 60 Hz contacts say so, and every scenario of theirs walks on
-/// them; the fifth stage's walk on the walks' 120 Hz.
+/// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
+/// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
+/// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
+/// 5 mm touchdown margin of their day, in every scenario; fast scenarios keep the fast preset's
+/// coarse steps.
 #[test]
 fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
-    for (recipe, start, hz) in [
-        ("gaits/tune/realism.toml", "gaits/walk.toml", 60.0),
+    let earlier = Some((2, 4, 4));
+    let today = StepSettings::DEFAULT
+        .coarse
+        .map(|c| (c.multiple, c.substeps, c.relax_iterations));
+    for (recipe, start, hz, default_coarse) in [
+        ("realism", "gaits/walk.toml", 60.0, earlier),
+        ("any_body", "gaits/tune/any_body_start.toml", 60.0, earlier),
         (
-            "gaits/tune/any_body.toml",
-            "gaits/tune/any_body_start.toml",
-            60.0,
-        ),
-        (
-            "gaits/tune/double_support.toml",
+            "double_support",
             "gaits/tune/double_support_start.toml",
             60.0,
+            earlier,
         ),
         (
-            "gaits/tune/symmetric.toml",
+            "symmetric",
             "gaits/tune/double_support_best.toml",
             60.0,
+            earlier,
         ),
         (
-            "gaits/tune/stiff_contact.toml",
+            "stiff_contact",
             "gaits/tune/symmetric_best.toml",
             120.0,
+            earlier,
         ),
         (
-            "gaits/tune/long_push_off.toml",
+            "long_push_off",
             "gaits/tune/long_push_off_start.toml",
             120.0,
+            earlier,
+        ),
+        (
+            "fast_knee",
+            "gaits/tune/long_push_off_best.toml",
+            120.0,
+            today,
         ),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
-        let r = Recipe::load(Path::new(recipe), &start).unwrap();
+        let file = format!("gaits/tune/{recipe}.toml");
+        let r = Recipe::load(Path::new(&file), &start).unwrap();
         for s in &r.scenarios {
             assert_eq!(s.step.contact_frequency_hz, hz, "{recipe}");
-            // Searched on the default preset's earlier coarse steps (1 ms, 4 substeps of 4
-            // sweeps), which the recipe names; its fast scenarios keep the fast preset's.
+            assert_eq!(s.step.touchdown_margin_m, Some(0.005), "{recipe}");
             let coarse = s.step.coarse.unwrap();
-            let (m, sub, relax) = (coarse.multiple, coarse.substeps, coarse.relax_iterations);
             match s.step_name.as_str() {
-                "default" => assert_eq!((m, sub, relax), (2, 4, 4), "{recipe}"),
+                "default" => assert_eq!(
+                    Some((coarse.multiple, coarse.substeps, coarse.relax_iterations)),
+                    default_coarse,
+                    "{recipe}"
+                ),
                 _ => assert_eq!(Some(coarse), StepSettings::FAST.coarse, "{recipe}"),
             }
         }
     }
-    // A recipe that names no coarse steps walks its default scenarios on today's preset.
-    let start = Gait::load(Path::new("gaits/tune/long_push_off_best.toml")).unwrap();
-    let r = Recipe::load(Path::new("gaits/tune/fast_knee.toml"), &start).unwrap();
-    for s in r.scenarios.iter().filter(|s| s.step_name == "default") {
-        assert_eq!(s.step.coarse, StepSettings::DEFAULT.coarse);
-    }
+    assert_eq!(StepSettings::DEFAULT.touchdown_margin_m, None);
 }
 
 /// The shipped recipe loads against the default gait and weights every target of issue 14.
@@ -232,7 +243,7 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             )
         })
     };
-    let cases: [(&str, Edit, &str, &str); 12] = [
+    let cases: [(&str, Edit, &str, &str); 13] = [
         (
             "body-height-in-cm",
             body("{ height_m = 175.0, mass_kg = 70.0 }"),
@@ -296,6 +307,17 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
                 )
             }),
             "contact_hz",
+            "0",
+        ),
+        (
+            "touchdown-margin-zero",
+            Box::new(|s| {
+                s.replace(
+                    "description = \"test\"",
+                    "description = \"test\"\ntouchdown_margin_m = 0.0",
+                )
+            }),
+            "touchdown_margin_m",
             "0",
         ),
         (

@@ -51,6 +51,11 @@ pub struct StepArgs {
     /// own is 60 against a fixed body] (docs/engine.md, "Contact stiffness").
     #[arg(long, allow_negative_numbers = true, value_parser = crate::input::contact_hz_arg)]
     pub contact_hz: Option<f64>,
+    /// Steps at the strike settings while a swing foot point moving down is below this height,
+    /// m, in [0.001, 0.05] (the rule until 2026-12-24, at 0.005) [default: while it could come
+    /// within 1 mm in three coarse steps] (docs/benchmarks.md, "Step settings").
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::input::touchdown_margin_arg)]
+    pub touchdown_margin: Option<f64>,
     /// Step the engine on a fixed grid even when a heel lands late in a step (without the
     /// short aligning step before each impact).
     #[arg(long)]
@@ -79,6 +84,7 @@ impl StepArgs {
                 .map_or(preset.implicit_damping, |d| d == Damping::Implicit),
             align_impacts: !self.no_impact_alignment,
             contact_frequency_hz: self.contact_hz.unwrap_or(preset.contact_frequency_hz),
+            touchdown_margin_m: self.touchdown_margin.or(preset.touchdown_margin_m),
             ..preset
         })
     }

@@ -121,6 +121,12 @@ pub struct StepSettings {
     pub align_impacts: bool,
     /// Natural frequency of every contact's softness, Hz (`EngineSettings::contact_frequency_hz`).
     pub contact_frequency_hz: f64,
+    /// A fixed height, m, below which a foot point moving down makes the coming step one at the
+    /// strike settings (the rule of every preset until 2026-12-24, at 0.005 m); `None`: the
+    /// point must be able to come within 1 mm in three coarse steps at its speed
+    /// (`sim::walk::TOUCHDOWN_LOOKAHEAD_STEPS`). Written only when set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub touchdown_margin_m: Option<f64>,
 }
 
 fn is_true(b: &bool) -> bool {
@@ -178,6 +184,7 @@ impl StepSettings {
         limits_near_only: false,
         align_impacts: true,
         contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
+        touchdown_margin_m: None,
     };
     /// `--fast`: as the default at strikes; away from them 1.5 ms steps of 2 substeps of 1 sweep
     /// (1 ms steps over the first second, the start from rest: 1.5 ms steps fell there at
@@ -207,6 +214,7 @@ impl StepSettings {
         limits_near_only: true,
         align_impacts: true,
         contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
+        touchdown_margin_m: None,
     };
 
     /// `--fastest`: 4 ms steps of 1 substep of 1 sweep away from strikes (from the start, no
@@ -230,6 +238,7 @@ impl StepSettings {
         limits_near_only: true,
         align_impacts: true,
         contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
+        touchdown_margin_m: None,
     };
 }
 

@@ -80,18 +80,46 @@ pub struct WalkOutcome {
     pub limit_excursion_rad: LimitExcursion,
 }
 
-/// Height of an unloaded foot point above the surface below which steps are fine when it moves
-/// down (or is within 1 mm), m.
+/// Height of an unloaded foot point above the surface below which the walk checks for a
+/// touchdown before each step (and keeps the engine's own dampers in steps at the strike
+/// settings), m.
 pub const NEAR_SURFACE_M: f64 = 0.005;
 
+/// Height of an unloaded foot point below which steps are at the strike settings whatever its
+/// velocity, m.
+pub const TOUCHDOWN_FLOOR_M: f64 = 0.001;
+
+/// Coarse steps ahead within which a foot point moving down would come to
+/// [`TOUCHDOWN_FLOOR_M`] for the coming step to be at the strike settings.
+pub const TOUCHDOWN_LOOKAHEAD_STEPS: f64 = 3.0;
+
 /// Whether a foot that may strike next (`feet`), unloaded in the last step, has its heel or
-/// ball within `margin` of the surface and moving towards it, or within 1 mm.
-fn touchdown_near(world: &World, feet: &[Side], margin: f64) -> bool {
+/// ball within [`TOUCHDOWN_FLOOR_M`] of the surface, or moving down and either below
+/// `fixed_margin_m` (when given) or fast enough to come within [`TOUCHDOWN_FLOOR_M`] in
+/// [`TOUCHDOWN_LOOKAHEAD_STEPS`] coarse steps of `coarse_step_s` (below [`NEAR_SURFACE_M`]).
+fn touchdown_near(
+    world: &World,
+    feet: &[Side],
+    coarse_step_s: f64,
+    fixed_margin_m: Option<f64>,
+) -> bool {
     feet.iter().any(|&side| {
         foot_normal_impulse(world, side) <= 0.0
             && FootPoint::ALL.iter().any(|&p| {
                 let y = world.contact_sphere_lowest_point(side, p).y;
-                y < 0.001 || (y < margin && foot_point_velocity(world, side, p).y < 0.0)
+                if y < TOUCHDOWN_FLOOR_M {
+                    return true;
+                }
+                let down = -foot_point_velocity(world, side, p).y;
+                down > 0.0
+                    && match fixed_margin_m {
+                        Some(margin) => y < margin,
+                        None => {
+                            y < NEAR_SURFACE_M
+                                && y < TOUCHDOWN_FLOOR_M
+                                    + TOUCHDOWN_LOOKAHEAD_STEPS * down * coarse_step_s
+                        }
+                    }
             })
     })
 }
@@ -639,7 +667,12 @@ impl WalkData {
             let fine = self.window.is_some()
                 || !world.ticks().is_multiple_of(m)
                 || world.time_s() + (m as f64 + 0.5) * self.dt > o.duration_s
-                || touchdown_near(world, &self.may_strike(o, m), NEAR_SURFACE_M);
+                || touchdown_near(
+                    world,
+                    &self.may_strike(o, m),
+                    m as f64 * self.dt,
+                    o.step.touchdown_margin_m,
+                );
             (!fine).then_some(c)
         });
     }

@@ -24,6 +24,10 @@ struct RecipeFile {
     /// (without it, the default preset's): the searches made before the default preset's
     /// coarse steps changed say theirs.
     default_coarse: Option<String>,
+    /// A fixed touchdown margin of every scenario's steps, m (`StepSettings::touchdown_margin_m`;
+    /// without it, the presets' lookahead): the searches made before the presets changed say
+    /// theirs, 0.005.
+    touchdown_margin_m: Option<f64>,
     search: Search,
     #[serde(default)]
     parameters: Vec<Parameter>,
@@ -139,10 +143,7 @@ impl Recipe {
             .collect::<Result<Vec<_>>>()?;
         if let Some(hz) = raw.contact_hz {
             let range = crate::input::CONTACT_FREQUENCY_HZ;
-            if !range.contains(&hz) {
-                let why = format!("must be in [{}, {}] Hz", range.start(), range.end());
-                return Err(Error::invalid(file, "contact_hz", hz, why));
-            }
+            crate::input::require_in(file, "contact_hz", hz, &range, "Hz")?;
             for s in &mut scenarios {
                 s.step.contact_frequency_hz = hz;
             }
@@ -158,6 +159,13 @@ impl Recipe {
             })?;
             for s in scenarios.iter_mut().filter(|s| s.step_name == "default") {
                 s.step.coarse = Some(coarse);
+            }
+        }
+        if let Some(margin) = raw.touchdown_margin_m {
+            let range = crate::input::TOUCHDOWN_MARGIN_M;
+            crate::input::require_in(file, "touchdown_margin_m", margin, &range, "m")?;
+            for s in &mut scenarios {
+                s.step.touchdown_margin_m = Some(margin);
             }
         }
         let targets = raw
