@@ -52,6 +52,9 @@ pub struct Coarse {
     pub relax_iterations: usize,
 }
 
+/// The text form of [`Coarse`] steps, for messages.
+pub const COARSE_FORMAT: &str = "M,S,R (three integers ≥ 1)";
+
 impl FromStr for Coarse {
     type Err = Error;
 
@@ -61,7 +64,7 @@ impl FromStr for Coarse {
         let bad = || Error::Argument {
             argument: "coarse".into(),
             value: text.into(),
-            reason: "must be none or M,S,R (three integers ≥ 1)".into(),
+            reason: format!("must be none or {COARSE_FORMAT}"),
         };
         let v: Vec<usize> = text
             .split(',')

@@ -149,12 +149,13 @@ impl Recipe {
             }
         }
         if let Some(text) = &raw.default_coarse {
-            let coarse: crate::sim::setup::Coarse = text.parse().map_err(|_| {
+            use crate::sim::setup::{COARSE_FORMAT, Coarse};
+            let coarse: Coarse = text.parse().map_err(|_| {
                 Error::invalid(
                     file,
                     "default_coarse",
                     text,
-                    "must be M,S,R (three integers ≥ 1)",
+                    format!("must be {COARSE_FORMAT}"),
                 )
             })?;
             for s in scenarios.iter_mut().filter(|s| s.step_name == "default") {
