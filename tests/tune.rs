@@ -139,46 +139,71 @@ fn the_double_support_recipes_load_against_their_starts() {
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
-/// 5 mm touchdown margin of their day, in every scenario; fast scenarios keep the fast preset's
-/// coarse steps.
+/// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
+/// coarse steps); the eighth and ninth, on today's steps, the presets' touchdown lookahead.
 #[test]
 fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     let earlier = Some((2, 4, 4));
     let today = StepSettings::DEFAULT
         .coarse
         .map(|c| (c.multiple, c.substeps, c.relax_iterations));
-    for (recipe, start, hz, default_coarse) in [
-        ("realism", "gaits/walk.toml", 60.0, earlier),
-        ("any_body", "gaits/tune/any_body_start.toml", 60.0, earlier),
+    for (recipe, start, hz, default_coarse, margin) in [
+        ("realism", "gaits/walk.toml", 60.0, earlier, Some(0.005)),
+        (
+            "any_body",
+            "gaits/tune/any_body_start.toml",
+            60.0,
+            earlier,
+            Some(0.005),
+        ),
         (
             "double_support",
             "gaits/tune/double_support_start.toml",
             60.0,
             earlier,
+            Some(0.005),
         ),
         (
             "symmetric",
             "gaits/tune/double_support_best.toml",
             60.0,
             earlier,
+            Some(0.005),
         ),
         (
             "stiff_contact",
             "gaits/tune/symmetric_best.toml",
             120.0,
             earlier,
+            Some(0.005),
         ),
         (
             "long_push_off",
             "gaits/tune/long_push_off_start.toml",
             120.0,
             earlier,
+            Some(0.005),
         ),
         (
             "fast_knee",
             "gaits/tune/long_push_off_best.toml",
             120.0,
             today,
+            Some(0.005),
+        ),
+        (
+            "soft_swing",
+            "gaits/tune/soft_swing_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "soft_drift",
+            "gaits/tune/soft_swing_best.toml",
+            120.0,
+            today,
+            None,
         ),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
@@ -186,7 +211,7 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         let r = Recipe::load(Path::new(&file), &start).unwrap();
         for s in &r.scenarios {
             assert_eq!(s.step.contact_frequency_hz, hz, "{recipe}");
-            assert_eq!(s.step.touchdown_margin_m, Some(0.005), "{recipe}");
+            assert_eq!(s.step.touchdown_margin_m, margin, "{recipe}");
             let coarse = s.step.coarse.unwrap();
             match s.step_name.as_str() {
                 "default" => assert_eq!(
@@ -201,10 +226,11 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     assert_eq!(StepSettings::DEFAULT.touchdown_margin_m, None);
 }
 
-/// The shipped recipe loads against the default gait and weights every target of issue 14.
+/// The newest recipe loads against the default gait and weights every target of issue 14 (the
+/// earlier ones predate some targets, and stay as they were searched).
 #[test]
-fn the_shipped_recipe_states_every_target() {
-    let r = Recipe::load(Path::new("gaits/tune/realism.toml"), &start()).unwrap();
+fn the_newest_recipe_states_every_target() {
+    let r = Recipe::load(Path::new("gaits/tune/soft_drift.toml"), &start()).unwrap();
     // The torques are weighted as the whole run's raw peaks or as the settled 10 ms peaks.
     let torques = [TargetKind::Torque, TargetKind::SettledTorque];
     for kind in TargetKind::ALL {
@@ -243,7 +269,7 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             )
         })
     };
-    let cases: [(&str, Edit, &str, &str); 13] = [
+    let cases: [(&str, Edit, &str, &str); 14] = [
         (
             "body-height-in-cm",
             body("{ height_m = 175.0, mass_kg = 70.0 }"),
@@ -290,6 +316,17 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             "zero-weight",
             Box::new(|s| s.replace("cadence = { weight = 2.0 }", "cadence = { weight = 0.0 }")),
             "targets.cadence.weight",
+            "0",
+        ),
+        (
+            "drift-limit-zero",
+            Box::new(|s| {
+                s.replace(
+                    "speed = { weight = 1.0 }",
+                    "speed = { weight = 1.0 }\ndrift = { weight = 1.0, max_m = 0.0 }",
+                )
+            }),
+            "targets.drift.max_m",
             "0",
         ),
         (
@@ -375,6 +412,7 @@ fn human() -> Observed {
         duration_s: 60.0,
         fall_time_s: None,
         mean_speed_m_per_s: 1.2,
+        drift_m: 0.1,
         cadence_steps_per_min: human_cadence(1.2),
         settled_strikes: 100,
         heel_first_fraction: 1.0,
@@ -402,6 +440,7 @@ fn worse(kind: TargetKind, o: &mut Observed, k: f64) {
         TargetKind::SettledTorque => o.settled_torque_n_m_per_kg[0] = 1.8 + 0.3 * k,
         TargetKind::Symmetry => o.heel_impulse_asymmetry_fraction = 0.05 + 0.05 * k,
         TargetKind::Speed => o.mean_speed_m_per_s = 1.2 * (0.98 - 0.02 * k),
+        TargetKind::Drift => o.drift_m = -0.3 - 0.1 * k,
         TargetKind::Winter => o.winter[1] = [6.0 + k, 0.95],
         TargetKind::Fall => o.fall_time_s = Some(50.0 - 20.0 * k),
     }
@@ -445,6 +484,16 @@ fn terms_read_their_settings_and_their_scales() {
     assert!(term(&heel, &o) > 0.0);
     o.speed_m_per_s = 1.6;
     assert_eq!(term(&heel, &o), 0.0);
+    // Drift is scaled to 60 s: 0.2 m in 30 s is 0.4 m, a third of the 0.3 m over it; either way.
+    let drift = Target::new(TargetKind::Drift, 1.0);
+    o = human();
+    o.duration_s = 30.0;
+    for d in [0.2, -0.2] {
+        o.drift_m = d;
+        assert!((term(&drift, &o) - 1.0 / 3.0).abs() < 1e-12, "{d} m");
+    }
+    o.drift_m = 0.15;
+    assert_eq!(term(&drift, &o), 0.0);
     // Winter counts only at its speeds.
     let winter = Target::new(TargetKind::Winter, 1.0);
     o = human();

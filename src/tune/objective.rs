@@ -4,6 +4,7 @@
 
 use super::target::{Target, TargetKind};
 use crate::gait::Gait;
+use crate::scenario::Surface;
 use crate::sim::torque::{JointValues, SettledTorque};
 use crate::sim::{RunSummary, Status};
 
@@ -28,6 +29,9 @@ pub struct Observed {
     /// Time of the fall, s; `Some(0)` for a walk that could not run; `None`: completed.
     pub fall_time_s: Option<f64>,
     pub mean_speed_m_per_s: f64,
+    /// On a treadmill, the COM's world-frame displacement over the walk (the drift on the
+    /// deck), m; 0 on the ground.
+    pub drift_m: f64,
     pub cadence_steps_per_min: f64,
     pub settled_strikes: usize,
     pub heel_first_fraction: f64,
@@ -57,6 +61,7 @@ impl Observed {
             duration_s,
             fall_time_s: Some(0.0),
             mean_speed_m_per_s: f64::NAN,
+            drift_m: f64::NAN,
             cadence_steps_per_min: f64::NAN,
             settled_strikes: 0,
             heel_first_fraction: f64::NAN,
@@ -103,6 +108,10 @@ impl Observed {
                 Status::Fell { time_s, .. } => Some(time_s),
             },
             mean_speed_m_per_s: s.mean_speed_m_per_s,
+            drift_m: match s.settings.surface {
+                Surface::Ground => 0.0,
+                _ => s.com_displacement_world_m,
+            },
             cadence_steps_per_min: s.cadence_steps_per_min,
             settled_strikes: strikes,
             heel_first_fraction: settled.both.heel_first as f64 / strikes as f64,
@@ -184,6 +193,12 @@ pub fn term(t: &Target, o: &Observed) -> f64 {
         TargetKind::Speed => {
             let tol = t.get("tolerance_fraction");
             band(o.mean_speed_m_per_s / v, 1.0 - tol, 1.0 + tol, tol)
+        }
+        TargetKind::Drift => {
+            // Linear in the walk's length: conservative for a position hold that bounds it.
+            let scaled = o.drift_m.abs() * t.get("scaled_to_s") / o.duration_s;
+            let max = t.get("max_m");
+            band(scaled, 0.0, max, max)
         }
         TargetKind::Winter => winter_term(t, o),
         TargetKind::Fall => o

@@ -413,6 +413,9 @@ fn target(file: &Path, name: &str, table: &toml::Table) -> Result<Target> {
         if !x.is_finite() {
             return Err(Error::invalid(file, field(key), x, "must be finite"));
         }
+        if TargetKind::POSITIVE_SETTINGS.contains(known) && x <= 0.0 {
+            return Err(Error::invalid(file, field(key), x, "must be > 0"));
+        }
         t.settings.insert(known, x);
     }
     Ok(t)

@@ -24,6 +24,9 @@ pub enum TargetKind {
     Symmetry,
     /// Mean speed within a fraction of the target.
     Speed,
+    /// On a treadmill, the drift of the COM on the deck (world frame), scaled to a run length,
+    /// within a distance.
+    Drift,
     /// Winter RMS and correlation at hip, knee and ankle, at speeds in a range.
     Winter,
     /// A fall (or a walk that could not run), by how early.
@@ -32,7 +35,7 @@ pub enum TargetKind {
 
 impl TargetKind {
     /// Every target, in the order of the terms in the outputs.
-    pub const ALL: [TargetKind; 11] = [
+    pub const ALL: [TargetKind; 12] = [
         TargetKind::Cadence,
         TargetKind::HeelVerticalVelocity,
         TargetKind::KneeAtContact,
@@ -42,8 +45,21 @@ impl TargetKind {
         TargetKind::SettledTorque,
         TargetKind::Symmetry,
         TargetKind::Speed,
+        TargetKind::Drift,
         TargetKind::Winter,
         TargetKind::Fall,
+    ];
+
+    /// Settings that are a tolerance, a limit the term is relative to, or a length of time: a
+    /// term divides by them, so a recipe must give them > 0.
+    pub const POSITIVE_SETTINGS: [&'static str; 7] = [
+        "tolerance_fraction",
+        "max_fraction",
+        "hip_n_m_per_kg",
+        "knee_n_m_per_kg",
+        "ankle_n_m_per_kg",
+        "max_m",
+        "scaled_to_s",
     ];
 
     /// The name in recipes and outputs.
@@ -58,6 +74,7 @@ impl TargetKind {
             TargetKind::SettledTorque => "settled_torque",
             TargetKind::Symmetry => "symmetry",
             TargetKind::Speed => "speed",
+            TargetKind::Drift => "drift",
             TargetKind::Winter => "winter",
             TargetKind::Fall => "fall",
         }
@@ -94,6 +111,8 @@ impl TargetKind {
             ],
             TargetKind::Symmetry => &[("max_fraction", 0.05)],
             TargetKind::Speed => &[("tolerance_fraction", 0.02)],
+            // The 0.3 m over its 60 s runs.
+            TargetKind::Drift => &[("max_m", 0.3), ("scaled_to_s", 60.0)],
             TargetKind::Winter => &[
                 ("max_rms_deg", 6.0),
                 ("min_r", 0.90),
