@@ -140,7 +140,7 @@ fn the_double_support_recipes_load_against_their_starts() {
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth and ninth, on today's steps, the presets' touchdown lookahead.
+/// coarse steps); the eighth to tenth, on today's steps, the presets' touchdown lookahead.
 #[test]
 fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     let earlier = Some((2, 4, 4));
@@ -205,6 +205,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
             today,
             None,
         ),
+        (
+            "swing_ramp",
+            "gaits/tune/swing_ramp_start.toml",
+            120.0,
+            today,
+            None,
+        ),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
         let file = format!("gaits/tune/{recipe}.toml");
@@ -230,7 +237,7 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
 /// earlier ones predate some targets, and stay as they were searched).
 #[test]
 fn the_newest_recipe_states_every_target() {
-    let r = Recipe::load(Path::new("gaits/tune/soft_drift.toml"), &start()).unwrap();
+    let r = Recipe::load(Path::new("gaits/tune/swing_ramp.toml"), &start()).unwrap();
     // The torques are weighted as the whole run's raw peaks or as the settled 10 ms peaks.
     let torques = [TargetKind::Torque, TargetKind::SettledTorque];
     for kind in TargetKind::ALL {

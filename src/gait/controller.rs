@@ -99,6 +99,9 @@ pub struct Controller {
     time_scale: f64,
     /// Added to every swing state's swing-hip target at this speed, rad.
     swing_hip_offset: f64,
+    /// The swing thigh's world angle at its lift-off, rad, where `states.swing_hip_ramp_s`
+    /// starts the swing hip's target; `None` before the first lift-off.
+    lift_off_thigh: Option<f64>,
 }
 
 impl Controller {
@@ -122,6 +125,7 @@ impl Controller {
             speed_integral: 0.0,
             last_time: None,
             implicit_damping: false,
+            lift_off_thigh: None,
         }
     }
 
@@ -205,6 +209,7 @@ impl Controller {
         };
         self.last_strike = time;
         self.push_off_leg = None;
+        self.lift_off_thigh = None;
     }
 
     /// The trailing leg while it pushes off in double support.
@@ -244,6 +249,7 @@ impl Controller {
             if s.time - self.last_strike >= self.push_off_s() {
                 self.mode[trail] = LegMode::Swing;
                 self.push_off_leg = None;
+                self.lift_off_thigh = Some(s.legs[trail].thigh_angle);
             }
             return None;
         }
@@ -255,6 +261,7 @@ impl Controller {
                 self.push_off_leg = Some(1 - swing);
             } else {
                 self.mode[1 - swing] = LegMode::Swing;
+                self.lift_off_thigh = Some(s.legs[1 - swing].thigh_angle);
             }
             self.last_strike = s.time;
             return Some(Strike {
@@ -408,6 +415,13 @@ impl Controller {
             + t.state.c_d * d
             + t.state.c_v * s.com_vx
             + st.speed_gain * (s.com_vx - v_d);
+        let hip_t = match self.lift_off_thigh {
+            Some(lift_off) if st.swing_hip_ramp_s > 0.0 => {
+                let ramp_s = st.swing_hip_ramp_s * self.time_scale;
+                lift_off + (self.swing_time(s.time) / ramp_s).clamp(0.0, 1.0) * (hip_t - lift_off)
+            }
+            _ => hip_t,
+        };
         let swing_hip = clamped_pd(
             g.gains.swing_hip,
             hip_t,
@@ -808,5 +822,61 @@ mod tests {
         assert!((tb.legs[swing][0] - want.clamp(-lim, lim)).abs() < 1e-9);
         assert_eq!(ta.legs[swing][1..], tb.legs[swing][1..]);
         assert_eq!(ta.legs[1 - swing][1..], tb.legs[1 - swing][1..]);
+    }
+
+    /// `states.swing_hip_ramp_s`: the swing hip's target starts at the thigh's angle at the
+    /// lift-off and reaches the state's after the ramp; the stance hip takes the difference
+    /// back (it balances the swing hip), and nothing else changes. The walk's first swing, with
+    /// no lift-off seen, steps.
+    #[test]
+    fn a_swing_hip_ramp_starts_at_the_lift_off_thigh_and_ends_at_the_states_target() {
+        let base = default_gait();
+        let mut ramped = base.clone();
+        ramped.states.swing_hip_ramp_s = 0.1;
+        let mut a = Controller::new(&base, 1.2, None);
+        let mut b = Controller::new(&ramped, 1.2, None);
+        a.set_phase(0, 0.0, LegMode::Stance);
+        b.set_phase(0, 0.0, LegMode::Stance);
+        let s = body(0.05, [true, false]);
+        a.update(&s);
+        b.update(&s);
+        assert_eq!(a.torques(&s), b.torques(&s), "the first swing steps");
+        // The left foot touches down: a strike, and the right leg lifts off.
+        let strike = body(0.3, [true, true]);
+        assert!(a.update(&strike).is_some() && b.update(&strike).is_some());
+        let lift_off = strike.legs[0].thigh_angle;
+        let g = base.gains.swing_hip;
+        let lim = base.torque_limits.hip_n_m;
+        for (after, share) in [(0.0, 0.0), (0.04, 0.4), (0.1, 1.0), (0.2, 1.0)] {
+            let s = body(0.3 + after, [false, true]);
+            a.update(&s);
+            b.update(&s);
+            let (ta, tb) = (a.torques(&s), b.torques(&s));
+            let r = &s.legs[0];
+            // The state's target, from the unramped PD (inside its limit here).
+            assert!(ta.legs[0][0].abs() < lim);
+            let target = r.thigh_angle + (ta.legs[0][0] + g.kd * r.thigh_rate) / g.kp;
+            let ramp_target = lift_off + share * (target - lift_off);
+            let want = clamped_pd(g, ramp_target, r.thigh_angle, r.thigh_rate, lim);
+            assert!(
+                (tb.legs[0][0] - want).abs() < 1e-9,
+                "{after} s: {tb:?} vs {want}"
+            );
+            let moved = tb.legs[0][0] - ta.legs[0][0];
+            assert!(
+                (tb.legs[1][0] - (ta.legs[1][0] - moved)).abs() < 1e-9,
+                "{after} s"
+            );
+            assert_eq!(ta.legs[0][1..], tb.legs[0][1..]);
+            assert_eq!(ta.legs[1][1..], tb.legs[1][1..]);
+            if share == 1.0 {
+                assert!(moved.abs() < 1e-9, "{after} s: the ramp is over");
+            } else {
+                assert!(
+                    moved.abs() > 1.0,
+                    "{after} s: the ramp moves the torque, {moved} N·m"
+                );
+            }
+        }
     }
 }

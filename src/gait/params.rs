@@ -91,6 +91,12 @@ pub struct States {
     /// default): the trailing leg swings at the strike.
     #[serde(default)]
     pub push_off_s: f64,
+    /// The swing hip's target ramps from the swing thigh's world angle at the lift-off to the
+    /// state's target over this long after the lift-off (on the states' clock, so stretched by
+    /// the speed's time scale), s. 0 (the default): it steps to the target at the lift-off, as
+    /// in SIMBICON. The walk's first swing, from the start's posture, steps.
+    #[serde(default)]
+    pub swing_hip_ramp_s: f64,
     /// Targets of the trailing leg in double support (required when `push_off_s` > 0).
     #[serde(default)]
     pub push_off: Option<PushOffTargets>,
@@ -368,6 +374,7 @@ impl States {
             t.check(file, "terminal")?;
         }
         require_non_negative(file, "states.push_off_s", self.push_off_s)?;
+        require_non_negative(file, "states.swing_hip_ramp_s", self.swing_hip_ramp_s)?;
         match &self.push_off {
             Some(po) => po.check(file)?,
             None if self.push_off_s > 0.0 => {
@@ -586,6 +593,19 @@ mod tests {
 
     fn default_gait() -> Gait {
         Gait::load(Path::new("gaits/walk.toml")).expect("the default gait loads")
+    }
+
+    #[test]
+    fn a_negative_swing_hip_ramp_is_rejected_by_name() {
+        let mut gait = default_gait();
+        gait.states.swing_hip_ramp_s = -0.05;
+        let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
+        assert!(
+            err.contains("g.toml")
+                && err.contains("states.swing_hip_ramp_s")
+                && err.contains("-0.05"),
+            "{err}"
+        );
     }
 
     #[test]
