@@ -276,7 +276,7 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             )
         })
     };
-    let cases: [(&str, Edit, &str, &str); 14] = [
+    let cases: [(&str, Edit, &str, &str); 15] = [
         (
             "body-height-in-cm",
             body("{ height_m = 175.0, mass_kg = 70.0 }"),
@@ -334,6 +334,17 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
                 )
             }),
             "targets.drift.max_m",
+            "0",
+        ),
+        (
+            "drift-scale-zero",
+            Box::new(|s| {
+                s.replace(
+                    "speed = { weight = 1.0 }",
+                    "speed = { weight = 1.0 }\ndrift = { weight = 1.0, scaled_to_s = 0.0 }",
+                )
+            }),
+            "targets.drift.scaled_to_s",
             "0",
         ),
         (
@@ -499,8 +510,12 @@ fn terms_read_their_settings_and_their_scales() {
         o.drift_m = d;
         assert!((term(&drift, &o) - 1.0 / 3.0).abs() < 1e-12, "{d} m");
     }
-    o.drift_m = 0.15;
+    o.drift_m = 0.14;
     assert_eq!(term(&drift, &o), 0.0);
+    // A walk longer than 60 s is not scaled down.
+    o.duration_s = 120.0;
+    o.drift_m = 0.4;
+    assert!((term(&drift, &o) - 1.0 / 3.0).abs() < 1e-12);
     // Winter counts only at its speeds.
     let winter = Target::new(TargetKind::Winter, 1.0);
     o = human();

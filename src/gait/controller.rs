@@ -247,9 +247,8 @@ impl Controller {
         if let Some(trail) = self.push_off_leg {
             // End of double support: the trailing leg lifts into the early swing.
             if s.time - self.last_strike >= self.push_off_s() {
-                self.mode[trail] = LegMode::Swing;
                 self.push_off_leg = None;
-                self.lift_off_thigh = Some(s.legs[trail].thigh_angle);
+                self.lift_off(trail, s);
             }
             return None;
         }
@@ -260,8 +259,7 @@ impl Controller {
                 // Double support: the trailing leg stays down (in stance) and pushes off.
                 self.push_off_leg = Some(1 - swing);
             } else {
-                self.mode[1 - swing] = LegMode::Swing;
-                self.lift_off_thigh = Some(s.legs[1 - swing].thigh_angle);
+                self.lift_off(1 - swing, s);
             }
             self.last_strike = s.time;
             return Some(Strike {
@@ -270,6 +268,12 @@ impl Controller {
             });
         }
         None
+    }
+
+    /// `leg` lifts into the swing; its thigh's world angle starts the swing hip's ramp.
+    fn lift_off(&mut self, leg: usize, s: &BodyState) {
+        self.mode[leg] = LegMode::Swing;
+        self.lift_off_thigh = Some(s.legs[leg].thigh_angle);
     }
 
     /// Forward trunk lean target (rad, positive forward) with the speed regulation.
@@ -352,6 +356,7 @@ impl Controller {
         };
         Targets {
             state,
+            swing_since,
             stance_knee_deg,
             stance_ankle_deg,
             swing_knee_deg,
@@ -417,8 +422,8 @@ impl Controller {
             + st.speed_gain * (s.com_vx - v_d);
         let hip_t = match self.lift_off_thigh {
             Some(lift_off) if st.swing_hip_ramp_s > 0.0 => {
-                let ramp_s = st.swing_hip_ramp_s * self.time_scale;
-                lift_off + (self.swing_time(s.time) / ramp_s).clamp(0.0, 1.0) * (hip_t - lift_off)
+                let share = (t.swing_since / st.swing_hip_ramp_s).clamp(0.0, 1.0);
+                lift_off + share * (hip_t - lift_off)
             }
             _ => hip_t,
         };
@@ -463,6 +468,8 @@ impl Controller {
 /// The knee and ankle targets of one instant and the state they come from, clinical degrees.
 struct Targets {
     state: StateTargets,
+    /// Time since the lift-off on the states' clock, s.
+    swing_since: f64,
     stance_knee_deg: f64,
     stance_ankle_deg: f64,
     swing_knee_deg: f64,
@@ -825,57 +832,75 @@ mod tests {
     }
 
     /// `states.swing_hip_ramp_s`: the swing hip's target starts at the thigh's angle at the
-    /// lift-off and reaches the state's after the ramp; the stance hip takes the difference
-    /// back (it balances the swing hip), and nothing else changes. The walk's first swing, with
-    /// no lift-off seen, steps.
+    /// lift-off and reaches the state's after the ramp, on the states' clock (with and without
+    /// a double support and a time scale); the stance hip takes the difference back (it
+    /// balances the swing hip), and nothing else changes. The walk's first swing, with no
+    /// lift-off seen, steps.
     #[test]
     fn a_swing_hip_ramp_starts_at_the_lift_off_thigh_and_ends_at_the_states_target() {
-        let base = default_gait();
-        let mut ramped = base.clone();
-        ramped.states.swing_hip_ramp_s = 0.1;
-        let mut a = Controller::new(&base, 1.2, None);
-        let mut b = Controller::new(&ramped, 1.2, None);
-        a.set_phase(0, 0.0, LegMode::Stance);
-        b.set_phase(0, 0.0, LegMode::Stance);
-        let s = body(0.05, [true, false]);
-        a.update(&s);
-        b.update(&s);
-        assert_eq!(a.torques(&s), b.torques(&s), "the first swing steps");
-        // The left foot touches down: a strike, and the right leg lifts off.
-        let strike = body(0.3, [true, true]);
-        assert!(a.update(&strike).is_some() && b.update(&strike).is_some());
-        let lift_off = strike.legs[0].thigh_angle;
-        let g = base.gains.swing_hip;
-        let lim = base.torque_limits.hip_n_m;
-        for (after, share) in [(0.0, 0.0), (0.04, 0.4), (0.1, 1.0), (0.2, 1.0)] {
-            let s = body(0.3 + after, [false, true]);
+        use crate::gait::params::BySpeed;
+        let mut stretched = with_push_off(default_gait(), 0.05);
+        stretched.states.by_speed = Some(BySpeed {
+            time_scale: Some(vec![[1.2, 1.25]]),
+            swing_hip_offset_deg: None,
+        });
+        for (base, k, push_off_s) in [(default_gait(), 1.0, 0.0), (stretched, 1.25, 0.05)] {
+            let ramp_s = 0.1;
+            let mut ramped = base.clone();
+            ramped.states.swing_hip_ramp_s = ramp_s;
+            let mut a = Controller::new(&base, 1.2, None);
+            let mut b = Controller::new(&ramped, 1.2, None);
+            a.set_phase(0, 0.0, LegMode::Stance);
+            b.set_phase(0, 0.0, LegMode::Stance);
+            let s = body(0.05, [true, false]);
             a.update(&s);
             b.update(&s);
-            let (ta, tb) = (a.torques(&s), b.torques(&s));
-            let r = &s.legs[0];
-            // The state's target, from the unramped PD (inside its limit here).
-            assert!(ta.legs[0][0].abs() < lim);
-            let target = r.thigh_angle + (ta.legs[0][0] + g.kd * r.thigh_rate) / g.kp;
-            let ramp_target = lift_off + share * (target - lift_off);
-            let want = clamped_pd(g, ramp_target, r.thigh_angle, r.thigh_rate, lim);
-            assert!(
-                (tb.legs[0][0] - want).abs() < 1e-9,
-                "{after} s: {tb:?} vs {want}"
-            );
-            let moved = tb.legs[0][0] - ta.legs[0][0];
-            assert!(
-                (tb.legs[1][0] - (ta.legs[1][0] - moved)).abs() < 1e-9,
-                "{after} s"
-            );
-            assert_eq!(ta.legs[0][1..], tb.legs[0][1..]);
-            assert_eq!(ta.legs[1][1..], tb.legs[1][1..]);
-            if share == 1.0 {
-                assert!(moved.abs() < 1e-9, "{after} s: the ramp is over");
-            } else {
+            assert_eq!(a.torques(&s), b.torques(&s), "the first swing steps");
+            // The left foot touches down: a strike; the right leg lifts off, at once or after
+            // its push-off, and no torque differs before.
+            let strike = body(0.3, [true, true]);
+            assert!(a.update(&strike).is_some() && b.update(&strike).is_some());
+            let mut lift_off = (b.mode(0) == LegMode::Swing).then_some(strike.legs[0].thigh_angle);
+            let mut time = 0.3;
+            while lift_off.is_none() {
+                time += 1e-3;
+                let s = body(time, [false, true]);
+                a.update(&s);
+                b.update(&s);
+                lift_off = (b.mode(0) == LegMode::Swing).then_some(s.legs[0].thigh_angle);
+                if lift_off.is_none() {
+                    assert_eq!(a.torques(&s), b.torques(&s), "{time} s: in the push-off");
+                }
+            }
+            let lift_off = lift_off.unwrap();
+            let lift_off_s = 0.3 + push_off_s * k;
+            let g = base.gains.swing_hip;
+            let lim = base.torque_limits.hip_n_m;
+            for after in [0.0, 0.04, 0.1, 0.2] {
+                let share = (after / ramp_s).min(1.0);
+                let s = body(lift_off_s + after * k, [false, true]);
+                a.update(&s);
+                b.update(&s);
+                let (ta, tb) = (a.torques(&s), b.torques(&s));
+                let r = &s.legs[0];
+                // The state's target, from the unramped PD (inside its limit here).
+                assert!(ta.legs[0][0].abs() < lim);
+                let target = r.thigh_angle + (ta.legs[0][0] + g.kd * r.thigh_rate) / g.kp;
+                let ramp_target = lift_off + share * (target - lift_off);
+                let want = clamped_pd(g, ramp_target, r.thigh_angle, r.thigh_rate, lim);
                 assert!(
-                    moved.abs() > 1.0,
-                    "{after} s: the ramp moves the torque, {moved} N·m"
+                    (tb.legs[0][0] - want).abs() < 1e-9,
+                    "k {k}, {after} s: {tb:?} vs {want}"
                 );
+                let moved = tb.legs[0][0] - ta.legs[0][0];
+                assert!((tb.legs[1][0] - (ta.legs[1][0] - moved)).abs() < 1e-9);
+                assert_eq!(ta.legs[0][1..], tb.legs[0][1..]);
+                assert_eq!(ta.legs[1][1..], tb.legs[1][1..]);
+                if share == 1.0 {
+                    assert!(moved.abs() < 1e-9, "k {k}, {after} s: the ramp is over");
+                } else {
+                    assert!(moved.abs() > 1.0, "k {k}, {after} s: {moved} N·m");
+                }
             }
         }
     }

@@ -195,8 +195,9 @@ pub fn term(t: &Target, o: &Observed) -> f64 {
             band(o.mean_speed_m_per_s / v, 1.0 - tol, 1.0 + tol, tol)
         }
         TargetKind::Drift => {
-            // Linear in the walk's length: conservative for a position hold that bounds it.
-            let scaled = o.drift_m.abs() * t.get("scaled_to_s") / o.duration_s;
+            // Linear in the walk's length, never scaled down: conservative for a position hold
+            // that bounds the drift.
+            let scaled = o.drift_m.abs() * (t.get("scaled_to_s") / o.duration_s).max(1.0);
             let max = t.get("max_m");
             band(scaled, 0.0, max, max)
         }

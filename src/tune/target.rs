@@ -52,9 +52,10 @@ impl TargetKind {
 
     /// Settings that are a tolerance, a limit the term is relative to, or a length of time: a
     /// term divides by them, so a recipe must give them > 0.
-    pub const POSITIVE_SETTINGS: [&'static str; 7] = [
+    pub const POSITIVE_SETTINGS: [&'static str; 8] = [
         "tolerance_fraction",
         "max_fraction",
+        "scaled_above_m_per_s",
         "hip_n_m_per_kg",
         "knee_n_m_per_kg",
         "ankle_n_m_per_kg",
