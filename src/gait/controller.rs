@@ -356,7 +356,6 @@ impl Controller {
         };
         Targets {
             state,
-            swing_since,
             stance_knee_deg,
             stance_ankle_deg,
             swing_knee_deg,
@@ -422,7 +421,10 @@ impl Controller {
             + st.speed_gain * (s.com_vx - v_d);
         let hip_t = match self.lift_off_thigh {
             Some(lift_off) if st.swing_hip_ramp_s > 0.0 => {
-                let share = (t.swing_since / st.swing_hip_ramp_s).clamp(0.0, 1.0);
+                // The ramp on the states' clock. Kept in this form, to the last bit the
+                // arithmetic of the search that first tuned it (gaits/tune/swing_ramp.toml).
+                let ramp_s = st.swing_hip_ramp_s * self.time_scale;
+                let share = (self.swing_time(s.time) / ramp_s).clamp(0.0, 1.0);
                 lift_off + share * (hip_t - lift_off)
             }
             _ => hip_t,
@@ -468,8 +470,6 @@ impl Controller {
 /// The knee and ankle targets of one instant and the state they come from, clinical degrees.
 struct Targets {
     state: StateTargets,
-    /// Time since the lift-off on the states' clock, s.
-    swing_since: f64,
     stance_knee_deg: f64,
     stance_ankle_deg: f64,
     swing_knee_deg: f64,

@@ -196,8 +196,9 @@ pub fn term(t: &Target, o: &Observed) -> f64 {
         }
         TargetKind::Drift => {
             // Linear in the walk's length, never scaled down: conservative for a position hold
-            // that bounds the drift.
-            let scaled = o.drift_m.abs() * (t.get("scaled_to_s") / o.duration_s).max(1.0);
+            // that bounds the drift. (|d| × max(T, duration)) ÷ duration, in this order: the
+            // arithmetic of the searches that used it.
+            let scaled = o.drift_m.abs() * t.get("scaled_to_s").max(o.duration_s) / o.duration_s;
             let max = t.get("max_m");
             band(scaled, 0.0, max, max)
         }
