@@ -573,6 +573,13 @@ mod tests {
         gait
     }
 
+    /// A controller for `gait` at 1.2 m/s on the ground, the right leg in stance from 0 s.
+    fn started(gait: &Gait) -> Controller {
+        let mut c = Controller::new(gait, 1.2, None);
+        c.set_phase(0, 0.0, LegMode::Stance);
+        c
+    }
+
     fn with_push_off(mut gait: Gait, push_off_s: f64) -> Gait {
         let st = &mut gait.states;
         st.push_off_s = push_off_s;
@@ -651,10 +658,7 @@ mod tests {
         assert!(gait.states.push_off.is_none());
         // A push-off table with push_off_s = 0 is inactive.
         let zero = with_push_off(gait.clone(), 0.0);
-        let mut a = Controller::new(&gait, 1.2, None);
-        let mut b = Controller::new(&zero, 1.2, None);
-        a.set_phase(0, 0.0, LegMode::Stance);
-        b.set_phase(0, 0.0, LegMode::Stance);
+        let (mut a, mut b) = (started(&gait), started(&zero));
         agree(&mut a, &mut b);
     }
 
@@ -663,8 +667,7 @@ mod tests {
         let gait = with_push_off(default_gait(), 0.1);
         let st = gait.states.clone();
         let po = st.push_off.unwrap();
-        let mut c = Controller::new(&gait, 1.2, None);
-        c.set_phase(0, 0.0, LegMode::Stance);
+        let mut c = started(&gait);
         assert_eq!((c.mode(0), c.mode(1)), (LegMode::Stance, LegMode::Swing));
         // The left foot strikes at 0.3 s: the right leg stays down and pushes off.
         let strike = c.update(&body(0.3, [true, true])).expect("a strike");
@@ -729,8 +732,7 @@ mod tests {
         let mut gait = Gait::load(Path::new("gaits/walk.toml")).expect("gait");
         let curves = gait.states.curves.as_mut().unwrap();
         curves.swing_knee_deg = Some(vec![[0.0, 40.0], [1.0, 40.0]]);
-        let mut c = Controller::new(&gait, 1.2, None);
-        c.set_phase(0, 0.0, LegMode::Stance);
+        let mut c = started(&gait);
         let (g, lim) = (&gait.gains.knee, gait.torque_limits.knee_n_m);
         let mut checked = 0;
         for i in 0..600 {
@@ -785,10 +787,7 @@ mod tests {
                 p[0] *= k;
             }
         }
-        let mut a = Controller::new(&tabled, 1.2, None);
-        let mut b = Controller::new(&stretched, 1.2, None);
-        a.set_phase(0, 0.0, LegMode::Stance);
-        b.set_phase(0, 0.0, LegMode::Stance);
+        let (mut a, mut b) = (started(&tabled), started(&stretched));
         let mut strikes = 0;
         side_by_side(&mut a, &mut b, 3000, 0.55, |time, [sa, sb], [ta, tb], _| {
             assert_eq!(sa, sb, "strike at {time} s");
@@ -811,10 +810,7 @@ mod tests {
             time_scale: None,
             swing_hip_offset_deg: Some(vec![[1.2, 5.0]]),
         });
-        let mut a = Controller::new(&base, 1.2, None);
-        let mut b = Controller::new(&offset, 1.2, None);
-        a.set_phase(0, 0.0, LegMode::Stance);
-        b.set_phase(0, 0.0, LegMode::Stance);
+        let (mut a, mut b) = (started(&base), started(&offset));
         let s = body(0.2, [true, false]);
         a.update(&s);
         b.update(&s);
@@ -848,10 +844,7 @@ mod tests {
             let ramp_s = 0.1;
             let mut ramped = base.clone();
             ramped.states.swing_hip_ramp_s = ramp_s;
-            let mut a = Controller::new(&base, 1.2, None);
-            let mut b = Controller::new(&ramped, 1.2, None);
-            a.set_phase(0, 0.0, LegMode::Stance);
-            b.set_phase(0, 0.0, LegMode::Stance);
+            let (mut a, mut b) = (started(&base), started(&ramped));
             let s = body(0.05, [true, false]);
             a.update(&s);
             b.update(&s);
