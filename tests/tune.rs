@@ -212,6 +212,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
             today,
             None,
         ),
+        (
+            "cross_check",
+            "gaits/tune/swing_ramp_best.toml",
+            120.0,
+            today,
+            None,
+        ),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
         let file = format!("gaits/tune/{recipe}.toml");
@@ -237,7 +244,7 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
 /// earlier ones predate some targets, and stay as they were searched).
 #[test]
 fn the_newest_recipe_states_every_target() {
-    let r = Recipe::load(Path::new("gaits/tune/swing_ramp.toml"), &start()).unwrap();
+    let r = Recipe::load(Path::new("gaits/tune/cross_check.toml"), &start()).unwrap();
     // The torques are weighted as the whole run's raw peaks or as the settled 10 ms peaks.
     let torques = [TargetKind::Torque, TargetKind::SettledTorque];
     for kind in TargetKind::ALL {
@@ -276,7 +283,7 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             )
         })
     };
-    let cases: [(&str, Edit, &str, &str); 15] = [
+    let cases: [(&str, Edit, &str, &str); 16] = [
         (
             "body-height-in-cm",
             body("{ height_m = 175.0, mass_kg = 70.0 }"),
@@ -346,6 +353,17 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             }),
             "targets.drift.scaled_to_s",
             "0",
+        ),
+        (
+            "cross-check-share-in-percent",
+            Box::new(|s| {
+                s.replace(
+                    "speed = { weight = 1.0 }",
+                    "speed = { weight = 1.0 }\ncross_check = { weight = 1.0, min_fraction = 95.0 }",
+                )
+            }),
+            "targets.cross_check.min_fraction",
+            "95",
         ),
         (
             "negative-weight",
@@ -442,6 +460,7 @@ fn human() -> Observed {
         settled_torque_n_m_per_kg: [0.9, 0.7, 1.4],
         settled_at_clamp_fraction: [0.0, 0.0, 0.0],
         heel_impulse_asymmetry_fraction: 0.02,
+        cross_check_fraction: 0.97,
         winter: [[4.0, 0.96], [5.0, 0.95], [5.5, 0.92]],
     }
 }
@@ -459,6 +478,7 @@ fn worse(kind: TargetKind, o: &mut Observed, k: f64) {
         TargetKind::Symmetry => o.heel_impulse_asymmetry_fraction = 0.05 + 0.05 * k,
         TargetKind::Speed => o.mean_speed_m_per_s = 1.2 * (0.98 - 0.02 * k),
         TargetKind::Drift => o.drift_m = -0.3 - 0.1 * k,
+        TargetKind::CrossCheck => o.cross_check_fraction = 0.95 - 0.1 * k,
         TargetKind::Winter => o.winter[1] = [6.0 + k, 0.95],
         TargetKind::Fall => o.fall_time_s = Some(50.0 - 20.0 * k),
     }
@@ -516,6 +536,14 @@ fn terms_read_their_settings_and_their_scales() {
     o.duration_s = 120.0;
     o.drift_m = 0.4;
     assert!((term(&drift, &o) - 1.0 / 3.0).abs() < 1e-12);
+    // Cross-check: 85 % of strikes within 2 % is two of the 5 % tolerances under 95 %; all of
+    // them within meets it.
+    let cross_check = Target::new(TargetKind::CrossCheck, 1.0);
+    o = human();
+    o.cross_check_fraction = 0.85;
+    assert!((term(&cross_check, &o) - 2.0).abs() < 1e-12);
+    o.cross_check_fraction = 1.0;
+    assert_eq!(term(&cross_check, &o), 0.0);
     // Winter counts only at its speeds.
     let winter = Target::new(TargetKind::Winter, 1.0);
     o = human();

@@ -48,6 +48,8 @@ pub struct Observed {
     pub settled_torque_n_m_per_kg: [f64; 3],
     pub settled_at_clamp_fraction: [f64; 3],
     pub heel_impulse_asymmetry_fraction: f64,
+    /// Share of all the walk's strikes whose heel impulse is within 2 % of the `engine` law.
+    pub cross_check_fraction: f64,
     /// RMS (degrees) and correlation against Winter at hip, knee, ankle.
     pub winter: [[f64; 2]; 3],
 }
@@ -73,6 +75,7 @@ impl Observed {
             settled_torque_n_m_per_kg: nan3,
             settled_at_clamp_fraction: nan3,
             heel_impulse_asymmetry_fraction: f64::NAN,
+            cross_check_fraction: f64::NAN,
             winter: [[f64::NAN; 2]; 3],
         }
     }
@@ -123,6 +126,7 @@ impl Observed {
             settled_torque_n_m_per_kg: settled_torque(|t| t.peak_10ms_n_m).map(|p| p / mass_kg),
             settled_at_clamp_fraction: settled_torque(|t| t.at_clamp_fraction),
             heel_impulse_asymmetry_fraction: settled.heel_impulse_asymmetry_fraction,
+            cross_check_fraction: s.strikes_within_2_percent as f64 / s.strikes as f64,
             winter: [joint("hip"), joint("knee"), joint("ankle")],
         }
     }
@@ -201,6 +205,10 @@ pub fn term(t: &Target, o: &Observed) -> f64 {
             let scaled = o.drift_m.abs() * t.get("scaled_to_s").max(o.duration_s) / o.duration_s;
             let max = t.get("max_m");
             band(scaled, 0.0, max, max)
+        }
+        TargetKind::CrossCheck => {
+            let min = t.get("min_fraction");
+            band(o.cross_check_fraction, min, 1.0, (1.0 - min).max(0.01))
         }
         TargetKind::Winter => winter_term(t, o),
         TargetKind::Fall => o

@@ -416,6 +416,9 @@ fn target(file: &Path, name: &str, table: &toml::Table) -> Result<Target> {
         if TargetKind::POSITIVE_SETTINGS.contains(known) && x <= 0.0 {
             return Err(Error::invalid(file, field(key), x, "must be > 0"));
         }
+        if TargetKind::SHARE_SETTINGS.contains(known) && !(0.0..=1.0).contains(&x) {
+            return Err(Error::invalid(file, field(key), x, "must be in [0, 1]"));
+        }
         t.settings.insert(known, x);
     }
     Ok(t)

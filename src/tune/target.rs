@@ -27,6 +27,9 @@ pub enum TargetKind {
     /// On a treadmill, the drift of the COM on the deck (world frame), scaled to a run length,
     /// within a distance.
     Drift,
+    /// Share of the walk's strikes whose heel impulse is within 2 % of the `engine` law (the
+    /// per-strike cross-check).
+    CrossCheck,
     /// Winter RMS and correlation at hip, knee and ankle, at speeds in a range.
     Winter,
     /// A fall (or a walk that could not run), by how early.
@@ -35,7 +38,7 @@ pub enum TargetKind {
 
 impl TargetKind {
     /// Every target, in the order of the terms in the outputs.
-    pub const ALL: [TargetKind; 12] = [
+    pub const ALL: [TargetKind; 13] = [
         TargetKind::Cadence,
         TargetKind::HeelVerticalVelocity,
         TargetKind::KneeAtContact,
@@ -46,6 +49,7 @@ impl TargetKind {
         TargetKind::Symmetry,
         TargetKind::Speed,
         TargetKind::Drift,
+        TargetKind::CrossCheck,
         TargetKind::Winter,
         TargetKind::Fall,
     ];
@@ -63,6 +67,10 @@ impl TargetKind {
         "scaled_to_s",
     ];
 
+    /// Settings that are a share of strikes or of time: a recipe must give them in [0, 1].
+    pub const SHARE_SETTINGS: [&'static str; 3] =
+        ["min_fraction", "clamp_fraction", "max_at_clamp_fraction"];
+
     /// The name in recipes and outputs.
     pub fn name(self) -> &'static str {
         match self {
@@ -76,6 +84,7 @@ impl TargetKind {
             TargetKind::Symmetry => "symmetry",
             TargetKind::Speed => "speed",
             TargetKind::Drift => "drift",
+            TargetKind::CrossCheck => "cross_check",
             TargetKind::Winter => "winter",
             TargetKind::Fall => "fall",
         }
@@ -114,6 +123,7 @@ impl TargetKind {
             TargetKind::Speed => &[("tolerance_fraction", 0.02)],
             // The 0.3 m over its 60 s runs.
             TargetKind::Drift => &[("max_m", 0.3), ("scaled_to_s", 60.0)],
+            TargetKind::CrossCheck => &[("min_fraction", 0.95)],
             TargetKind::Winter => &[
                 ("max_rms_deg", 6.0),
                 ("min_r", 0.90),
