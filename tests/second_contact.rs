@@ -126,8 +126,9 @@ fn a_plastic_heel_lands_once() {
 
 #[test]
 fn a_later_impact_balances_momentum_like_the_first() {
-    // Every step at the strike settings: each landing is the walk's own step.
-    let mut o = options(Surface::Ground, None, 6.0);
+    // Every step at the strike settings: each landing is the walk's own step. At e 0.9, as the
+    // paper's 0.8 gives too few landings since the spheres sit on the sole (2 in 6 s).
+    let mut o = options(Surface::Ground, Some(0.9), 6.0);
     o.step.coarse = None;
     let outcome = walk(&o, None).expect("walks");
     assert!(!outcome.second_impacts.is_empty());
@@ -197,9 +198,9 @@ fn a_later_impact_balances_momentum_like_the_first() {
 fn watching_for_later_contacts_leaves_the_first_impacts_as_they_were() {
     // The watch steps the landings again in forks and changes no step of the walk: the first
     // impacts' lines are those of the walk without it, but for the two new fields, at the
-    // default steps and with every step at the strike settings.
+    // default steps and with every step at the strike settings (at e 0.9, for landings to watch).
     for coarse in [true, false] {
-        let mut o = options(Surface::Ground, None, 4.0);
+        let mut o = options(Surface::Ground, Some(0.9), 4.0);
         if !coarse {
             o.step.coarse = None;
         }

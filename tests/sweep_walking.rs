@@ -87,8 +87,8 @@ fn walking_runs_land_in_the_summary_with_their_status() {
 }
 
 /// A sweep resumes only with the inputs it started with: the walking runner's description
-/// changes with the gait file's contents, the coarse steps, the damping, CCD, the limit mode and
-/// impact alignment.
+/// changes with the gait file's contents, the coarse steps, the damping, CCD, the limit mode,
+/// impact alignment and where the contact spheres sit.
 #[test]
 fn runner_description_follows_inputs_and_step_settings() {
     use heelstrike::sim::setup::StepSettings;
@@ -125,6 +125,11 @@ fn runner_description_follows_inputs_and_step_settings() {
         ..d
     };
     assert_ne!(default, other(grid), "impact alignment");
+    let spheres = StepSettings {
+        spheres_at_start_placement: true,
+        ..d
+    };
+    assert_ne!(default, other(spheres), "the contact spheres");
     let mut text = std::fs::read_to_string(&gait).unwrap();
     text.push_str("\n# edited\n");
     std::fs::write(&gait, text).unwrap();

@@ -140,7 +140,8 @@ fn the_double_support_recipes_load_against_their_starts() {
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to tenth, on today's steps, the presets' touchdown lookahead.
+/// coarse steps); the eighth to tenth, on today's steps, the presets' touchdown lookahead;
+/// all but the eleventh, the contact spheres centred at the start placement.
 #[test]
 fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     let earlier = Some((2, 4, 4));
@@ -226,6 +227,12 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         for s in &r.scenarios {
             assert_eq!(s.step.contact_frequency_hz, hz, "{recipe}");
             assert_eq!(s.step.touchdown_margin_m, margin, "{recipe}");
+            // Every stage until the spheres sat on the sole.
+            assert_eq!(
+                s.step.spheres_at_start_placement,
+                recipe != "cross_check",
+                "{recipe}"
+            );
             let coarse = s.step.coarse.unwrap();
             match s.step_name.as_str() {
                 "default" => assert_eq!(

@@ -12,8 +12,9 @@ use heelstrike::crosscheck::initial::pre_impact_velocity;
 use heelstrike::engine::{EngineSettings, FootPoint, SegmentId, SurfaceSpec, World};
 use heelstrike::impulse::unilateral::{Contact, FloatingBody};
 use heelstrike::impulse::{JOINTS, Law, Role};
+use heelstrike::posture::Side;
 use heelstrike::scenario::{Scenario, Surface};
-use heelstrike::sim::setup::{WalkArgs, walk_options};
+use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
 use heelstrike::sim::state::posture_of;
 use heelstrike::sim::strike::{ClosedForm, Laws, Strike};
 use heelstrike::sim::summary::SettledCrossCheck;
@@ -525,4 +526,68 @@ fn pinned_support_in_walks_differs_by_the_creep() {
     );
     assert!(raw.len() >= 3 && touching.iter().all(|e| e.is_finite()));
     assert!(raw[raw.len() - 1] < 1e-3, "the creep's share: {raw:?}");
+}
+
+/// The heel errors against the `engine` law of a 6 s ground walk at 1.2 m/s, left strikes and
+/// right strikes, each sorted; and at every strike, both feet's touching points less where a
+/// sphere centred `r` above its model point on the sole touches at the foot's angle θ,
+/// (−r·sin θ, r·(1 − cos θ)) from the model point, m.
+fn heel_errors_by_side(step: StepSettings) -> ([Vec<f64>; 2], Vec<f64>) {
+    let args = WalkArgs {
+        step,
+        ..WalkArgs::default_walk(Surface::Ground, 6.0, 1.2)
+    };
+    let o = walk_options(&args).expect("options");
+    let r = o.engine().contact_radius_m;
+    let (outcome, forks) = heelstrike::sim::walk::walk_forks(&o).expect("walks");
+    let (mut by_side, mut off_sole) = ([Vec::new(), Vec::new()], Vec::new());
+    for f in &forks {
+        let record = &outcome.strikes[f.index];
+        by_side[usize::from(f.front == Side::Left)].push(record.engine_law_error);
+        let s = SupportState::read(&f.before, f.front, &posture_of(&f.before, f.front));
+        let feet = [
+            (f.front, s.points_local[0][0], o.model.heel_local()),
+            (f.front.other(), s.points_local[1][1], o.model.ball_local()),
+        ];
+        for (side, touching, model_point) in feet {
+            let theta = f.before.segment_angle(SegmentId::Foot(side));
+            let on_sole = model_point + r * Vector2::new(-theta.sin(), 1.0 - theta.cos());
+            off_sole.push((touching - on_sole).norm());
+        }
+    }
+    by_side.iter_mut().for_each(|v| v.sort_by(f64::total_cmp));
+    (by_side, off_sole)
+}
+
+/// The walks' contact spheres sit on the sole: at every strike both feet touch where a sphere
+/// centred on the sole does at the foot's angle, and left and right strikes are as far from the
+/// `engine` law (which puts the contacts at the model points) as each other. Centred as the
+/// start placement had each foot (the rule until 2026-12-24) the feet touch at different
+/// points, and the left strikes were the farther.
+#[test]
+fn both_feet_touch_alike_with_the_spheres_on_the_sole() {
+    let med = |v: &Vec<f64>| 100.0 * v[v.len() / 2];
+    let ([right, left], off_sole) = heel_errors_by_side(StepSettings::DEFAULT);
+    println!(
+        "spheres on the sole: heel error median right {:.3} %, left {:.3} % ({} and {} strikes)",
+        med(&right),
+        med(&left),
+        right.len(),
+        left.len()
+    );
+    assert!(right.len() >= 4 && left.len() >= 4);
+    assert!(off_sole.iter().all(|d| *d < 1e-9), "{off_sole:?}");
+    assert!((med(&right) - med(&left)).abs() < 0.2, "{right:?} {left:?}");
+    let legacy = StepSettings {
+        spheres_at_start_placement: true,
+        ..StepSettings::DEFAULT
+    };
+    let ([right, left], off_sole) = heel_errors_by_side(legacy);
+    println!(
+        "spheres at the start placement: heel error median right {:.3} %, left {:.3} %",
+        med(&right),
+        med(&left)
+    );
+    assert!(off_sole.iter().any(|d| *d > 1e-5), "{off_sole:?}");
+    assert!(med(&left) - med(&right) > 0.5, "{right:?} {left:?}");
 }

@@ -11,6 +11,7 @@ use super::foot_point::FootPoint;
 use super::material::ContactMaterial;
 use super::placement::Placement;
 use super::segment::SegmentId;
+use super::settings::SphereCentre;
 use crate::error::{Error, Result};
 use crate::model::{Model, SegmentKind};
 use crate::posture::Side;
@@ -79,13 +80,14 @@ fn insert_segments(
 }
 
 /// Inserts the massless contact sphere (radius m) of each foot's heel and ball, centred `radius`
-/// above its model point along this placement's world vertical; `[side][point]` handles.
+/// above its model point as `centre` says; `[side][point]` handles.
 fn insert_contacts(
     physics: &mut PhysicsWorld,
     model: &Model,
     placement: &Placement,
     bodies: &[RigidBodyHandle; 7],
     radius: f64,
+    centre: SphereCentre,
     material: impl Fn(Side, FootPoint) -> ContactMaterial,
 ) -> [[ColliderHandle; 2]; 2] {
     let mut contacts = [[ColliderHandle::invalid(); 2]; 2];
@@ -97,8 +99,11 @@ fn insert_contacts(
                 FootPoint::Heel => model.heel_local(),
                 FootPoint::Ball => model.ball_local(),
             };
-            // World up, expressed in the foot frame at this placement.
-            let up_local = rotation(-angle) * Vector2::y();
+            let up_local = match centre {
+                // World up, expressed in the foot frame at this placement.
+                SphereCentre::StartPlacement => rotation(-angle) * Vector2::y(),
+                SphereCentre::Sole => Vector2::y(),
+            };
             let centre = local + up_local * radius;
             let m = material(side, point);
             let collider = ColliderBuilder::ball(radius)
@@ -166,17 +171,18 @@ fn insert_joints(
 
 impl HumanBody {
     /// Builds the multibody in `physics` at `placement`, at rest. `radius` is the contact sphere
-    /// radius (m); each sphere is centred `radius` above its model point along the world vertical
-    /// of this placement, so its lowest point is exactly the model's point here.
+    /// radius (m); each sphere is centred `radius` above its model point as `centre` says.
     pub fn build(
         physics: &mut PhysicsWorld,
         model: &Model,
         placement: &Placement,
         radius: f64,
+        centre: SphereCentre,
         material: impl Fn(Side, FootPoint) -> ContactMaterial,
     ) -> Result<HumanBody> {
         let (bodies, frame_offset) = insert_segments(physics, model, placement);
-        let contacts = insert_contacts(physics, model, placement, &bodies, radius, material);
+        let contacts =
+            insert_contacts(physics, model, placement, &bodies, radius, centre, material);
         insert_joints(physics, model, &bodies, &frame_offset)?;
         let links = bodies.map(|h| {
             physics

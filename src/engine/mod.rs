@@ -38,7 +38,7 @@ pub use material::ContactMaterial;
 pub use placement::{Placement, SegmentPose};
 pub use segment::SegmentId;
 pub use settings::{
-    EngineSettings, GRAVITY_M_PER_S2, LIMIT_SAFETY_RAD, RAPIER_CONTACT_FREQUENCY_HZ,
+    EngineSettings, GRAVITY_M_PER_S2, LIMIT_SAFETY_RAD, RAPIER_CONTACT_FREQUENCY_HZ, SphereCentre,
     WALK_CONTACT_FREQUENCY_HZ,
 };
 pub use spec::SurfaceSpec;

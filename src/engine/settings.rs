@@ -31,6 +31,8 @@ pub struct EngineSettings {
     pub friction_in_bias_pass: bool,
     /// Radius of the heel and ball contact spheres, m.
     pub contact_radius_m: f64,
+    /// Where each contact sphere sits in its foot.
+    pub sphere_centre: SphereCentre,
     /// Natural frequency of every contact's softness, Hz (rapier's soft-constraint spring, at
     /// its damping ratio ζ = 10), between a foot and any surface alike.
     pub contact_frequency_hz: f64,
@@ -55,6 +57,20 @@ pub struct EngineSettings {
     /// the step from farther than the margin. The rows' build and sweeps are 11.6 % of a `--fast`
     /// walk's instructions, and no bit of its 14 benchmark runs changes (docs/benchmarks.md).
     pub limits_near_only: bool,
+}
+
+/// Where a contact sphere is centred in its foot's frame, `radius` above its model point (heel
+/// or ball). A sphere's lowest point, where it touches a flat surface, moves in the foot by
+/// r·sin(θ − θ₀) as the foot turns to θ from the angle θ₀ at which it sits on its model point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SphereCentre {
+    /// Along the world vertical of the start placement: the lowest point is the model point at
+    /// the start posture (θ₀ = the foot's angle there), exact for a single impact from it. Each
+    /// foot has its own θ₀, so in a walk the two feet touch at different points.
+    StartPlacement,
+    /// Along the foot's sole normal: the lowest point is the model point whenever the foot is
+    /// flat (θ₀ = 0), in both feet alike (walks).
+    Sole,
 }
 
 /// [`EngineSettings::contact_frequency_hz`] of the engine's default settings (the single-impact
@@ -90,6 +106,7 @@ impl Default for EngineSettings {
             impact_relax_iterations: 128,
             friction_in_bias_pass: false,
             contact_radius_m: 0.005,
+            sphere_centre: SphereCentre::StartPlacement,
             contact_frequency_hz: RAPIER_CONTACT_FREQUENCY_HZ,
             gravity_m_per_s2: Vector2::new(0.0, -GRAVITY_M_PER_S2),
             support: SupportHold::Surface,

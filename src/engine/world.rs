@@ -244,6 +244,7 @@ impl World {
             model,
             &placement,
             settings.contact_radius_m,
+            settings.sphere_centre,
             foot_materials(surface, settings.support, support),
         )?;
         let surface_bodies =

@@ -56,6 +56,11 @@ pub struct StepArgs {
     /// within 1 mm in three coarse steps] (docs/benchmarks.md, "Step settings").
     #[arg(long, allow_negative_numbers = true, value_parser = crate::input::touchdown_margin_arg)]
     pub touchdown_margin: Option<f64>,
+    /// Centre the contact spheres as the start posture has each foot, so that the two feet
+    /// touch at different points (the rule until 2026-12-24) [default: on the sole]
+    /// (docs/engine.md, "Contact points in walks").
+    #[arg(long)]
+    pub spheres_at_start_placement: bool,
     /// Step the engine on a fixed grid even when a heel lands late in a step (without the
     /// short aligning step before each impact).
     #[arg(long)]
@@ -85,6 +90,7 @@ impl StepArgs {
             align_impacts: !self.no_impact_alignment,
             contact_frequency_hz: self.contact_hz.unwrap_or(preset.contact_frequency_hz),
             touchdown_margin_m: self.touchdown_margin.or(preset.touchdown_margin_m),
+            spheres_at_start_placement: self.spheres_at_start_placement,
             ..preset
         })
     }

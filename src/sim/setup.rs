@@ -1,7 +1,7 @@
 //! Building a walk's options from files and command-line values, with the argument checks.
 
 use super::walk::WalkOptions;
-use crate::engine::{EngineSettings, WALK_CONTACT_FREQUENCY_HZ};
+use crate::engine::{EngineSettings, SphereCentre, WALK_CONTACT_FREQUENCY_HZ};
 use crate::error::{Error, Result};
 use crate::gait::Gait;
 use crate::impulse::Law;
@@ -130,6 +130,11 @@ pub struct StepSettings {
     /// (`sim::walk::TOUCHDOWN_LOOKAHEAD_STEPS`). Written only when set.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub touchdown_margin_m: Option<f64>,
+    /// Centre the contact spheres as the start placement has each foot
+    /// ([`SphereCentre::StartPlacement`], every walk's rule until 2026-12-24, when the two feet
+    /// touched at different points) instead of on the sole. Written only when on.
+    #[serde(skip_serializing_if = "is_false")]
+    pub spheres_at_start_placement: bool,
 }
 
 fn is_true(b: &bool) -> bool {
@@ -158,11 +163,17 @@ impl StepSettings {
             dt_s: self.dt_s,
             substeps: self.substeps,
             relax_iterations: self.relax_iterations,
-            // A contact sphere's lowest point rolls with the foot by r·Δθ from the model point
-            // it was centred on at the start posture: with 5 mm spheres the left heel (centred
-            // at −23°, striking at +11°) touched 2.7 mm from the model heel and its strike
-            // impulse was 10–13 % off the closed form; 0.5 mm spheres leave 0.3 mm.
+            // A contact sphere's lowest point rolls with the foot by r·sin(θ − θ₀) from its
+            // model point (`SphereCentre`): with 5 mm spheres centred at the start posture the
+            // left heel (θ₀ −23°, striking at +11°) touched 2.7 mm from the model heel and its
+            // strike impulse was 10–13 % off the closed form; 0.5 mm spheres leave 0.3 mm, and
+            // centred on the sole (θ₀ = 0) both heels 0.17 mm at a 20° strike.
             contact_radius_m: 0.0005,
+            sphere_centre: if self.spheres_at_start_placement {
+                SphereCentre::StartPlacement
+            } else {
+                SphereCentre::Sole
+            },
             contact_frequency_hz: self.contact_frequency_hz,
             ccd: self.ccd,
             limits_near_only: self.limits_near_only,
@@ -188,6 +199,7 @@ impl StepSettings {
         align_impacts: true,
         contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
         touchdown_margin_m: None,
+        spheres_at_start_placement: false,
     };
     /// `--fast`: as the default at strikes; away from them 1.5 ms steps of 2 substeps of 1 sweep
     /// (1 ms steps over the first second, the start from rest: 1.5 ms steps fell there at
@@ -218,6 +230,7 @@ impl StepSettings {
         align_impacts: true,
         contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
         touchdown_margin_m: None,
+        spheres_at_start_placement: false,
     };
 
     /// `--fastest`: 4 ms steps of 1 substep of 1 sweep away from strikes (from the start, no
@@ -242,6 +255,7 @@ impl StepSettings {
         align_impacts: true,
         contact_frequency_hz: WALK_CONTACT_FREQUENCY_HZ,
         touchdown_margin_m: None,
+        spheres_at_start_placement: false,
     };
 }
 

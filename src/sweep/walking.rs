@@ -212,9 +212,16 @@ impl Runner for WalkRunner {
             format!(" limits={near}")
         });
         let align = (!step.align_impacts).then_some(" align_impacts=off");
+        // Sweeps begun before the spheres sat on the sole have no such word, so they do not
+        // resume with it.
+        let spheres = if step.spheres_at_start_placement {
+            ""
+        } else {
+            " spheres=sole"
+        };
         format!(
             "walking gait={} model={} friction={} dt={} substeps={} relax={} coarse={coarse} \
-             damping={damping}{warm_up}{}{}{} version={CODE_VERSION}",
+             damping={damping}{warm_up}{}{}{}{spheres} version={CODE_VERSION}",
             describe_input(&self.gait),
             describe_input(&self.model),
             self.friction,

@@ -28,6 +28,11 @@ struct RecipeFile {
     /// without it, the presets' lookahead): the searches made before the presets changed say
     /// theirs, 0.005.
     touchdown_margin_m: Option<f64>,
+    /// Contact spheres centred as the start placement has each foot in every scenario
+    /// (`StepSettings::spheres_at_start_placement`; without it, on the sole): the searches
+    /// made before the spheres moved say `true`.
+    #[serde(default)]
+    spheres_at_start_placement: bool,
     search: Search,
     #[serde(default)]
     parameters: Vec<Parameter>,
@@ -168,6 +173,9 @@ impl Recipe {
             for s in &mut scenarios {
                 s.step.touchdown_margin_m = Some(margin);
             }
+        }
+        for s in &mut scenarios {
+            s.step.spheres_at_start_placement = raw.spheres_at_start_placement;
         }
         let targets = raw
             .targets
