@@ -528,10 +528,10 @@ fn pinned_support_in_walks_differs_by_the_creep() {
     assert!(raw[raw.len() - 1] < 1e-3, "the creep's share: {raw:?}");
 }
 
-/// The heel errors against the `engine` law of a 6 s ground walk at 1.2 m/s, left strikes and
-/// right strikes, each sorted; and at every strike, both feet's touching points less where a
-/// sphere centred `r` above its model point on the sole touches at the foot's angle θ,
-/// (−r·sin θ, r·(1 − cos θ)) from the model point, m.
+/// The heel errors against the `engine` law of a 6 s ground walk at 1.2 m/s, right strikes and
+/// left strikes, each sorted; and at every strike, the distance of both feet's touching points
+/// from where a sphere centred `r` above its model point on the sole touches at the foot's
+/// angle θ, (−r·sin θ, r·(1 − cos θ)) from the model point, m.
 fn heel_errors_by_side(step: StepSettings) -> ([Vec<f64>; 2], Vec<f64>) {
     let args = WalkArgs {
         step,
@@ -590,4 +590,43 @@ fn both_feet_touch_alike_with_the_spheres_on_the_sole() {
     );
     assert!(off_sole.iter().any(|d| *d > 1e-5), "{off_sole:?}");
     assert!(med(&left) - med(&right) > 0.5, "{right:?} {left:?}");
+}
+
+/// A strike outside 2 % of the `engine` law while the engine follows the `unilateral` law is
+/// named by what that law did with the support. On the spheres of the start placement the
+/// tenth search's best (`gaits/tune/swing_ramp_best.toml`) at e = 0 has every left strike
+/// outside (2.07 % against the right's 0.48 % over 20 s), the support held: the cause is the
+/// contact points. On the sole the same walk has none outside.
+#[test]
+fn strikes_off_by_their_contact_points_are_named_so() {
+    let walk_with = |spheres_at_start_placement: bool| {
+        let args = WalkArgs {
+            gait: Path::new("gaits/tune/swing_ramp_best.toml"),
+            restitution: Some(0.0),
+            step: StepSettings {
+                spheres_at_start_placement,
+                ..StepSettings::DEFAULT
+            },
+            ..WalkArgs::default_walk(Surface::Ground, 8.0, 1.2)
+        };
+        walk(&walk_options(&args).expect("options"), None).expect("walks")
+    };
+    let legacy = walk_with(true);
+    let outside = &legacy.summary.strikes_outside_2_percent;
+    println!(
+        "spheres at the start placement: {} of {} strikes outside 2 %",
+        outside.len(),
+        legacy.summary.strikes
+    );
+    assert!(outside.len() >= 3, "{outside:?}");
+    for d in outside {
+        assert_eq!(d.foot, Side::Left, "{d:?}");
+        assert!(d.cause.starts_with("the contact points"), "{d:?}");
+    }
+    let sole = walk_with(false);
+    assert_eq!(
+        sole.summary.strikes_within_2_percent, sole.summary.strikes,
+        "{:?}",
+        sole.summary.strikes_outside_2_percent
+    );
 }

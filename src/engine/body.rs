@@ -104,10 +104,10 @@ fn insert_contacts(
                 SphereCentre::StartPlacement => rotation(-angle) * Vector2::y(),
                 SphereCentre::Sole => Vector2::y(),
             };
-            let centre = local + up_local * radius;
+            let centre_local = local + up_local * radius;
             let m = material(side, point);
             let collider = ColliderBuilder::ball(radius)
-                .translation(to_glam(centre))
+                .translation(to_glam(centre_local))
                 .density(0.0)
                 .friction(m.friction)
                 .friction_combine_rule(CoefficientCombineRule::Max)

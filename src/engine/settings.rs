@@ -60,8 +60,9 @@ pub struct EngineSettings {
 }
 
 /// Where a contact sphere is centred in its foot's frame, `radius` above its model point (heel
-/// or ball). A sphere's lowest point, where it touches a flat surface, moves in the foot by
-/// r·sin(θ − θ₀) as the foot turns to θ from the angle θ₀ at which it sits on its model point.
+/// or ball). A sphere's lowest point, where it touches a flat surface, lies at
+/// r·(sin θ₀ − sin θ, cos θ₀ − cos θ) from the model point in the foot's frame (about r·(θ₀ − θ)
+/// along the sole) when the foot is at θ, θ₀ being the angle at which it sits on its model point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SphereCentre {
     /// Along the world vertical of the start placement: the lowest point is the model point at

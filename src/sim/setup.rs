@@ -132,8 +132,8 @@ pub struct StepSettings {
     pub touchdown_margin_m: Option<f64>,
     /// Centre the contact spheres as the start placement has each foot
     /// ([`SphereCentre::StartPlacement`], every walk's rule until 2026-12-24, when the two feet
-    /// touched at different points) instead of on the sole. Written only when on.
-    #[serde(skip_serializing_if = "is_false")]
+    /// touched at different points) instead of on the sole. Always written, so that a run's
+    /// record says which.
     pub spheres_at_start_placement: bool,
 }
 

@@ -1,7 +1,7 @@
 //! One heel strike of a walk: the closed-form analysis at the engine's pre-impact state and the
 //! engine's own impulse over the impact window, side by side.
 
-use super::support::{LawModes, SupportState, WalkingLaws};
+use super::support::{LawModes, SupportOutcome, SupportState, WalkingLaws};
 use crate::impulse::{ImpactSystem, JOINTS, Law, Regime, evaluate_law, measure::stack_measure};
 use crate::log::ImpactLaws;
 use crate::model::Model;
@@ -532,8 +532,31 @@ impl StrikeRecord {
         let [support_t, support_n] = self.engine_support_impulse_raw;
         let touch_fraction =
             self.heel_gap_m / (-self.heel_velocity_m_per_s[1] * self.impact_step_s);
+        // The `unilateral` law takes the support as the engine has it (stick, slide or lift)
+        // and the contacts at the spheres' touching points: where the engine follows it, what
+        // it did with the support says why the pinned `engine` law differs.
+        let unilateral_support = (self.unilateral_error <= AGREEMENT_TOLERANCE)
+            .then(|| self.unilateral_modes.get(super::support::UNILATERAL))
+            .flatten()
+            .map(|m| m.support);
         let cause = if self.first_contact == FirstContact::Ball {
             "toe strike: the ball landed first and the heel carried no impulse in the impact step"
+        } else if let Some(support) = unilateral_support {
+            match support {
+                SupportOutcome::Held => {
+                    "the contact points: the engine is within 2 % of the `unilateral` law, which \
+                     holds the support and takes the spheres' touching points (the `engine` law \
+                     takes the model points)"
+                }
+                SupportOutcome::Slides => {
+                    "the support foot slid during the impact: the engine is within 2 % of the \
+                     `unilateral` law, which lets it (the closed form pins it)"
+                }
+                SupportOutcome::PartlyLifts | SupportOutcome::Lifts => {
+                    "the support foot lifted during the impact: the engine is within 2 % of the \
+                     `unilateral` law, which lets it (the closed form pins it)"
+                }
+            }
         } else if support_n <= 0.0 {
             "the support foot left the surface during the impact (the closed form pins it)"
         } else if support_t.abs() >= 0.99 * friction * support_n {

@@ -55,8 +55,9 @@ pub struct SupportState {
     pub belt_speed_m_per_s: f64,
     /// Where each foot point's contact sphere touches now (its lowest point), in the foot's
     /// frame, m: [front, support] × [`FootPoint::ALL`]. The spheres roll as the feet turn, so
-    /// this is not the model's heel or ball point once a foot has turned from the built posture
-    /// (the engine's contact Jacobian is the touching point's, docs/engine.md).
+    /// this is not the model's heel or ball point once a foot has turned from the angle its
+    /// spheres sit at (flat in walks, `SphereCentre::Sole`; the engine's contact Jacobian is
+    /// the touching point's, docs/engine.md).
     pub points_local: [[Vector2<f64>; 2]; 2],
 }
 

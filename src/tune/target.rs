@@ -67,7 +67,8 @@ impl TargetKind {
         "scaled_to_s",
     ];
 
-    /// Settings that are a share of strikes or of time: a recipe must give them in [0, 1].
+    /// Settings that are a fraction of a whole (of the strikes, of the time, of a clamp): a recipe
+    /// must give them in [0, 1].
     pub const SHARE_SETTINGS: [&'static str; 3] =
         ["min_fraction", "clamp_fraction", "max_at_clamp_fraction"];
 
