@@ -163,7 +163,7 @@ impl StepSettings {
             dt_s: self.dt_s,
             substeps: self.substeps,
             relax_iterations: self.relax_iterations,
-            // A contact sphere's lowest point rolls with the foot by r·sin(θ − θ₀) from its
+            // A contact sphere's lowest point rolls with the foot, about r·(θ₀ − θ) from its
             // model point (`SphereCentre`): with 5 mm spheres centred at the start posture the
             // left heel (θ₀ −23°, striking at +11°) touched 2.7 mm from the model heel and its
             // strike impulse was 10–13 % off the closed form; 0.5 mm spheres leave 0.3 mm, and
