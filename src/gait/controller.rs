@@ -781,8 +781,11 @@ mod tests {
         st.early_s *= k;
         st.late_s *= k;
         st.push_off_s *= k;
+        st.swing_hip_ramp_s *= k;
         let c = st.curves.as_mut().unwrap();
-        for curve in [&mut c.stance_knee_deg, &mut c.stance_ankle_deg] {
+        let swing_curves = [c.swing_knee_deg.as_mut(), c.swing_ankle_deg.as_mut()];
+        let stance_curves = [Some(&mut c.stance_knee_deg), Some(&mut c.stance_ankle_deg)];
+        for curve in stance_curves.into_iter().chain(swing_curves).flatten() {
             for p in curve.iter_mut() {
                 p[0] *= k;
             }
@@ -835,12 +838,15 @@ mod tests {
     #[test]
     fn a_swing_hip_ramp_starts_at_the_lift_off_thigh_and_ends_at_the_states_target() {
         use crate::gait::params::BySpeed;
-        let mut stretched = with_push_off(default_gait(), 0.05);
+        // The default gait without its own ramp, as the reference.
+        let mut unramped = default_gait();
+        unramped.states.swing_hip_ramp_s = 0.0;
+        let mut stretched = with_push_off(unramped.clone(), 0.05);
         stretched.states.by_speed = Some(BySpeed {
             time_scale: Some(vec![[1.2, 1.25]]),
             swing_hip_offset_deg: None,
         });
-        for (base, k, push_off_s) in [(default_gait(), 1.0, 0.0), (stretched, 1.25, 0.05)] {
+        for (base, k, push_off_s) in [(unramped, 1.0, 0.0), (stretched, 1.25, 0.05)] {
             let ramp_s = 0.1;
             let mut ramped = base.clone();
             ramped.states.swing_hip_ramp_s = ramp_s;

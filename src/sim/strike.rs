@@ -520,6 +520,12 @@ pub struct Disagreement {
 }
 
 impl StrikeRecord {
+    /// Magnitude of the engine's heel contact impulse of the impact, N·s.
+    pub fn engine_heel_impulse_magnitude_n_s(&self) -> f64 {
+        let [x, y] = self.engine_heel_impulse;
+        x.hypot(y)
+    }
+
     /// Why the engine's heel impulse departs from the `engine` law by more than
     /// [`AGREEMENT_TOLERANCE`], from what the record shows of the engine's impact; None when it
     /// agrees. `friction` is the contacts' μ.

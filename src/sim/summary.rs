@@ -251,13 +251,12 @@ pub struct StrikeSample {
 impl StrikeSample {
     /// The sample of a walk's strike record.
     pub fn of(s: &StrikeRecord) -> StrikeSample {
-        let [x, y] = s.engine_heel_impulse;
         StrikeSample {
             index: s.index,
             time_s: s.time_s,
             foot: s.foot,
             heel_first: s.first_contact.is_heel_strike(),
-            heel_impulse_n_s: x.hypot(y),
+            heel_impulse_n_s: s.engine_heel_impulse_magnitude_n_s(),
             heel_velocity_m_per_s: s.heel_velocity_m_per_s,
             knee_deg: s
                 .posture_deg

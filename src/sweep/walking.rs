@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::impulse::{JOINTS, Law};
 use crate::posture::Side;
 use crate::sim::setup::{StepSettings, WalkArgs, walk_options};
-use crate::sim::summary::StartUp;
+use crate::sim::summary::{StartUp, median};
 use crate::sim::{FirstContact, Status, StrikeRecord, walk};
 use std::path::{Path, PathBuf};
 
@@ -91,21 +91,17 @@ pub fn summarise(strikes: &[StrikeRecord], laws: &[Law], start_up: StartUp) -> V
     }
     for row in &mut rows {
         let magnitude = |s: &StrikeRecord| match row.law.as_str() {
-            MEASURED => Some(nalgebra::Vector2::from(s.engine_heel_impulse).norm()),
+            MEASURED => Some(s.engine_heel_impulse_magnitude_n_s()),
             law => s.laws.get(law).map(|r| r.magnitude),
         };
         let median = |foot: Side| {
-            let mut v: Vec<f64> = settled
-                .iter()
-                .filter(|s| s.foot == foot && s.first_contact.is_heel_strike())
-                .filter_map(magnitude)
-                .collect();
-            v.sort_by(f64::total_cmp);
-            match v.len() {
-                0 => f64::NAN,
-                n if !n.is_multiple_of(2) => v[n / 2],
-                n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-            }
+            median(
+                settled
+                    .iter()
+                    .filter(|s| s.foot == foot && s.first_contact.is_heel_strike())
+                    .filter_map(magnitude)
+                    .collect(),
+            )
         };
         row.sides = Some(SideSplit {
             start_up_strikes: left_out,
@@ -127,7 +123,7 @@ fn summarise_engine(strikes: &[StrikeRecord]) -> Option<LawSummary> {
     Some(LawSummary {
         law: MEASURED.to_string(),
         strikes: heel.len(),
-        external: stat(&|s| nalgebra::Vector2::from(s.engine_heel_impulse).norm())?,
+        external: stat(&|s| s.engine_heel_impulse_magnitude_n_s())?,
         external_normal: stat(&|s| s.engine_heel_impulse[1])?,
         external_tangential: stat(&|s| s.engine_heel_impulse[0])?,
         joints: JOINTS.map(|j| stat(&|s| s.engine_internal[j]).unwrap_or(Stat::single(f64::NAN))),
