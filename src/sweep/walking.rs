@@ -94,7 +94,7 @@ pub fn summarise(strikes: &[StrikeRecord], laws: &[Law], start_up: StartUp) -> V
             MEASURED => Some(s.engine_heel_impulse_magnitude_n_s()),
             law => s.laws.get(law).map(|r| r.magnitude),
         };
-        let median = |foot: Side| {
+        let side_median = |foot: Side| {
             median(
                 settled
                     .iter()
@@ -105,8 +105,8 @@ pub fn summarise(strikes: &[StrikeRecord], laws: &[Law], start_up: StartUp) -> V
         };
         row.sides = Some(SideSplit {
             start_up_strikes: left_out,
-            right_median_n_s: median(Side::Right),
-            left_median_n_s: median(Side::Left),
+            right_median_n_s: side_median(Side::Right),
+            left_median_n_s: side_median(Side::Left),
         });
     }
     rows
