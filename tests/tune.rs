@@ -140,8 +140,8 @@ fn the_double_support_recipes_load_against_their_starts() {
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to fourteenth, on today's steps, the presets' touchdown lookahead;
-/// all but the eleventh to fourteenth, the contact spheres centred at the start placement.
+/// coarse steps); the eighth to fifteenth, on today's steps, the presets' touchdown lookahead;
+/// all but the eleventh to fifteenth, the contact spheres centred at the start placement.
 #[test]
 fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     let earlier = Some((2, 4, 4));
@@ -241,6 +241,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
             today,
             None,
         ),
+        (
+            "stance_ankle",
+            "gaits/tune/swing_ankle_only_best.toml",
+            120.0,
+            today,
+            None,
+        ),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
         let file = format!("gaits/tune/{recipe}.toml");
@@ -256,6 +263,7 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
                     "swing_ankle_curve",
                     "swing_ankle_only",
                     "swing_ankle_symmetric",
+                    "stance_ankle",
                 ]
                 .contains(&recipe),
                 "{recipe}"
@@ -279,7 +287,7 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
 #[test]
 fn the_newest_recipe_states_every_target() {
     let start = Gait::load(Path::new("gaits/tune/swing_ankle_only_best.toml")).unwrap();
-    let r = Recipe::load(Path::new("gaits/tune/swing_ankle_symmetric.toml"), &start).unwrap();
+    let r = Recipe::load(Path::new("gaits/tune/stance_ankle.toml"), &start).unwrap();
     // The torques are weighted as the whole run's raw peaks or as the settled 10 ms peaks.
     let torques = [TargetKind::Torque, TargetKind::SettledTorque];
     for kind in TargetKind::ALL {
