@@ -720,10 +720,9 @@ impl SettledCrossCheck {
             .filter(|s| StartUp::DEFAULT.is_settled(s.index, s.time_s))
             .collect();
         let engine_medians = site_medians(&settled, &|s| {
-            let h = Vector2::from(s.engine_heel_impulse);
             Some(std::array::from_fn(|k| {
                 if k == 0 {
-                    h.norm()
+                    s.engine_heel_impulse_magnitude_n_s()
                 } else {
                     s.engine_internal_vectors[k - 1].norm()
                 }
