@@ -136,12 +136,55 @@ fn the_double_support_recipes_load_against_their_starts() {
     }
 }
 
+/// The speed-table stages (the seventeenth and eighteenth) start from the stage before's best
+/// with a point added to each table at the value the table gave there: at every speed the
+/// start walks as that best did, and every value but the tables is the same.
+#[test]
+fn a_table_point_added_at_the_tables_value_changes_no_speed() {
+    for (before, start, added) in [
+        (
+            "gaits/tune/stance_ankle_best.toml",
+            "gaits/tune/fast_tables_start.toml",
+            1.4,
+        ),
+        (
+            "gaits/tune/fast_tables_best.toml",
+            "gaits/tune/slow_tables_start.toml",
+            1.0,
+        ),
+    ] {
+        let mut a = Gait::load(Path::new(before)).unwrap();
+        let mut b = Gait::load(Path::new(start)).unwrap();
+        let (ta, tb) = (
+            a.states.by_speed.take().unwrap(),
+            b.states.by_speed.take().unwrap(),
+        );
+        for table in [&tb.time_scale, &tb.swing_hip_offset_deg] {
+            assert!(
+                table.as_ref().unwrap().iter().any(|p| p[0] == added),
+                "{start}"
+            );
+        }
+        for k in 0..=24 {
+            let v = 0.6 + 0.05 * k as f64;
+            let (ka, ha) = ta.at(v);
+            let (kb, hb) = tb.at(v);
+            assert!(
+                (ka - kb).abs() < 1e-12 && (ha - hb).abs() < 1e-12,
+                "{start} at {v}"
+            );
+        }
+        b.description = a.description.clone();
+        assert_eq!(a, b, "{start}");
+    }
+}
+
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to fifteenth, on today's steps, the presets' touchdown lookahead;
-/// all but the eleventh to fifteenth, the contact spheres centred at the start placement.
+/// coarse steps); the eighth to eighteenth, on today's steps, the presets' touchdown lookahead;
+/// all but the eleventh to eighteenth, the contact spheres centred at the start placement.
 #[test]
 fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     let earlier = Some((2, 4, 4));
@@ -248,6 +291,27 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
             today,
             None,
         ),
+        (
+            "winter_hip_knee",
+            "gaits/tune/stance_ankle_best.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "fast_tables",
+            "gaits/tune/fast_tables_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "slow_tables",
+            "gaits/tune/slow_tables_start.toml",
+            120.0,
+            today,
+            None,
+        ),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
         let file = format!("gaits/tune/{recipe}.toml");
@@ -264,6 +328,9 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
                     "swing_ankle_only",
                     "swing_ankle_symmetric",
                     "stance_ankle",
+                    "winter_hip_knee",
+                    "fast_tables",
+                    "slow_tables",
                 ]
                 .contains(&recipe),
                 "{recipe}"
@@ -282,8 +349,10 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     assert_eq!(StepSettings::DEFAULT.touchdown_margin_m, None);
 }
 
-/// The newest recipe loads against its start and weights every target of issue 14 (the
-/// earlier ones predate some targets, and stay as they were searched).
+/// The newest recipe over every speed loads against its start and weights every target of
+/// issue 14 at the issue's settings (the earlier ones predate some targets, and stay as they
+/// were searched; the sixteenth aims Winter's RMS lower, the seventeenth and eighteenth walk
+/// one side of 1.2 m/s).
 #[test]
 fn the_newest_recipe_states_every_target() {
     let start = Gait::load(Path::new("gaits/tune/swing_ankle_only_best.toml")).unwrap();
