@@ -183,8 +183,8 @@ fn a_table_point_added_at_the_tables_value_changes_no_speed() {
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to eighteenth, on today's steps, the presets' touchdown lookahead;
-/// all but the eleventh to eighteenth, the contact spheres centred at the start placement.
+/// coarse steps); the eighth to twentieth, on today's steps, the presets' touchdown lookahead;
+/// all but the eleventh to twentieth, the contact spheres centred at the start placement.
 #[test]
 fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     let earlier = Some((2, 4, 4));
@@ -312,6 +312,8 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
             today,
             None,
         ),
+        ("winter_swing", "gaits/walk.toml", 120.0, today, None),
+        ("body_speeds", "gaits/walk.toml", 120.0, today, None),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
         let file = format!("gaits/tune/{recipe}.toml");
@@ -331,6 +333,8 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
                     "winter_hip_knee",
                     "fast_tables",
                     "slow_tables",
+                    "winter_swing",
+                    "body_speeds",
                 ]
                 .contains(&recipe),
                 "{recipe}"
