@@ -191,7 +191,8 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     let today = StepSettings::DEFAULT
         .coarse
         .map(|c| (c.multiple, c.substeps, c.relax_iterations));
-    for (recipe, start, hz, default_coarse, margin) in [
+    // In stage order: from the eleventh (`cross_check`) on, the spheres sit on the sole.
+    let stages = [
         ("realism", "gaits/walk.toml", 60.0, earlier, Some(0.005)),
         (
             "any_body",
@@ -314,7 +315,12 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         ),
         ("winter_swing", "gaits/walk.toml", 120.0, today, None),
         ("body_speeds", "gaits/walk.toml", 120.0, today, None),
-    ] {
+    ];
+    let first_on_sole = stages
+        .iter()
+        .position(|stage| stage.0 == "cross_check")
+        .unwrap();
+    for (k, (recipe, start, hz, default_coarse, margin)) in stages.into_iter().enumerate() {
         let start = Gait::load(Path::new(start)).unwrap();
         let file = format!("gaits/tune/{recipe}.toml");
         let r = Recipe::load(Path::new(&file), &start).unwrap();
@@ -324,19 +330,7 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
             // Every stage until the spheres sat on the sole.
             assert_eq!(
                 s.step.spheres_at_start_placement,
-                ![
-                    "cross_check",
-                    "swing_ankle_curve",
-                    "swing_ankle_only",
-                    "swing_ankle_symmetric",
-                    "stance_ankle",
-                    "winter_hip_knee",
-                    "fast_tables",
-                    "slow_tables",
-                    "winter_swing",
-                    "body_speeds",
-                ]
-                .contains(&recipe),
+                k < first_on_sole,
                 "{recipe}"
             );
             let coarse = s.step.coarse.unwrap();
@@ -355,8 +349,8 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
 
 /// The newest recipe over every speed loads against its start and weights every target of
 /// issue 14 at the issue's settings (the earlier ones predate some targets, and stay as they
-/// were searched; the sixteenth aims Winter's RMS lower, the seventeenth and eighteenth walk
-/// one side of 1.2 m/s).
+/// were searched; the sixteenth and nineteenth aim Winter's RMS lower, the seventeenth,
+/// eighteenth and twentieth leave out 1.2 m/s or one side of it).
 #[test]
 fn the_newest_recipe_states_every_target() {
     let start = Gait::load(Path::new("gaits/tune/swing_ankle_only_best.toml")).unwrap();
