@@ -5,11 +5,11 @@
 
 use heelstrike::error::Error;
 use heelstrike::gait::Gait;
+use heelstrike::gait::path::GaitValue;
 use heelstrike::jobs::tune::{TuneOptions, tune};
 use heelstrike::sim::setup::StepSettings;
 use heelstrike::tune::Recipe;
 use heelstrike::tune::objective::{MISSING, Observed, human_cadence, term};
-use heelstrike::tune::path::GaitValue;
 use heelstrike::tune::target::{Target, TargetKind};
 use std::path::{Path, PathBuf};
 
@@ -179,6 +179,33 @@ fn a_table_point_added_at_the_tables_value_changes_no_speed() {
     }
 }
 
+/// The twenty-first search's start is the default with seven fields given over speed: at and
+/// beyond 1.0 and 1.4 m/s a walk's gait is the default's, to the bit; at 1.2 m/s only the two
+/// points set by hand differ.
+#[test]
+fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
+    let default = Gait::load(Path::new("gaits/walk.toml")).unwrap();
+    let start = Gait::load(Path::new("gaits/tune/winter_tables_start.toml")).unwrap();
+    let walked = |v: f64, edit: &dyn Fn(&mut Gait)| {
+        let mut g = start.at_speed(v);
+        g.states.by_speed.as_mut().unwrap().fields.clear();
+        edit(&mut g);
+        g
+    };
+    assert_eq!(start.states.by_speed.as_ref().unwrap().fields.len(), 7);
+    for v in [0.6, 0.8, 1.0, 1.4, 1.6, 2.0] {
+        assert_eq!(walked(v, &|_| {}), default, "at {v} m/s");
+    }
+    let at_1p2 = start.at_speed(1.2);
+    assert_eq!(at_1p2.states.early.swing_hip_deg, 19.0);
+    assert_eq!(at_1p2.states.push_off_s, 0.05);
+    let back = walked(1.2, &|g| {
+        g.states.early.swing_hip_deg = default.states.early.swing_hip_deg;
+        g.states.push_off_s = default.states.push_off_s;
+    });
+    assert_eq!(back, default);
+}
+
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
@@ -315,6 +342,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         ),
         ("winter_swing", "gaits/walk.toml", 120.0, today, None),
         ("body_speeds", "gaits/walk.toml", 120.0, today, None),
+        (
+            "winter_tables",
+            "gaits/tune/winter_tables_start.toml",
+            120.0,
+            today,
+            None,
+        ),
     ];
     let first_on_sole = stages
         .iter()
@@ -530,6 +564,43 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
         assert_eq!(f, field, "{name}: {e}");
         assert_eq!(v, value, "{name}: {e}");
     }
+}
+
+/// A recipe cannot free a field that the gait gives over speed (a walk reads the table in its
+/// place); it frees the table's points instead.
+#[test]
+fn a_field_given_over_speed_is_tuned_by_its_table_points() {
+    use heelstrike::gait::params::FieldTable;
+    let mut gait = start();
+    gait.states.by_speed.as_mut().unwrap().fields = vec![FieldTable {
+        path: "states.early_s".into(),
+        table: vec![[1.0, 0.24], [1.2, 0.25]],
+    }];
+    let dir = temp("field-table");
+    let file = dir.join("recipe.toml");
+    std::fs::write(&file, recipe_text(&|s| s)).unwrap();
+    let text = Recipe::load(&file, &gait)
+        .expect_err("frees a tabled field")
+        .to_string();
+    for part in [
+        "parameters[0].path",
+        "states.early_s",
+        "states.by_speed.fields[0]",
+    ] {
+        assert!(text.contains(part), "{part:?} not in {text}");
+    }
+    let table_point = |s: String| {
+        s.replace(
+            "path = \"states.early_s\"\nmin = 0.22",
+            "path = \"states.by_speed.fields[0].table[1][1]\"\nmin = 0.22",
+        )
+    };
+    std::fs::write(&file, recipe_text(&table_point)).unwrap();
+    let recipe = Recipe::load(&file, &gait).expect("a table point is a parameter");
+    assert_eq!(
+        recipe.parameters[0].path,
+        "states.by_speed.fields[0].table[1][1]"
+    );
 }
 
 #[test]

@@ -349,3 +349,30 @@ fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
         }
     }
 }
+
+/// A field given as a table over speed (`[[states.by_speed.fields]]`) walks as the gait with
+/// the table's value at the walk's speed written in: the same strikes, bit for bit, and a
+/// different walk from the value as first written.
+#[test]
+fn a_field_table_walks_as_its_value_written_in() {
+    use heelstrike::gait::params::FieldTable;
+    let walk_with = |edit: &dyn Fn(&mut heelstrike::gait::Gait)| {
+        let mut options = walk_options(&args(Surface::Ground, 3.0)).expect("options");
+        assert_eq!(options.speed_m_per_s, 1.2);
+        edit(&mut options.gait);
+        walk(&options, None).expect("runs").strikes
+    };
+    let written = walk_with(&|g| g.states.early.swing_hip_deg = 19.0);
+    let tabled = walk_with(&|g| {
+        g.states.by_speed.as_mut().unwrap().fields = vec![FieldTable {
+            path: "states.early.swing_hip_deg".into(),
+            table: vec![[1.0, 25.0], [1.2, 19.0], [1.4, 13.0]],
+        }];
+    });
+    let as_first = walk_with(&|_| {});
+    assert!(written.len() >= 4, "{} strikes", written.len());
+    let key = |s: &heelstrike::sim::StrikeRecord| (s.time_s, s.heel_velocity_m_per_s);
+    let keys = |v: &[heelstrike::sim::StrikeRecord]| v.iter().map(key).collect::<Vec<_>>();
+    assert_eq!(keys(&written), keys(&tabled));
+    assert_ne!(keys(&written), keys(&as_first));
+}

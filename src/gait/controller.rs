@@ -193,6 +193,11 @@ impl Controller {
         );
     }
 
+    /// `states.min_swing_s` of the gait this controller walks, s.
+    pub fn min_swing_s(&self) -> f64 {
+        self.gait.states.min_swing_s
+    }
+
     /// Mode of a leg.
     pub fn mode(&self, leg: usize) -> LegMode {
         self.mode[leg]
@@ -773,6 +778,7 @@ mod tests {
         tabled.states.by_speed = Some(BySpeed {
             time_scale: Some(vec![[0.8, 1.4], [1.6, 1.1]]),
             swing_hip_offset_deg: None,
+            fields: vec![],
         });
         // 1.4 at 0.8 m/s to 1.1 at 1.6 m/s: 1.25 at 1.2 m/s.
         assert!((tabled.states.by_speed.as_ref().unwrap().at(1.2).0 - k).abs() < 1e-12);
@@ -812,6 +818,7 @@ mod tests {
         offset.states.by_speed = Some(BySpeed {
             time_scale: None,
             swing_hip_offset_deg: Some(vec![[1.2, 5.0]]),
+            fields: vec![],
         });
         let (mut a, mut b) = (started(&base), started(&offset));
         let s = body(0.2, [true, false]);
@@ -845,6 +852,7 @@ mod tests {
         stretched.states.by_speed = Some(BySpeed {
             time_scale: Some(vec![[1.2, 1.25]]),
             swing_hip_offset_deg: None,
+            fields: vec![],
         });
         for (base, k, push_off_s) in [(unramped, 1.0, 0.0), (stretched, 1.25, 0.05)] {
             let ramp_s = 0.1;

@@ -1,7 +1,9 @@
-//! Walking: controller parameters as data ([`params`]) and the controller ([`controller`]).
+//! Walking: controller parameters as data ([`params`]), a gait-file field by its [`path`], and the
+//! controller ([`controller`]).
 
 pub mod controller;
 pub mod params;
+pub mod path;
 pub mod scaling;
 
 pub use controller::{BodyState, Controller, JointTorques, LegMode, LegState, Strike};

@@ -5,6 +5,7 @@
 //! optional curves over the time since a strike or a lift-off replace a state's constant
 //! knee and ankle targets.
 
+use super::path::GaitValue;
 use crate::error::{Error, Result, read_text, require_non_negative, require_positive};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -120,6 +121,22 @@ pub struct BySpeed {
     /// step.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub swing_hip_offset_deg: Option<Curve>,
+    /// Any other number of the gait as a table over speed (`[[states.by_speed.fields]]`): at
+    /// its target speed a walk uses the table's value in place of the field's
+    /// ([`Gait::at_speed`]), before the time scale and the swing-hip offset apply.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fields: Vec<FieldTable>,
+}
+
+/// One gait field (a [`super::path`], `states.early.swing_hip_deg`) as a table over speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldTable {
+    /// The field's path in the gait file.
+    pub path: String,
+    /// `[m/s, value]` points in the field's unit, speeds strictly increasing.
+    #[serde(deserialize_with = "crate::input::pairs")]
+    pub table: Curve,
 }
 
 impl BySpeed {
@@ -134,8 +151,16 @@ impl BySpeed {
     }
 
     /// Each table: at least one point, speeds in (0, 10] m/s strictly increasing, factors in
-    /// [0.25, 4], offsets within ±45°.
+    /// [0.25, 4], offsets within ±45°. The field tables' values are checked with the whole gait
+    /// ([`Gait::validate`]).
     fn check(&self, file: &Path) -> Result<()> {
+        for (i, f) in self.fields.iter().enumerate() {
+            check_speeds(
+                file,
+                &format!("states.by_speed.fields[{i}].table"),
+                &f.table,
+            )?;
+        }
         let tables = [
             (
                 "states.by_speed.time_scale",
@@ -154,20 +179,8 @@ impl BySpeed {
         ];
         for (field, table, lo, hi, what) in tables {
             let Some(t) = table else { continue };
-            if t.is_empty() {
-                return Err(Error::invalid(
-                    file,
-                    field,
-                    "0 points",
-                    "give at least one [m/s, value] point",
-                ));
-            }
+            check_speeds(file, field, t)?;
             for (i, p) in t.iter().enumerate() {
-                let faster = i == 0 || p[0] > t[i - 1][0];
-                if !(p[0].is_finite() && p[0] > 0.0 && p[0] <= 10.0 && faster) {
-                    let why = "speeds must be in (0, 10] m/s and increase strictly";
-                    return Err(Error::invalid(file, format!("{field}[{i}][0]"), p[0], why));
-                }
                 if !(p[1].is_finite() && (lo..=hi).contains(&p[1])) {
                     return Err(Error::invalid(
                         file,
@@ -180,6 +193,26 @@ impl BySpeed {
         }
         Ok(())
     }
+}
+
+/// A table over speed: at least one point, speeds in (0, 10] m/s strictly increasing.
+fn check_speeds(file: &Path, field: &str, t: &Curve) -> Result<()> {
+    if t.is_empty() {
+        return Err(Error::invalid(
+            file,
+            field,
+            "0 points",
+            "give at least one [m/s, value] point",
+        ));
+    }
+    for (i, p) in t.iter().enumerate() {
+        let faster = i == 0 || p[0] > t[i - 1][0];
+        if !(p[0].is_finite() && p[0] > 0.0 && p[0] <= 10.0 && faster) {
+            let why = "speeds must be in (0, 10] m/s and increase strictly";
+            return Err(Error::invalid(file, format!("{field}[{i}][0]"), p[0], why));
+        }
+    }
+    Ok(())
 }
 
 /// The trailing (push-off) leg in double support, clinical degrees. Its hip tracks a world-frame
@@ -323,8 +356,85 @@ impl Gait {
         Ok(gait)
     }
 
-    /// Checks every value, table by table; the error names the field and the value.
+    /// Checks every value, table by table; the error names the field and the value. A field
+    /// given as a table over speed is checked at each of its table's speeds.
     pub fn validate(&self, file: &Path) -> Result<()> {
+        self.check_values(file)?;
+        self.check_field_tables(file)
+    }
+
+    /// This gait as a walk at `speed` (m/s) uses it: each `[[states.by_speed.fields]]` field
+    /// set to its table's value there (linear between points, held beyond the ends). A
+    /// validated gait's paths all lead to numbers.
+    pub fn at_speed(&self, speed: f64) -> Gait {
+        let Some(fields) = self.states.by_speed.as_ref().map(|b| &b.fields) else {
+            return self.clone();
+        };
+        if fields.is_empty() {
+            return self.clone();
+        }
+        let mut value = GaitValue::of(self);
+        for f in fields {
+            value
+                .set(&f.path, sample(&f.table, speed))
+                .expect("a validated field path leads to a number");
+        }
+        value
+            .gait()
+            .expect("a number set in place keeps the gait's types")
+    }
+
+    /// `[[states.by_speed.fields]]`: each path names a number of the gait outside
+    /// `states.by_speed` and `[body]`, once; the gait at each table speed is valid.
+    fn check_field_tables(&self, file: &Path) -> Result<()> {
+        let Some(fields) = self.states.by_speed.as_ref().map(|b| &b.fields) else {
+            return Ok(());
+        };
+        let value = GaitValue::of(self);
+        for (i, f) in fields.iter().enumerate() {
+            let field = format!("states.by_speed.fields[{i}].path");
+            let reserved = ["states.by_speed", "body", "speed_m_per_s"]
+                .iter()
+                .any(|r| f.path == *r || f.path.starts_with(&format!("{r}.")));
+            if reserved {
+                let why = "a table over speed cannot set the speed tables, the [body] reference or the gait's speed";
+                return Err(Error::invalid(file, field, &f.path, why));
+            }
+            if value.get(&f.path).is_none() {
+                let why = "names no number of the gait (a path like states.early.swing_hip_deg or states.curves.stance_knee_deg[1][1])";
+                return Err(Error::invalid(file, field, &f.path, why));
+            }
+            if fields[..i].iter().any(|g| g.path == f.path) {
+                let why = "the field has a table already";
+                return Err(Error::invalid(file, field, &f.path, why));
+            }
+        }
+        for (i, f) in fields.iter().enumerate() {
+            for (j, p) in f.table.iter().enumerate() {
+                if let Err(e) = self.at_speed(p[0]).check_values(file) {
+                    let what = match e {
+                        Error::Invalid {
+                            field,
+                            value,
+                            reason,
+                            ..
+                        } => format!("{field} = {value}: {reason}"),
+                        other => other.to_string(),
+                    };
+                    return Err(Error::invalid(
+                        file,
+                        format!("states.by_speed.fields[{i}].table[{j}][1]"),
+                        p[1],
+                        format!("at {} m/s the gait is invalid: {what}", p[0]),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Every value as written, table by table.
+    fn check_values(&self, file: &Path) -> Result<()> {
         self.check_cycle(file)?;
         self.states.check(file)?;
         self.gains.check(file)?;
@@ -668,6 +778,115 @@ mod tests {
         });
         let err = gait.validate(Path::new("g.toml")).unwrap_err().to_string();
         assert!(err.contains("gains.stance_knee.kp"), "{err}");
+    }
+
+    /// Field tables by (path, `[m/s, value]` points).
+    type Tables<'a> = &'a [(&'a str, &'a [[f64; 2]])];
+
+    /// The default gait with `fields` as its `[[states.by_speed.fields]]`.
+    fn with_field_tables(fields: Tables) -> Gait {
+        let mut gait = default_gait();
+        gait.states.by_speed.as_mut().unwrap().fields = fields
+            .iter()
+            .map(|(path, table)| FieldTable {
+                path: path.to_string(),
+                table: table.to_vec(),
+            })
+            .collect();
+        gait
+    }
+
+    /// At its target speed a walk's gait holds each field table's value (linear between
+    /// points, held beyond the ends); every other number is as written.
+    #[test]
+    fn a_field_given_over_speed_reads_its_table_at_the_walks_speed() {
+        let base = default_gait();
+        assert_eq!(base.at_speed(1.2), base);
+        let tabled = with_field_tables(&[
+            ("states.early.swing_hip_deg", &[[1.0, 20.0], [1.4, 16.0]]),
+            ("states.curves.stance_knee_deg[1][1]", &[[1.2, 12.0]]),
+        ]);
+        tabled.validate(Path::new("g.toml")).unwrap();
+        for (v, hip) in [
+            (0.8, 20.0),
+            (1.0, 20.0),
+            (1.1, 19.0),
+            (1.4, 16.0),
+            (1.6, 16.0),
+        ] {
+            let mut g = tabled.at_speed(v);
+            let knee = &mut g.states.curves.as_mut().unwrap().stance_knee_deg[1][1];
+            assert_eq!(*knee, 12.0, "at {v} m/s");
+            *knee = base.states.curves.as_ref().unwrap().stance_knee_deg[1][1];
+            let early = &mut g.states.early.swing_hip_deg;
+            assert!((*early - hip).abs() < 1e-12, "at {v} m/s: {early}");
+            *early = base.states.early.swing_hip_deg;
+            g.states.by_speed = base.states.by_speed.clone();
+            assert_eq!(g, base, "at {v} m/s");
+        }
+    }
+
+    /// A field table's path, speeds and values are checked, and the error names the entry.
+    #[test]
+    fn field_tables_are_checked_by_name() {
+        let cases: [(Tables, &[&str]); 8] = [
+            (
+                &[("states.early.swing_hip", &[[1.2, 1.0]])],
+                &[
+                    "states.by_speed.fields[0].path",
+                    "states.early.swing_hip",
+                    "no number",
+                ],
+            ),
+            (
+                &[("description", &[[1.2, 1.0]])],
+                &["states.by_speed.fields[0].path", "no number"],
+            ),
+            (
+                &[("states.by_speed.time_scale[0][1]", &[[1.2, 1.0]])],
+                &[
+                    "states.by_speed.fields[0].path",
+                    "cannot set the speed tables",
+                ],
+            ),
+            (
+                &[("body.mass_kg", &[[1.2, 70.0]])],
+                &["states.by_speed.fields[0].path", "body.mass_kg"],
+            ),
+            (
+                &[
+                    ("states.early_s", &[[1.2, 0.2]]),
+                    ("states.early_s", &[[1.4, 0.2]]),
+                ],
+                &["states.by_speed.fields[1].path", "has a table already"],
+            ),
+            (
+                &[("states.early_s", &[])],
+                &["states.by_speed.fields[0].table", "0 points"],
+            ),
+            (
+                &[("states.early_s", &[[1.2, 0.2], [1.0, 0.2]])],
+                &["states.by_speed.fields[0].table[1][0]", "increase strictly"],
+            ),
+            (
+                &[("states.early_s", &[[1.0, 0.2], [1.2, -0.1]])],
+                &[
+                    "states.by_speed.fields[0].table[1][1]",
+                    "-0.1",
+                    "at 1.2 m/s",
+                    "states.early_s",
+                ],
+            ),
+        ];
+        for (fields, parts) in cases {
+            let err = with_field_tables(fields)
+                .validate(Path::new("g.toml"))
+                .unwrap_err()
+                .to_string();
+            for part in parts.iter().chain(&["g.toml"]) {
+                assert!(err.contains(part), "{part:?} not in {err}");
+            }
+        }
     }
 
     #[test]

@@ -411,8 +411,9 @@ impl WalkData {
         let hip = world.point_world(SegmentId::Thigh(Side::Right), Vector2::zeros());
         // The position hold is for a treadmill deck only.
         let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
-        // The gait as this body walks it (gains and clamps scaled to it, `gait::scaling`).
-        let gait = o.gait.for_body(&o.model);
+        // The gait as this body walks it at this speed: its fields given over speed read at
+        // the target speed, then its gains and clamps scaled to the body (`gait::scaling`).
+        let gait = o.gait.at_speed(o.speed_m_per_s).for_body(&o.model);
         let mut controller = Controller::new(&gait, o.speed_m_per_s, hold_x);
         controller.set_phase(0, 0.0, LegMode::Stance);
         let (log, files) = match out {
@@ -669,7 +670,7 @@ impl WalkData {
                 || world.time_s() + (m as f64 + 0.5) * self.dt > o.duration_s
                 || touchdown_near(
                     world,
-                    &self.may_strike(o, m),
+                    &self.may_strike(m),
                     m as f64 * self.dt,
                     o.step.touchdown_margin_m,
                 );
@@ -679,14 +680,14 @@ impl WalkData {
 
     /// The feet whose touchdown after a coarse step of `m` × dt the controller would take as a
     /// strike.
-    fn may_strike(&self, o: &WalkOptions, m: u64) -> Vec<Side> {
+    fn may_strike(&self, m: u64) -> Vec<Side> {
         let last = self
             .strike_times
             .iter()
             .flatten()
             .fold(0.0_f64, |a, &b| a.max(b));
         let soon =
-            self.world.time_s() + 2.0 * m as f64 * self.dt >= last + o.gait.states.min_swing_s;
+            self.world.time_s() + 2.0 * m as f64 * self.dt >= last + self.controller.min_swing_s();
         (0..2)
             .filter(|&l| soon && self.controller.mode(l) == LegMode::Swing)
             .map(|l| SIDES[l])

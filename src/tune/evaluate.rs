@@ -2,11 +2,11 @@
 //! recipe and scored.
 
 use super::objective::{Observed, term};
-use super::path::GaitValue;
 use super::recipe::{Recipe, TuneScenario};
 use super::target::TargetKind;
 use crate::error::Result;
 use crate::gait::Gait;
+use crate::gait::path::GaitValue;
 use crate::model::winter_model;
 use crate::sim::setup::{WalkArgs, walk_options, walk_options_on};
 use crate::sim::{WalkOptions, walk};

@@ -2,10 +2,10 @@
 //! every candidate walks, the weighted targets and the search settings. Read and checked once;
 //! every error names the recipe file, the field and the value.
 
-use super::path::GaitValue;
 use super::target::{Target, TargetKind};
 use crate::error::{Error, Result, read_text};
 use crate::gait::Gait;
+use crate::gait::path::GaitValue;
 use crate::scenario::{Surface, SurfaceKind};
 use crate::sim::setup::StepSettings;
 use serde::Deserialize;
@@ -230,7 +230,7 @@ fn check_search(file: &Path, s: &Search) -> Result<()> {
     Ok(())
 }
 
-/// Every path names a number of the gait; bounds finite, min < max, the start value within
+/// Every path names a number of the gait, not one it gives over speed; bounds finite, min < max, the start value within
 /// them, and the gait valid at each bound.
 fn check_parameters(file: &Path, parameters: &[Parameter], gait: &Gait) -> Result<()> {
     if parameters.is_empty() {
@@ -251,6 +251,14 @@ fn check_parameters(file: &Path, parameters: &[Parameter], gait: &Gait) -> Resul
         };
         if parameters[..i].iter().any(|q| q.path == p.path) {
             return Err(Error::invalid(file, field("path"), &p.path, "given twice"));
+        }
+        let tables = gait.states.by_speed.iter().flat_map(|b| &b.fields);
+        if let Some(k) = tables.clone().position(|t| t.path == p.path) {
+            let why = format!(
+                "the gait gives this field over speed (states.by_speed.fields[{k}]), which a walk \
+                 reads in its place: free the table's points (states.by_speed.fields[{k}].table[j][1])"
+            );
+            return Err(Error::invalid(file, field("path"), &p.path, why));
         }
         for (name, x) in [("min", p.min), ("max", p.max)] {
             if !x.is_finite() {
