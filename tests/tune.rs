@@ -179,16 +179,17 @@ fn a_table_point_added_at_the_tables_value_changes_no_speed() {
     }
 }
 
-/// The twenty-first search's start is the default with seven fields given over speed: at and
-/// beyond 1.0 and 1.4 m/s a walk's gait is the default's, to the bit; at 1.2 m/s only the two
-/// points set by hand differ.
+/// The twenty-first search's start is the default of the time (the eighteenth search's best)
+/// with seven fields given over speed: at and beyond 1.0 and 1.4 m/s a walk's gait is that
+/// default's, to the bit; at 1.2 m/s only the two points set by hand differ.
 #[test]
 fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
-    let default = Gait::load(Path::new("gaits/walk.toml")).unwrap();
+    let default = Gait::load(Path::new("gaits/tune/slow_tables_best.toml")).unwrap();
     let start = Gait::load(Path::new("gaits/tune/winter_tables_start.toml")).unwrap();
     let walked = |v: f64, edit: &dyn Fn(&mut Gait)| {
         let mut g = start.at_speed(v);
         g.states.by_speed.as_mut().unwrap().fields.clear();
+        g.description = default.description.clone();
         edit(&mut g);
         g
     };
@@ -206,12 +207,49 @@ fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
     assert_eq!(back, default);
 }
 
+/// The twenty-second search's start is the default of the time (the eighteenth search's best)
+/// with four fields given over speed at their own values: at every speed a walk's gait is that
+/// default's, to the bit. Its best, today's default, walks as that default at and below
+/// 1.4 m/s.
+#[test]
+fn the_fast_torque_start_is_the_default_at_every_speed() {
+    let before = Gait::load(Path::new("gaits/tune/slow_tables_best.toml")).unwrap();
+    let start = Gait::load(Path::new("gaits/tune/fast_torque_start.toml")).unwrap();
+    let default = Gait::load(Path::new("gaits/walk.toml")).unwrap();
+    assert_eq!(start.states.by_speed.as_ref().unwrap().fields.len(), 4);
+    let walked = |g: &Gait, v: f64| {
+        let mut g = g.at_speed(v);
+        let b = g.states.by_speed.as_mut().unwrap();
+        b.fields.clear();
+        // The speed tables as the walk reads them at v.
+        let (k, hip) = b.at(v);
+        g.description.clear();
+        (g, k, hip)
+    };
+    for k in 0..=28 {
+        let v = 0.5 + 0.05 * k as f64;
+        let (b, _, _) = walked(&before, v);
+        let (s, _, _) = walked(&start, v);
+        assert_eq!(s, b, "at {v} m/s");
+        if v <= 1.4 + 1e-9 {
+            let (mut d, kd, hd) = walked(&default, v);
+            let (mut b, kb, hb) = walked(&before, v);
+            assert!(kd == kb && hd == hb, "at {v} m/s");
+            d.states.by_speed = None;
+            b.states.by_speed = None;
+            assert_eq!(d, b, "at {v} m/s");
+        }
+    }
+}
+
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to twentieth, on today's steps, the presets' touchdown lookahead;
-/// all but the eleventh to twentieth, the contact spheres centred at the start placement.
+/// coarse steps); the eighth to twenty-second, on today's steps, the presets' touchdown
+/// lookahead; all but the eleventh to twenty-second, the contact spheres centred at the start
+/// placement. Each loads against its start (the first stage's, `walk_before.toml`, is not in
+/// the repository: a gait without field tables stands in).
 #[test]
 fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
     let earlier = Some((2, 4, 4));
@@ -220,7 +258,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         .map(|c| (c.multiple, c.substeps, c.relax_iterations));
     // In stage order: from the eleventh (`cross_check`) on, the spheres sit on the sole.
     let stages = [
-        ("realism", "gaits/walk.toml", 60.0, earlier, Some(0.005)),
+        (
+            "realism",
+            "gaits/tune/slow_tables_best.toml",
+            60.0,
+            earlier,
+            Some(0.005),
+        ),
         (
             "any_body",
             "gaits/tune/any_body_start.toml",
@@ -340,11 +384,30 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
             today,
             None,
         ),
-        ("winter_swing", "gaits/walk.toml", 120.0, today, None),
-        ("body_speeds", "gaits/walk.toml", 120.0, today, None),
+        (
+            "winter_swing",
+            "gaits/tune/slow_tables_best.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "body_speeds",
+            "gaits/tune/slow_tables_best.toml",
+            120.0,
+            today,
+            None,
+        ),
         (
             "winter_tables",
             "gaits/tune/winter_tables_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "fast_torque",
+            "gaits/tune/fast_torque_start.toml",
             120.0,
             today,
             None,
