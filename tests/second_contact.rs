@@ -20,8 +20,8 @@ fn options(surface: Surface, restitution: Option<f64>, duration_s: f64) -> WalkO
     walk_options(&args).expect("options")
 }
 
-/// The default gait bounces most at its fastest, where its heel comes down at 0.34 m/s (median;
-/// 0.22 m/s at 1.2 m/s).
+/// The default gait bounces most at its fastest, where its heel comes down at 0.38 m/s (median
+/// of a 60 s walk; 0.29 m/s at 1.2 m/s).
 const SPEED_M_PER_S: f64 = 1.6;
 
 fn out_dir(name: &str) -> PathBuf {
@@ -77,14 +77,14 @@ fn a_bouncing_heel_lands_again_within_milliseconds() {
         (Surface::Ground, "ground"),
         (Surface::BeltKinematic, "belt"),
     ] {
-        let o = options(surface, Some(0.9), 6.0);
+        let o = options(surface, Some(0.9), 10.0);
         let dir = out_dir(name);
         let outcome = walk(&o, Some(&dir)).expect("walks");
         assert!(outcome.strikes.len() >= 10, "{name}");
         let delays = check_numbering(&outcome, o.step.dt_s);
-        // Measured over 6 s at 1.6 m/s, e 0.9: after 4 of 13 strikes on the ground and on the
-        // belt, 1.1–1.2 ms later: the leg drives the rebounding foot back, long before a free
-        // flight (2·e·v/g ≈ 60 ms) would end.
+        // Measured over 10 s at 1.6 m/s, e 0.9: after 11 and 9 of 21 strikes on the ground and
+        // on the belt, 1.1 ms later: the leg drives the rebounding foot back, long before a
+        // free flight (2·e·v/g ≈ 60 ms) would end.
         assert!(delays.len() >= 3, "{name}: {} later impacts", delays.len());
         let longest = delays.iter().copied().fold(0.0, f64::max);
         let mut sorted = delays.clone();
