@@ -242,12 +242,36 @@ fn the_fast_torque_start_is_the_default_at_every_speed() {
     }
 }
 
+/// The twenty-third and twenty-fourth searches' starts are today's default with four more
+/// fields given over speed at their own values: at every speed a walk's gait is the default's,
+/// to the bit.
+#[test]
+fn the_later_field_starts_are_the_default_at_every_speed() {
+    let default = Gait::load(Path::new("gaits/walk.toml")).unwrap();
+    let fields = |g: &Gait| g.states.by_speed.as_ref().unwrap().fields.len();
+    for start in [
+        "gaits/tune/fast_torque2_start.toml",
+        "gaits/tune/slow_fields_start.toml",
+    ] {
+        let start = Gait::load(Path::new(start)).unwrap();
+        assert_eq!(fields(&start), fields(&default) + 4);
+        for k in 0..=28 {
+            let v = 0.5 + 0.05 * k as f64;
+            let (mut a, mut b) = (start.at_speed(v), default.at_speed(v));
+            for g in [&mut a, &mut b] {
+                g.states.by_speed.as_mut().unwrap().fields.clear();
+            }
+            assert_eq!(a, b, "at {v} m/s");
+        }
+    }
+}
+
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to twenty-second, on today's steps, the presets' touchdown
-/// lookahead; all but the eleventh to twenty-second, the contact spheres centred at the start
+/// coarse steps); the eighth to twenty-fourth, on today's steps, the presets' touchdown
+/// lookahead; all but the eleventh to twenty-fourth, the contact spheres centred at the start
 /// placement. Each loads against its start (the first stage's, `walk_before.toml`, is not in
 /// the repository: a gait without field tables stands in).
 #[test]
@@ -408,6 +432,20 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         (
             "fast_torque",
             "gaits/tune/fast_torque_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "fast_torque2",
+            "gaits/tune/fast_torque2_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "slow_fields",
+            "gaits/tune/slow_fields_start.toml",
             120.0,
             today,
             None,
