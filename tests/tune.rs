@@ -209,8 +209,8 @@ fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
 
 /// The twenty-second search's start is the default of the time (the eighteenth search's best)
 /// with four fields given over speed at their own values: at every speed a walk's gait is that
-/// default's, to the bit. Its best, today's default, walks as that default at and below
-/// 1.4 m/s.
+/// default's, to the bit. Today's default, two searches on, walks as that default at and below
+/// 1.2 m/s.
 #[test]
 fn the_fast_torque_start_is_the_default_at_every_speed() {
     let before = Gait::load(Path::new("gaits/tune/slow_tables_best.toml")).unwrap();
@@ -227,11 +227,11 @@ fn the_fast_torque_start_is_the_default_at_every_speed() {
         (g, k, hip)
     };
     for k in 0..=28 {
-        let v = 0.5 + 0.05 * k as f64;
+        let v = (50 + 5 * k) as f64 / 100.0;
         let (b, _, _) = walked(&before, v);
         let (s, _, _) = walked(&start, v);
         assert_eq!(s, b, "at {v} m/s");
-        if v <= 1.4 + 1e-9 {
+        if v <= 1.2 + 1e-9 {
             let (mut d, kd, hd) = walked(&default, v);
             let (mut b, kb, hb) = walked(&before, v);
             assert!(kd == kb && hd == hb, "at {v} m/s");
@@ -242,27 +242,48 @@ fn the_fast_torque_start_is_the_default_at_every_speed() {
     }
 }
 
-/// The twenty-third and twenty-fourth searches' starts are today's default with four more
-/// fields given over speed at their own values: at every speed a walk's gait is the default's,
-/// to the bit.
+/// The twenty-third to twenty-fifth searches' starts are the twenty-second's best (the default
+/// of the time) with more fields given over speed at their own values (and, for the
+/// twenty-fifth, a point added to each of its field tables at the value it holds): at every
+/// speed a walk's gait is that best's, to the bit. Today's default, the twenty-sixth's best,
+/// walks as it at and below 1.2 m/s and at and above 1.6 m/s.
 #[test]
 fn the_later_field_starts_are_the_default_at_every_speed() {
-    let default = Gait::load(Path::new("gaits/walk.toml")).unwrap();
+    let default = Gait::load(Path::new("gaits/tune/fast_torque_best.toml")).unwrap();
+    let today = Gait::load(Path::new("gaits/walk.toml")).unwrap();
     let fields = |g: &Gait| g.states.by_speed.as_ref().unwrap().fields.len();
-    for start in [
-        "gaits/tune/fast_torque2_start.toml",
-        "gaits/tune/slow_fields_start.toml",
+    for (start, added) in [
+        ("gaits/tune/fast_torque2_start.toml", 4),
+        ("gaits/tune/slow_fields_start.toml", 4),
+        ("gaits/tune/winter_1p4_start.toml", 5),
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
-        assert_eq!(fields(&start), fields(&default) + 4);
+        assert_eq!(fields(&start), fields(&default) + added);
         for k in 0..=28 {
-            let v = 0.5 + 0.05 * k as f64;
+            let v = (50 + 5 * k) as f64 / 100.0;
             let (mut a, mut b) = (start.at_speed(v), default.at_speed(v));
             for g in [&mut a, &mut b] {
                 g.states.by_speed.as_mut().unwrap().fields.clear();
+                g.description.clear();
             }
             assert_eq!(a, b, "at {v} m/s");
         }
+    }
+    for k in 0..=28 {
+        let v = (50 + 5 * k) as f64 / 100.0;
+        if v > 1.2 + 1e-9 && v < 1.6 - 1e-9 {
+            continue;
+        }
+        let (mut a, mut b) = (today.at_speed(v), default.at_speed(v));
+        for g in [&mut a, &mut b] {
+            let tables = g.states.by_speed.as_mut().unwrap();
+            let at = tables.at(v);
+            tables.fields.clear();
+            tables.time_scale = Some(vec![[1.0, at.0]]);
+            tables.swing_hip_offset_deg = Some(vec![[1.0, at.1]]);
+            g.description.clear();
+        }
+        assert_eq!(a, b, "at {v} m/s");
     }
 }
 
@@ -270,8 +291,8 @@ fn the_later_field_starts_are_the_default_at_every_speed() {
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to twenty-fourth, on today's steps, the presets' touchdown
-/// lookahead; all but the eleventh to twenty-fourth, the contact spheres centred at the start
+/// coarse steps); the eighth to twenty-sixth, on today's steps, the presets' touchdown
+/// lookahead; all but the eleventh to twenty-sixth, the contact spheres centred at the start
 /// placement. Each loads against its start (the first stage's, `walk_before.toml`, is not in
 /// the repository: a gait without field tables stands in).
 #[test]
@@ -446,6 +467,20 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         (
             "slow_fields",
             "gaits/tune/slow_fields_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "winter_1p4",
+            "gaits/tune/winter_1p4_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "walks_1p4",
+            "gaits/tune/winter_1p4_best.toml",
             120.0,
             today,
             None,
