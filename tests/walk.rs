@@ -350,9 +350,9 @@ fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
     }
 }
 
-/// A field given as a table over speed (`[[states.by_speed.fields]]`) walks as the gait with
-/// the table's value at the walk's speed written in: the same strikes, bit for bit, and a
-/// different walk from the value as first written.
+/// A field given as a table over speed (`[[states.by_speed.fields]]`, beside the default's own)
+/// walks as the gait with the table's value at the walk's speed written in: the same strikes,
+/// bit for bit, and a different walk from the value as first written.
 #[test]
 fn a_field_table_walks_as_its_value_written_in() {
     use heelstrike::gait::params::FieldTable;
@@ -362,12 +362,20 @@ fn a_field_table_walks_as_its_value_written_in() {
         edit(&mut options.gait);
         walk(&options, None).expect("runs").strikes
     };
-    let written = walk_with(&|g| g.states.early.swing_hip_deg = 19.0);
+    let path = "states.late.swing_hip_deg";
+    let written = walk_with(&|g| {
+        let fields = &g.states.by_speed.as_ref().unwrap().fields;
+        assert!(
+            fields.iter().all(|f| f.path != path),
+            "the default tables {path}"
+        );
+        g.states.late.swing_hip_deg = 19.0;
+    });
     let tabled = walk_with(&|g| {
-        g.states.by_speed.as_mut().unwrap().fields = vec![FieldTable {
-            path: "states.early.swing_hip_deg".into(),
+        g.states.by_speed.as_mut().unwrap().fields.push(FieldTable {
+            path: path.into(),
             table: vec![[1.0, 25.0], [1.2, 19.0], [1.4, 13.0]],
-        }];
+        });
     });
     let as_first = walk_with(&|_| {});
     assert!(written.len() >= 4, "{} strikes", written.len());
