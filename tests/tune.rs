@@ -179,6 +179,11 @@ fn a_table_point_added_at_the_tables_value_changes_no_speed() {
     }
 }
 
+/// 0.50, 0.55, …, 1.90 m/s, each the double nearest its decimal (as `--speed` parses it).
+fn speeds() -> impl Iterator<Item = f64> {
+    (0..=28).map(|k| (50 + 5 * k) as f64 / 100.0)
+}
+
 /// The twenty-first search's start is the default of the time (the eighteenth search's best)
 /// with seven fields given over speed: at and beyond 1.0 and 1.4 m/s a walk's gait is that
 /// default's, to the bit; at 1.2 m/s only the two points set by hand differ.
@@ -187,7 +192,7 @@ fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
     let default = Gait::load(Path::new("gaits/tune/slow_tables_best.toml")).unwrap();
     let start = Gait::load(Path::new("gaits/tune/winter_tables_start.toml")).unwrap();
     let walked = |v: f64, edit: &dyn Fn(&mut Gait)| {
-        let mut g = start.at_speed(v);
+        let mut g = start.at_speed(v).unwrap();
         g.states.by_speed.as_mut().unwrap().fields.clear();
         g.description = default.description.clone();
         edit(&mut g);
@@ -197,7 +202,7 @@ fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
     for v in [0.6, 0.8, 1.0, 1.4, 1.6, 2.0] {
         assert_eq!(walked(v, &|_| {}), default, "at {v} m/s");
     }
-    let at_1p2 = start.at_speed(1.2);
+    let at_1p2 = start.at_speed(1.2).unwrap();
     assert_eq!(at_1p2.states.early.swing_hip_deg, 19.0);
     assert_eq!(at_1p2.states.push_off_s, 0.05);
     let back = walked(1.2, &|g| {
@@ -218,7 +223,7 @@ fn the_fast_torque_start_is_the_default_at_every_speed() {
     let default = Gait::load(Path::new("gaits/walk.toml")).unwrap();
     assert_eq!(start.states.by_speed.as_ref().unwrap().fields.len(), 4);
     let walked = |g: &Gait, v: f64| {
-        let mut g = g.at_speed(v);
+        let mut g = g.at_speed(v).unwrap();
         let b = g.states.by_speed.as_mut().unwrap();
         b.fields.clear();
         // The speed tables as the walk reads them at v.
@@ -226,8 +231,7 @@ fn the_fast_torque_start_is_the_default_at_every_speed() {
         g.description.clear();
         (g, k, hip)
     };
-    for k in 0..=28 {
-        let v = (50 + 5 * k) as f64 / 100.0;
+    for v in speeds() {
         let (b, _, _) = walked(&before, v);
         let (s, _, _) = walked(&start, v);
         assert_eq!(s, b, "at {v} m/s");
@@ -259,9 +263,8 @@ fn the_later_field_starts_are_the_default_at_every_speed() {
     ] {
         let start = Gait::load(Path::new(start)).unwrap();
         assert_eq!(fields(&start), fields(&default) + added);
-        for k in 0..=28 {
-            let v = (50 + 5 * k) as f64 / 100.0;
-            let (mut a, mut b) = (start.at_speed(v), default.at_speed(v));
+        for v in speeds() {
+            let (mut a, mut b) = (start.at_speed(v).unwrap(), default.at_speed(v).unwrap());
             for g in [&mut a, &mut b] {
                 g.states.by_speed.as_mut().unwrap().fields.clear();
                 g.description.clear();
@@ -269,12 +272,11 @@ fn the_later_field_starts_are_the_default_at_every_speed() {
             assert_eq!(a, b, "at {v} m/s");
         }
     }
-    for k in 0..=28 {
-        let v = (50 + 5 * k) as f64 / 100.0;
+    for v in speeds() {
         if v > 1.2 + 1e-9 && v < 1.6 - 1e-9 {
             continue;
         }
-        let (mut a, mut b) = (today.at_speed(v), default.at_speed(v));
+        let (mut a, mut b) = (today.at_speed(v).unwrap(), default.at_speed(v).unwrap());
         for g in [&mut a, &mut b] {
             let tables = g.states.by_speed.as_mut().unwrap();
             let at = tables.at(v);

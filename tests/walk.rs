@@ -356,12 +356,16 @@ fn impacts_aligned_with_the_step_agree_with_the_engine_law() {
 #[test]
 fn a_field_table_walks_as_its_value_written_in() {
     use heelstrike::gait::params::FieldTable;
-    let walk_with = |edit: &dyn Fn(&mut heelstrike::gait::Gait)| {
-        let mut options = walk_options(&args(Surface::Ground, 3.0)).expect("options");
+    let walk_on = |model: &str, edit: &dyn Fn(&mut heelstrike::gait::Gait)| {
+        let mut a = args(Surface::Ground, 3.0);
+        a.model = Path::new(model);
+        let mut options = walk_options(&a).expect("options");
         assert_eq!(options.speed_m_per_s, 1.2);
         edit(&mut options.gait);
         walk(&options, None).expect("runs").strikes
     };
+    let walk_with =
+        |edit: &dyn Fn(&mut heelstrike::gait::Gait)| walk_on("models/so2008.toml", edit);
     let path = "states.late.swing_hip_deg";
     let written = walk_with(&|g| {
         let fields = &g.states.by_speed.as_ref().unwrap().fields;
@@ -383,4 +387,16 @@ fn a_field_table_walks_as_its_value_written_in() {
     let keys = |v: &[heelstrike::sim::StrikeRecord]| v.iter().map(key).collect::<Vec<_>>();
     assert_eq!(keys(&written), keys(&tabled));
     assert_ne!(keys(&written), keys(&as_first));
+    // On another body the gains scale after the table is read: a tabled knee gain walks as
+    // the gain written in, both scaled to the body.
+    let winter = "models/winter_1p81m_82kg.toml";
+    let written = walk_on(winter, &|g| g.gains.knee.kp = 260.0);
+    let tabled = walk_on(winter, &|g| {
+        g.states.by_speed.as_mut().unwrap().fields.push(FieldTable {
+            path: "gains.knee.kp".into(),
+            table: vec![[1.2, 260.0]],
+        });
+    });
+    assert!(written.len() >= 4, "{} strikes", written.len());
+    assert_eq!(keys(&written), keys(&tabled));
 }

@@ -5,10 +5,17 @@
 //! optional curves over the time since a strike or a lift-off replace a state's constant
 //! knee and ankle targets.
 
-use super::path::GaitValue;
+use super::path::{self, GaitValue};
 use crate::error::{Error, Result, read_text, require_non_negative, require_positive};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// The "file" of an error in a gait built in code, not read from a file (and so not checked).
+const UNCHECKED_GAIT: &str = "the gait (unchecked)";
+
+/// Why a field table's path is refused when it leads to no number.
+const NO_NUMBER: &str = "names no number of the gait (a path like states.early.swing_hip_deg or \
+                         states.curves.stance_knee_deg[1][1])";
 
 /// A curve over time: `[seconds, value]` pairs, times strictly increasing.
 pub type Curve = Vec<[f64; 2]>;
@@ -357,35 +364,49 @@ impl Gait {
     }
 
     /// Checks every value, table by table; the error names the field and the value. A field
-    /// given as a table over speed is checked at each of its table's speeds.
+    /// given as a table over speed is checked with the whole gait at each of its table's
+    /// speeds: every check of a value is a bound or an order between values, which holds
+    /// between two points if it holds at both (keep it so: a check that did not would need
+    /// the speeds between points too).
     pub fn validate(&self, file: &Path) -> Result<()> {
         self.check_values(file)?;
         self.check_field_tables(file)
     }
 
     /// This gait as a walk at `speed` (m/s) uses it: each `[[states.by_speed.fields]]` field
-    /// set to its table's value there (linear between points, held beyond the ends). A
-    /// validated gait's paths all lead to numbers.
-    pub fn at_speed(&self, speed: f64) -> Gait {
-        let Some(fields) = self.states.by_speed.as_ref().map(|b| &b.fields) else {
-            return self.clone();
-        };
-        if fields.is_empty() {
-            return self.clone();
+    /// set to its table's value there (linear between points, held beyond the ends). Every
+    /// path of a validated gait leads to a number; an unchecked gait's error names the
+    /// entry.
+    pub fn at_speed(&self, speed: f64) -> Result<Gait> {
+        let fields = self.states.by_speed.iter().flat_map(|b| &b.fields);
+        if fields.clone().next().is_none() {
+            return Ok(self.clone());
         }
+        let unchecked = |field: String, value: &dyn std::fmt::Display, why: &str| {
+            Error::invalid(UNCHECKED_GAIT, field, value, why)
+        };
         let mut value = GaitValue::of(self);
-        for f in fields {
+        for (i, f) in fields.enumerate() {
+            let field = format!("states.by_speed.fields[{i}]");
+            if f.table.is_empty() {
+                return Err(unchecked(
+                    format!("{field}.table"),
+                    &"0 points",
+                    "give a point",
+                ));
+            }
             value
                 .set(&f.path, sample(&f.table, speed))
-                .expect("a validated field path leads to a number");
+                .ok_or_else(|| unchecked(format!("{field}.path"), &f.path, NO_NUMBER))?;
         }
         value
             .gait()
-            .expect("a number set in place keeps the gait's types")
+            .map_err(|e| unchecked("states.by_speed.fields".into(), &speed, &e))
     }
 
     /// `[[states.by_speed.fields]]`: each path names a number of the gait outside
-    /// `states.by_speed` and `[body]`, once; the gait at each table speed is valid.
+    /// `states.by_speed` and `[body]`, once; the gait at each table speed is valid, and an
+    /// error there names the table that gives the invalid value.
     fn check_field_tables(&self, file: &Path) -> Result<()> {
         let Some(fields) = self.states.by_speed.as_ref().map(|b| &b.fields) else {
             return Ok(());
@@ -397,37 +418,53 @@ impl Gait {
                 .iter()
                 .any(|r| f.path == *r || f.path.starts_with(&format!("{r}.")));
             if reserved {
-                let why = "a table over speed cannot set the speed tables, the [body] reference or the gait's speed";
+                let why = "a table over speed cannot set the speed tables, the [body] reference \
+                           or the gait's speed";
                 return Err(Error::invalid(file, field, &f.path, why));
             }
             if value.get(&f.path).is_none() {
-                let why = "names no number of the gait (a path like states.early.swing_hip_deg or states.curves.stance_knee_deg[1][1])";
-                return Err(Error::invalid(file, field, &f.path, why));
+                return Err(Error::invalid(file, field, &f.path, NO_NUMBER));
             }
-            if fields[..i].iter().any(|g| g.path == f.path) {
+            if fields[..i].iter().any(|g| path::same(&g.path, &f.path)) {
                 let why = "the field has a table already";
                 return Err(Error::invalid(file, field, &f.path, why));
             }
         }
         for (i, f) in fields.iter().enumerate() {
             for (j, p) in f.table.iter().enumerate() {
-                if let Err(e) = self.at_speed(p[0]).check_values(file) {
-                    let what = match e {
-                        Error::Invalid {
-                            field,
-                            value,
-                            reason,
-                            ..
-                        } => format!("{field} = {value}: {reason}"),
-                        other => other.to_string(),
-                    };
-                    return Err(Error::invalid(
+                let Err(e) = self.at_speed(p[0])?.check_values(file) else {
+                    continue;
+                };
+                let Error::Invalid {
+                    field,
+                    value,
+                    reason,
+                    ..
+                } = e
+                else {
+                    return Err(e);
+                };
+                let what = format!("{field} = {value}: {reason}");
+                // The table that gives the invalid field, if another does.
+                let giver = fields.iter().position(|g| path::same(&g.path, &field));
+                return Err(match giver {
+                    Some(k) if k != i => Error::invalid(
+                        file,
+                        format!("states.by_speed.fields[{k}].table"),
+                        sample(&fields[k].table, p[0]),
+                        format!(
+                            "at {} m/s (a point of states.by_speed.fields[{i}]) it makes the \
+                             gait invalid: {what}",
+                            p[0]
+                        ),
+                    ),
+                    _ => Error::invalid(
                         file,
                         format!("states.by_speed.fields[{i}].table[{j}][1]"),
                         p[1],
                         format!("at {} m/s the gait is invalid: {what}", p[0]),
-                    ));
-                }
+                    ),
+                });
             }
         }
         Ok(())
@@ -801,7 +838,7 @@ mod tests {
     #[test]
     fn a_field_given_over_speed_reads_its_table_at_the_walks_speed() {
         let base = default_gait();
-        assert_eq!(base.at_speed(1.2), base);
+        assert_eq!(base.at_speed(1.2).unwrap(), base);
         let tabled = with_field_tables(&[
             ("states.early.swing_hip_deg", &[[1.0, 20.0], [1.4, 16.0]]),
             ("states.curves.stance_knee_deg[1][1]", &[[1.2, 12.0]]),
@@ -814,7 +851,7 @@ mod tests {
             (1.4, 16.0),
             (1.6, 16.0),
         ] {
-            let mut g = tabled.at_speed(v);
+            let mut g = tabled.at_speed(v).unwrap();
             let knee = &mut g.states.curves.as_mut().unwrap().stance_knee_deg[1][1];
             assert_eq!(*knee, 12.0, "at {v} m/s");
             *knee = base.states.curves.as_ref().unwrap().stance_knee_deg[1][1];
@@ -829,7 +866,7 @@ mod tests {
     /// A field table's path, speeds and values are checked, and the error names the entry.
     #[test]
     fn field_tables_are_checked_by_name() {
-        let cases: [(Tables, &[&str]); 8] = [
+        let cases: [(Tables, &[&str]); 10] = [
             (
                 &[("states.early.swing_hip", &[[1.2, 1.0]])],
                 &[
@@ -877,6 +914,27 @@ mod tests {
                     "states.early_s",
                 ],
             ),
+            // The same field written two ways.
+            (
+                &[
+                    ("states.curves.stance_knee_deg[1][1]", &[[1.2, 10.0]]),
+                    ("states.curves.stance_knee_deg[01][1]", &[[1.4, 12.0]]),
+                ],
+                &["states.by_speed.fields[1].path", "has a table already"],
+            ),
+            // A valid point of one table where another gives the invalid value: the other is
+            // named.
+            (
+                &[
+                    ("states.early.swing_hip_deg", &[[1.0, 20.0]]),
+                    ("states.early_s", &[[1.4, -0.1]]),
+                ],
+                &[
+                    "states.by_speed.fields[1].table",
+                    "-0.1",
+                    "a point of states.by_speed.fields[0]",
+                ],
+            ),
         ];
         for (fields, parts) in cases {
             let err = with_field_tables(fields)
@@ -886,6 +944,20 @@ mod tests {
             for part in parts.iter().chain(&["g.toml"]) {
                 assert!(err.contains(part), "{part:?} not in {err}");
             }
+        }
+    }
+
+    /// A gait built in code is not checked: a bad table is an error naming it, not a panic.
+    #[test]
+    fn an_unchecked_gait_with_a_bad_table_is_an_error() {
+        let bad_path = with_field_tables(&[("states.early.swing_hip", &[[1.2, 1.0]])]);
+        let empty = with_field_tables(&[("states.early_s", &[])]);
+        for (gait, part) in [
+            (bad_path, "states.by_speed.fields[0].path"),
+            (empty, "states.by_speed.fields[0].table"),
+        ] {
+            let err = gait.at_speed(1.2).unwrap_err().to_string();
+            assert!(err.contains(part) && err.contains("unchecked"), "{err}");
         }
     }
 

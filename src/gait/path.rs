@@ -32,6 +32,12 @@ fn steps(path: &str) -> Option<Vec<Step>> {
     Some(out)
 }
 
+/// Whether `a` and `b` are the same field: the same steps once parsed (`x[01]` is `x[1]`);
+/// a path that does not parse is the same as nothing.
+pub fn same(a: &str, b: &str) -> bool {
+    matches!((steps(a), steps(b)), (Some(x), Some(y)) if x == y)
+}
+
 /// The number at `path` in `value`, mutable; `None` if the path does not lead to a number.
 fn number_mut<'a>(value: &'a mut toml::Value, steps: &[Step]) -> Option<&'a mut toml::Value> {
     let mut at = value;

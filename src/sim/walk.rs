@@ -66,6 +66,15 @@ impl WalkOptions {
     pub fn engine(&self) -> EngineSettings {
         self.step.engine()
     }
+
+    /// The gait as this walk runs it: its fields given over speed read at the target speed,
+    /// then its gains and clamps scaled to the body (`gait::scaling`).
+    pub fn walked_gait(&self) -> Result<Gait> {
+        Ok(self
+            .gait
+            .at_speed(self.speed_m_per_s)?
+            .for_body(&self.model))
+    }
 }
 
 /// The result of a walk.
@@ -411,9 +420,7 @@ impl WalkData {
         let hip = world.point_world(SegmentId::Thigh(Side::Right), Vector2::zeros());
         // The position hold is for a treadmill deck only.
         let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
-        // The gait as this body walks it at this speed: its fields given over speed read at
-        // the target speed, then its gains and clamps scaled to the body (`gait::scaling`).
-        let gait = o.gait.at_speed(o.speed_m_per_s).for_body(&o.model);
+        let gait = o.walked_gait()?;
         let mut controller = Controller::new(&gait, o.speed_m_per_s, hold_x);
         controller.set_phase(0, 0.0, LegMode::Stance);
         let (log, files) = match out {

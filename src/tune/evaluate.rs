@@ -174,10 +174,10 @@ impl Evaluator {
             trace: false,
             ..o.clone()
         };
-        match walk(&options, None) {
-            // The torque clamps the walk ran with are the gait's scaled to the body.
-            Ok(outcome) => Observed::of(&outcome.summary, &gait.for_body(&o.model)),
-            Err(_) => Observed::failed(s.speed_m_per_s, s.duration_s),
+        // The torque clamps the walk ran with: the gait's at its speed, scaled to the body.
+        match (walk(&options, None), options.walked_gait()) {
+            (Ok(outcome), Ok(walked)) => Observed::of(&outcome.summary, &walked),
+            _ => Observed::failed(s.speed_m_per_s, s.duration_s),
         }
     }
 

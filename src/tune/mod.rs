@@ -1,7 +1,7 @@
 //! `heelstrike tune`: a seeded, reproducible CMA-ES search of gait parameters with the objective
 //! as data (docs/walking.md, "Tuning"). The [`recipe`] names the free parameters (gait-file
-//! field paths, `gait::path`, with bounds), the scenarios and the weighted [`target`]s; the [`objective`]
-//! scores what a walk showed; [`evaluate`] walks one candidate; [`search`] runs CMA-ES; [`output`]
+//! field paths, [`crate::gait::path`], with bounds), the scenarios and the weighted
+//! [`target`]s; the [`objective`] scores what a walk showed; [`evaluate`] walks one candidate; [`search`] runs CMA-ES; [`output`]
 //! writes the best gait, the per-generation CSV and the best candidate's terms.
 
 pub mod evaluate;

@@ -5,7 +5,7 @@
 use super::target::{Target, TargetKind};
 use crate::error::{Error, Result, read_text};
 use crate::gait::Gait;
-use crate::gait::path::GaitValue;
+use crate::gait::path::{self, GaitValue};
 use crate::scenario::{Surface, SurfaceKind};
 use crate::sim::setup::StepSettings;
 use serde::Deserialize;
@@ -230,8 +230,8 @@ fn check_search(file: &Path, s: &Search) -> Result<()> {
     Ok(())
 }
 
-/// Every path names a number of the gait, not one it gives over speed; bounds finite, min < max, the start value within
-/// them, and the gait valid at each bound.
+/// Every path names a number of the gait, once, and not one the gait gives over speed; bounds
+/// finite, min < max, the start value within them, and the gait valid at each bound.
 fn check_parameters(file: &Path, parameters: &[Parameter], gait: &Gait) -> Result<()> {
     if parameters.is_empty() {
         return Err(Error::invalid(
@@ -249,11 +249,11 @@ fn check_parameters(file: &Path, parameters: &[Parameter], gait: &Gait) -> Resul
                        `states.curves.stance_knee_deg[1][1]`)";
             return Err(Error::invalid(file, field("path"), &p.path, why));
         };
-        if parameters[..i].iter().any(|q| q.path == p.path) {
+        if parameters[..i].iter().any(|q| path::same(&q.path, &p.path)) {
             return Err(Error::invalid(file, field("path"), &p.path, "given twice"));
         }
-        let tables = gait.states.by_speed.iter().flat_map(|b| &b.fields);
-        if let Some(k) = tables.clone().position(|t| t.path == p.path) {
+        let mut tables = gait.states.by_speed.iter().flat_map(|b| &b.fields);
+        if let Some(k) = tables.position(|t| path::same(&t.path, &p.path)) {
             let why = format!(
                 "the gait gives this field over speed (states.by_speed.fields[{k}]), which a walk \
                  reads in its place: free the table's points (states.by_speed.fields[{k}].table[j][1])"
