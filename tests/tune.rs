@@ -212,80 +212,82 @@ fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
     assert_eq!(back, default);
 }
 
-/// The twenty-second search's start is the default of the time (the eighteenth search's best)
-/// with four fields given over speed at their own values: at every speed a walk's gait is that
-/// default's, to the bit. Today's default, two searches on, walks as that default at and below
-/// 1.2 m/s.
+/// The gait a walk at `v` runs, without its description: its fields read at `v` (the field
+/// tables dropped) and its speed tables one point each, their values at `v`. Two gaits walk
+/// alike at `v` when these are equal.
+fn walked(g: &Gait, v: f64) -> Gait {
+    let mut g = g.at_speed(v).unwrap();
+    g.description.clear();
+    let tables = g.states.by_speed.as_mut().unwrap();
+    let (k, hip_rad) = tables.at(v);
+    tables.fields.clear();
+    tables.time_scale = Some(vec![[1.0, k]]);
+    tables.swing_hip_offset_deg = Some(vec![[1.0, hip_rad.to_degrees()]]);
+    g
+}
+
+fn load(path: &str) -> Gait {
+    Gait::load(Path::new(path)).unwrap()
+}
+
+/// Each search start made with field tables walks as the gait it was made from at every speed,
+/// to the bit: the twenty-second's (four fields tabled at their values), the twenty-third to
+/// twenty-fifth's (more fields, and for the twenty-fifth a point added to each table at the
+/// value it holds) and the twenty-seventh's (0.8 and 1.0 m/s points added).
 #[test]
-fn the_fast_torque_start_is_the_default_at_every_speed() {
-    let before = Gait::load(Path::new("gaits/tune/slow_tables_best.toml")).unwrap();
-    let start = Gait::load(Path::new("gaits/tune/fast_torque_start.toml")).unwrap();
-    let default = Gait::load(Path::new("gaits/walk.toml")).unwrap();
-    assert_eq!(start.states.by_speed.as_ref().unwrap().fields.len(), 4);
-    let walked = |g: &Gait, v: f64| {
-        let mut g = g.at_speed(v).unwrap();
-        let b = g.states.by_speed.as_mut().unwrap();
-        b.fields.clear();
-        // The speed tables as the walk reads them at v.
-        let (k, hip) = b.at(v);
-        g.description.clear();
-        (g, k, hip)
-    };
-    for v in speeds() {
-        let (b, _, _) = walked(&before, v);
-        let (s, _, _) = walked(&start, v);
-        assert_eq!(s, b, "at {v} m/s");
-        if v <= 1.2 + 1e-9 {
-            let (mut d, kd, hd) = walked(&default, v);
-            let (mut b, kb, hb) = walked(&before, v);
-            assert!(kd == kb && hd == hb, "at {v} m/s");
-            d.states.by_speed = None;
-            b.states.by_speed = None;
-            assert_eq!(d, b, "at {v} m/s");
+fn field_table_starts_walk_as_the_gait_they_were_made_from() {
+    let fields = |g: &Gait| g.states.by_speed.as_ref().unwrap().fields.len();
+    for (start, from, added) in [
+        ("fast_torque_start", "slow_tables_best", 4),
+        ("fast_torque2_start", "fast_torque_best", 4),
+        ("slow_fields_start", "fast_torque_best", 4),
+        ("winter_1p4_start", "fast_torque_best", 5),
+        ("walks_1p0_start", "walks_1p4_best", 0),
+    ] {
+        let (start, from) = (
+            load(&format!("gaits/tune/{start}.toml")),
+            load(&format!("gaits/tune/{from}.toml")),
+        );
+        assert_eq!(fields(&start), fields(&from) + added);
+        for v in speeds() {
+            assert_eq!(walked(&start, v), walked(&from, v), "at {v} m/s");
         }
     }
 }
 
-/// The twenty-third to twenty-fifth searches' starts are the twenty-second's best (the default
-/// of the time) with more fields given over speed at their own values (and, for the
-/// twenty-fifth, a point added to each of its field tables at the value it holds): at every
-/// speed a walk's gait is that best's, to the bit. Today's default, the twenty-sixth's best,
-/// walks as it at and below 1.2 m/s and at and above 1.6 m/s.
+/// Each default made by a search of table points walks as the one before it wherever its
+/// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
+/// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
+/// and today's, the twenty-seventh's (1.0 m/s), as the twenty-sixth's up to 0.8 m/s and from
+/// 1.2 m/s.
 #[test]
-fn the_later_field_starts_are_the_default_at_every_speed() {
-    let default = Gait::load(Path::new("gaits/tune/fast_torque_best.toml")).unwrap();
-    let today = Gait::load(Path::new("gaits/walk.toml")).unwrap();
-    let fields = |g: &Gait| g.states.by_speed.as_ref().unwrap().fields.len();
-    for (start, added) in [
-        ("gaits/tune/fast_torque2_start.toml", 4),
-        ("gaits/tune/slow_fields_start.toml", 4),
-        ("gaits/tune/winter_1p4_start.toml", 5),
-    ] {
-        let start = Gait::load(Path::new(start)).unwrap();
-        assert_eq!(fields(&start), fields(&default) + added);
-        for v in speeds() {
-            let (mut a, mut b) = (start.at_speed(v).unwrap(), default.at_speed(v).unwrap());
-            for g in [&mut a, &mut b] {
-                g.states.by_speed.as_mut().unwrap().fields.clear();
-                g.description.clear();
-            }
-            assert_eq!(a, b, "at {v} m/s");
+fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
+    let away = |lo: f64, hi: f64| move |v: f64| v <= lo + 1e-9 || v >= hi - 1e-9;
+    let steps: [(&str, &str, &dyn Fn(f64) -> bool); 3] = [
+        (
+            "gaits/tune/fast_torque_best.toml",
+            "gaits/tune/slow_tables_best.toml",
+            &away(1.4, 9.0),
+        ),
+        (
+            "gaits/tune/walks_1p4_best.toml",
+            "gaits/tune/fast_torque_best.toml",
+            &away(1.2, 1.6),
+        ),
+        (
+            "gaits/walk.toml",
+            "gaits/tune/walks_1p4_best.toml",
+            &away(0.8, 1.2),
+        ),
+    ];
+    for (after, before, held) in steps {
+        let (a, b) = (load(after), load(before));
+        let mut compared = 0;
+        for v in speeds().filter(|&v| held(v)) {
+            assert_eq!(walked(&a, v), walked(&b, v), "{after} at {v} m/s");
+            compared += 1;
         }
-    }
-    for v in speeds() {
-        if v > 1.2 + 1e-9 && v < 1.6 - 1e-9 {
-            continue;
-        }
-        let (mut a, mut b) = (today.at_speed(v).unwrap(), default.at_speed(v).unwrap());
-        for g in [&mut a, &mut b] {
-            let tables = g.states.by_speed.as_mut().unwrap();
-            let at = tables.at(v);
-            tables.fields.clear();
-            tables.time_scale = Some(vec![[1.0, at.0]]);
-            tables.swing_hip_offset_deg = Some(vec![[1.0, at.1]]);
-            g.description.clear();
-        }
-        assert_eq!(a, b, "at {v} m/s");
+        assert!(compared >= 6, "{after}: {compared} speeds");
     }
 }
 
@@ -293,8 +295,8 @@ fn the_later_field_starts_are_the_default_at_every_speed() {
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to twenty-sixth, on today's steps, the presets' touchdown
-/// lookahead; all but the eleventh to twenty-sixth, the contact spheres centred at the start
+/// coarse steps); the eighth to twenty-seventh, on today's steps, the presets' touchdown
+/// lookahead; all but the eleventh to twenty-seventh, the contact spheres centred at the start
 /// placement. Each loads against its start (the first stage's, `walk_before.toml`, is not in
 /// the repository: a gait without field tables stands in).
 #[test]
@@ -483,6 +485,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         (
             "walks_1p4",
             "gaits/tune/winter_1p4_best.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "walks_1p0",
+            "gaits/tune/walks_1p0_start.toml",
             120.0,
             today,
             None,
