@@ -262,25 +262,29 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// 1.2 m/s.
 #[test]
 fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
-    let away = |lo: f64, hi: f64| move |v: f64| v <= lo + 1e-9 || v >= hi - 1e-9;
-    let steps: [(&str, &str, &dyn Fn(f64) -> bool); 3] = [
+    // (after, before, and the speeds between which the search moved points: held outside).
+    let steps = [
         (
             "gaits/tune/fast_torque_best.toml",
             "gaits/tune/slow_tables_best.toml",
-            &away(1.4, 9.0),
+            1.4,
+            9.0,
         ),
         (
             "gaits/tune/walks_1p4_best.toml",
             "gaits/tune/fast_torque_best.toml",
-            &away(1.2, 1.6),
+            1.2,
+            1.6,
         ),
         (
             "gaits/walk.toml",
             "gaits/tune/walks_1p4_best.toml",
-            &away(0.8, 1.2),
+            0.8,
+            1.2,
         ),
     ];
-    for (after, before, held) in steps {
+    for (after, before, lo, hi) in steps {
+        let held = |v: f64| v <= lo + 1e-9 || v >= hi - 1e-9;
         let (a, b) = (load(after), load(before));
         let mut compared = 0;
         for v in speeds().filter(|&v| held(v)) {
