@@ -189,27 +189,18 @@ fn speeds() -> impl Iterator<Item = f64> {
 /// default's, to the bit; at 1.2 m/s only the two points set by hand differ.
 #[test]
 fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
-    let default = Gait::load(Path::new("gaits/tune/slow_tables_best.toml")).unwrap();
-    let start = Gait::load(Path::new("gaits/tune/winter_tables_start.toml")).unwrap();
-    let walked = |v: f64, edit: &dyn Fn(&mut Gait)| {
-        let mut g = start.at_speed(v).unwrap();
-        g.states.by_speed.as_mut().unwrap().fields.clear();
-        g.description = default.description.clone();
-        edit(&mut g);
-        g
-    };
+    let default = load("gaits/tune/slow_tables_best.toml");
+    let start = load("gaits/tune/winter_tables_start.toml");
     assert_eq!(start.states.by_speed.as_ref().unwrap().fields.len(), 7);
-    for v in [0.6, 0.8, 1.0, 1.4, 1.6, 2.0] {
-        assert_eq!(walked(v, &|_| {}), default, "at {v} m/s");
+    for v in speeds().filter(|&v| v <= 1.0 + 1e-9 || v >= 1.4 - 1e-9) {
+        assert_eq!(walked(&start, v), walked(&default, v), "at {v} m/s");
     }
-    let at_1p2 = start.at_speed(1.2).unwrap();
+    let mut at_1p2 = walked(&start, 1.2);
     assert_eq!(at_1p2.states.early.swing_hip_deg, 19.0);
     assert_eq!(at_1p2.states.push_off_s, 0.05);
-    let back = walked(1.2, &|g| {
-        g.states.early.swing_hip_deg = default.states.early.swing_hip_deg;
-        g.states.push_off_s = default.states.push_off_s;
-    });
-    assert_eq!(back, default);
+    at_1p2.states.early.swing_hip_deg = default.states.early.swing_hip_deg;
+    at_1p2.states.push_off_s = default.states.push_off_s;
+    assert_eq!(at_1p2, walked(&default, 1.2));
 }
 
 /// The gait a walk at `v` runs, without its description: its fields read at `v` (the field

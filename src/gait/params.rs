@@ -388,13 +388,11 @@ impl Gait {
         let mut value = GaitValue::of(self);
         for (i, f) in fields.enumerate() {
             let field = format!("states.by_speed.fields[{i}]");
-            if f.table.is_empty() {
-                return Err(unchecked(
-                    format!("{field}.table"),
-                    &"0 points",
-                    "give a point",
-                ));
-            }
+            check_speeds(
+                Path::new(UNCHECKED_GAIT),
+                &format!("{field}.table"),
+                &f.table,
+            )?;
             value
                 .set(&f.path, sample(&f.table, speed))
                 .ok_or_else(|| unchecked(format!("{field}.path"), &f.path, NO_NUMBER))?;
@@ -863,10 +861,23 @@ mod tests {
         }
     }
 
-    /// A field table's path, speeds and values are checked, and the error names the entry.
+    /// Each case's gait is refused, the error holding every part and the file's name.
+    fn assert_refused(cases: &[(Tables, &[&str])]) {
+        for (fields, parts) in cases {
+            let err = with_field_tables(fields)
+                .validate(Path::new("g.toml"))
+                .unwrap_err()
+                .to_string();
+            for part in parts.iter().chain(&["g.toml"]) {
+                assert!(err.contains(part), "{part:?} not in {err}");
+            }
+        }
+    }
+
+    /// A field table's path is checked, and the error names the entry.
     #[test]
-    fn field_tables_are_checked_by_name() {
-        let cases: [(Tables, &[&str]); 10] = [
+    fn field_table_paths_are_checked_by_name() {
+        assert_refused(&[
             (
                 &[("states.early.swing_hip", &[[1.2, 1.0]])],
                 &[
@@ -897,6 +908,22 @@ mod tests {
                 ],
                 &["states.by_speed.fields[1].path", "has a table already"],
             ),
+            // The same field written two ways.
+            (
+                &[
+                    ("states.curves.stance_knee_deg[1][1]", &[[1.2, 10.0]]),
+                    ("states.curves.stance_knee_deg[01][1]", &[[1.4, 12.0]]),
+                ],
+                &["states.by_speed.fields[1].path", "has a table already"],
+            ),
+        ]);
+    }
+
+    /// A field table's speeds and values are checked, and the error names the entry that gives
+    /// the invalid value.
+    #[test]
+    fn field_table_points_are_checked_by_name() {
+        assert_refused(&[
             (
                 &[("states.early_s", &[])],
                 &["states.by_speed.fields[0].table", "0 points"],
@@ -914,14 +941,6 @@ mod tests {
                     "states.early_s",
                 ],
             ),
-            // The same field written two ways.
-            (
-                &[
-                    ("states.curves.stance_knee_deg[1][1]", &[[1.2, 10.0]]),
-                    ("states.curves.stance_knee_deg[01][1]", &[[1.4, 12.0]]),
-                ],
-                &["states.by_speed.fields[1].path", "has a table already"],
-            ),
             // A valid point of one table where another gives the invalid value: the other is
             // named.
             (
@@ -935,16 +954,7 @@ mod tests {
                     "a point of states.by_speed.fields[0]",
                 ],
             ),
-        ];
-        for (fields, parts) in cases {
-            let err = with_field_tables(fields)
-                .validate(Path::new("g.toml"))
-                .unwrap_err()
-                .to_string();
-            for part in parts.iter().chain(&["g.toml"]) {
-                assert!(err.contains(part), "{part:?} not in {err}");
-            }
-        }
+        ]);
     }
 
     /// A gait built in code is not checked: a bad table is an error naming it, not a panic.
