@@ -250,7 +250,8 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
 /// and today's, the twenty-seventh's (1.0 m/s), as the twenty-sixth's up to 0.8 m/s and from
-/// 1.2 m/s.
+/// 1.2 m/s. Today's `[start]` was written in by hand after its search (`walks_1p0_best.toml`
+/// has none): it is compared without it, and the rest of the file must be the search's.
 #[test]
 fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     // (after, before, and the speeds between which the search moved points: held outside).
@@ -276,7 +277,13 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     ];
     for (after, before, lo, hi) in steps {
         let held = |v: f64| v <= lo + 1e-9 || v >= hi - 1e-9;
-        let (a, b) = (load(after), load(before));
+        let (mut a, b) = (load(after), load(before));
+        if after == "gaits/walk.toml" {
+            a.start = None;
+            let mut best = load("gaits/tune/walks_1p0_best.toml");
+            best.description.clone_from(&a.description);
+            assert_eq!(a, best, "the default is the search's best but for [start]");
+        }
         let mut compared = 0;
         for v in speeds().filter(|&v| held(v)) {
             assert_eq!(walked(&a, v), walked(&b, v), "{after} at {v} m/s");

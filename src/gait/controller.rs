@@ -108,14 +108,9 @@ impl Controller {
     /// A controller for `gait` at `speed` (m/s relative to the surface). `hold_x` (world x, m)
     /// enables the treadmill position hold. Set the start with [`Controller::set_phase`].
     pub fn new(gait: &Gait, speed: f64, hold_x: Option<f64>) -> Controller {
-        let (time_scale, swing_hip_offset) = gait
-            .states
-            .by_speed
-            .as_ref()
-            .map_or((1.0, 0.0), |b| b.at(speed));
-        Controller {
-            time_scale,
-            swing_hip_offset,
+        let mut controller = Controller {
+            time_scale: 1.0,
+            swing_hip_offset: 0.0,
             gait: gait.clone(),
             speed,
             hold_x,
@@ -126,7 +121,22 @@ impl Controller {
             last_time: None,
             implicit_damping: false,
             lift_off_thigh: None,
-        }
+        };
+        controller.retarget(gait, speed);
+        controller
+    }
+
+    /// From now on, walk `gait` at `speed` (m/s relative to the surface): its targets, gains
+    /// and speed tables; the state machine, the speed integral and the position hold go on.
+    /// A walk's start ramps the speed with it ([`crate::gait::Start`]).
+    pub fn retarget(&mut self, gait: &Gait, speed: f64) {
+        (self.time_scale, self.swing_hip_offset) = gait
+            .states
+            .by_speed
+            .as_ref()
+            .map_or((1.0, 0.0), |b| b.at(speed));
+        self.gait = gait.clone();
+        self.speed = speed;
     }
 
     /// From now on (`true`), leave the −kd·θ̇ of the knee PDs and the swing ankle's PD to the

@@ -53,6 +53,10 @@ pub struct Gait {
     /// ([`super::scaling`]). Without it they are used as written on every body.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub body: Option<super::scaling::ReferenceBody>,
+    /// The speeds a walk starts at and the ramp to its own ([`super::start`]). Without it a
+    /// walk starts at its speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<super::start::Start>,
 }
 
 /// SIMBICON's walking states: after a heel strike the new swing leg is in `early` for
@@ -412,12 +416,12 @@ impl Gait {
         let value = GaitValue::of(self);
         for (i, f) in fields.iter().enumerate() {
             let field = format!("states.by_speed.fields[{i}].path");
-            let reserved = ["states.by_speed", "body", "speed_m_per_s"]
+            let reserved = ["states.by_speed", "body", "speed_m_per_s", "start"]
                 .iter()
                 .any(|r| f.path == *r || f.path.starts_with(&format!("{r}.")));
             if reserved {
-                let why = "a table over speed cannot set the speed tables, the [body] reference \
-                           or the gait's speed";
+                let why = "a table over speed cannot set the speed tables, the [body] reference, \
+                           the gait's speed or its [start]";
                 return Err(Error::invalid(file, field, &f.path, why));
             }
             if value.get(&f.path).is_none() {
@@ -476,6 +480,9 @@ impl Gait {
         self.torque_limits.check(file)?;
         if let Some(body) = &self.body {
             body.check(file)?;
+        }
+        if let Some(start) = &self.start {
+            start.check(file)?;
         }
         self.balance.check(file)
     }

@@ -138,6 +138,12 @@ pub struct RunSettings {
     /// `[body]` on another body), else absent.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub body_scale: Option<crate::gait::BodyScale>,
+    /// The speed the body started moving at, m/s: `speed_m_per_s`, or the nearer end of the
+    /// gait's `[start]` band ([`crate::gait::Start`]).
+    pub start_speed_m_per_s: f64,
+    /// Time over which the controller's target went from the start speed to `speed_m_per_s`,
+    /// s (0 when the walk started at its speed).
+    pub start_ramp_s: f64,
 }
 
 impl RunSummary {
@@ -382,6 +388,11 @@ impl RunSettings {
             },
             window_steps: o.window_steps,
             body_scale: o.gait.body_scale(&o.model),
+            start_speed_m_per_s: o.start_speed(),
+            start_ramp_s: match o.gait.start {
+                Some(s) if o.start_speed() != o.speed_m_per_s => s.ramp_s,
+                _ => 0.0,
+            },
         }
     }
 }

@@ -70,10 +70,29 @@ impl WalkOptions {
     /// The gait as this walk runs it: its fields given over speed read at the target speed,
     /// then its gains and clamps scaled to the body (`gait::scaling`).
     pub fn walked_gait(&self) -> Result<Gait> {
-        Ok(self
-            .gait
-            .at_speed(self.speed_m_per_s)?
-            .for_body(&self.model))
+        self.walked_gait_at(self.speed_m_per_s)
+    }
+
+    /// The gait as the controller walks it with a target speed of `speed` (m/s), as
+    /// [`WalkOptions::walked_gait`] at the walk's own.
+    pub fn walked_gait_at(&self, speed: f64) -> Result<Gait> {
+        Ok(self.gait.at_speed(speed)?.for_body(&self.model))
+    }
+
+    /// The speed the body starts moving at, m/s: the walk's, brought into the gait's `[start]`
+    /// band ([`crate::gait::Start`]).
+    pub fn start_speed(&self) -> f64 {
+        self.gait
+            .start
+            .map_or(self.speed_m_per_s, |s| s.speed(self.speed_m_per_s))
+    }
+
+    /// The controller's target speed from a heel strike at `time_s` on, m/s: the start's ramp,
+    /// then the walk's speed.
+    pub fn target_speed_at(&self, time_s: f64) -> f64 {
+        self.gait.start.map_or(self.speed_m_per_s, |s| {
+            s.speed_at(self.speed_m_per_s, time_s)
+        })
     }
 }
 
@@ -401,6 +420,8 @@ pub(super) struct WalkData {
     second_file: Option<StrikesFile>,
     /// Whether struck feet are watched for later contacts (`walk`: yes).
     detect_later: bool,
+    /// Whether the controller's target speed is still on the start's ramp.
+    ramping: bool,
 }
 
 impl WalkData {
@@ -415,13 +436,14 @@ impl WalkData {
             friction: o.friction,
         };
         let mut world = World::new(&o.model, &o.start, Side::Right, &spec, &o.engine())?;
-        world.set_generalized_velocity(&start_velocity(&world, o.speed_m_per_s)?)?;
+        let start_speed = o.start_speed();
+        world.set_generalized_velocity(&start_velocity(&world, start_speed)?)?;
         let (com0, _) = centre_of_mass(&world);
         let hip = world.point_world(SegmentId::Thigh(Side::Right), Vector2::zeros());
         // The position hold is for a treadmill deck only.
         let hold_x = (o.surface != Surface::Ground).then_some(com0.x);
         let gait = o.walked_gait()?;
-        let mut controller = Controller::new(&gait, o.speed_m_per_s, hold_x);
+        let mut controller = Controller::new(&o.walked_gait_at(start_speed)?, start_speed, hold_x);
         controller.set_phase(0, 0.0, LegMode::Stance);
         let (log, files) = match out {
             Some(dir) => output_files(dir, o.mcap)?,
@@ -471,6 +493,7 @@ impl WalkData {
             unanalysed: Unanalysed::default(),
             second_file,
             detect_later: true,
+            ramping: start_speed != o.speed_m_per_s,
         })
     }
 
@@ -583,6 +606,11 @@ impl WalkData {
             return Ok(());
         };
         self.strike_times[strike.leg].push(strike.time);
+        if self.ramping {
+            let speed = o.target_speed_at(strike.time);
+            self.controller.retarget(&o.walked_gait_at(speed)?, speed);
+            self.ramping = speed != o.speed_m_per_s;
+        }
         if let (Some(pre), None) = (&self.previous, &self.window) {
             if let (Some(forks), Some((before, first))) = (self.forks.as_mut(), &self.before) {
                 forks.push(StrikeFork {
