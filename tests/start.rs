@@ -77,3 +77,38 @@ fn inside_the_band_the_start_changes_nothing() {
     assert_ne!(a.time_s, b.time_s);
     assert_ne!(a.heel_velocity_m_per_s, b.heel_velocity_m_per_s);
 }
+
+/// A gait whose `[start]` is impossible is refused by `simulate` before any walk, naming the
+/// file, the field and the value, with a non-zero exit and no panic.
+#[test]
+fn a_bad_start_is_refused_by_name() {
+    let text = std::fs::read_to_string("gaits/walk.toml").expect("gait");
+    let dir = std::env::temp_dir().join(format!("heelstrike-start-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    for (from, to, field, value) in [
+        ("ramp_s = 1.5", "ramp_s = 3.0", "start.ramp_s", "3"),
+        (
+            "speeds_m_per_s = [0.9, 1.2]",
+            "speeds_m_per_s = [1.2, 0.9]",
+            "start.speeds_m_per_s[1]",
+            "0.9",
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let file = dir.join("gait.toml");
+        std::fs::write(&file, text.replace(from, to)).expect("write");
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_heelstrike"))
+            .args(["simulate", "--duration", "1", "--no-mcap", "--gait"])
+            .arg(&file)
+            .arg("--out")
+            .arg(dir.join("run"))
+            .output()
+            .expect("binary runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        for part in [&file.display().to_string(), field, value] {
+            assert!(stderr.contains(part), "{part} not in: {stderr}");
+        }
+    }
+}

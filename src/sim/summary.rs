@@ -584,6 +584,12 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         s.strikes,
         s.strikes_within_2_percent
     );
+    if s.settings.start_ramp_s > 0.0 {
+        out += &format!(
+            "started at {:.2} m/s, the target ramped to {:.2} m/s over {:.1} s (the gait's [start])\n",
+            s.settings.start_speed_m_per_s, s.settings.speed_m_per_s, s.settings.start_ramp_s
+        );
+    }
     if let Some(b) = &s.settings.body_scale {
         out += &format!(
             "gait scaled to this body: leg kp and clamps ×{:.3}, kd ×{:.3}, torso ×{:.3}, c_d ×{:.3}\n",
