@@ -203,6 +203,35 @@ fn the_winter_tables_start_is_the_default_away_from_1_2_m_per_s() {
     assert_eq!(at_1p2, walked(&default, 1.2));
 }
 
+/// The twenty-eighth search's start is the default of its day (the twenty-seventh search's
+/// best with a `[start]`) with five more fields given over speed at their values: at and beyond
+/// 1.0 and 1.4 m/s a walk's gait is that default's, to the bit; at 1.2 m/s only the three
+/// swing-ankle points set by hand differ.
+#[test]
+fn the_swing_plantarflex_start_is_the_default_away_from_1_2_m_per_s() {
+    let start = load("gaits/tune/swing_plantarflex_start.toml");
+    let mut default = load("gaits/tune/walks_1p0_best.toml");
+    default.start = start.start;
+    assert_eq!(start.start.unwrap().speeds_m_per_s, [0.9, 1.2]);
+    let fields = |g: &Gait| g.states.by_speed.as_ref().unwrap().fields.len();
+    assert_eq!(fields(&start), fields(&default) + 5);
+    for v in speeds().filter(|&v| v <= 1.0 + 1e-9 || v >= 1.4 - 1e-9) {
+        assert_eq!(walked(&start, v), walked(&default, v), "at {v} m/s");
+    }
+    let mut at_1p2 = walked(&start, 1.2);
+    let set_by_hand = [(0, -20.0), (1, -16.0), (2, -4.0)];
+    let curve = &mut at_1p2.states.curves.as_mut().unwrap().swing_ankle_deg;
+    // The default's swing-ankle curve as written; its lift-off point's table holds the same
+    // value at 1.2 m/s.
+    let default_curve = default.states.curves.as_ref().unwrap().swing_ankle_deg.as_ref();
+    for (k, value) in set_by_hand {
+        let point = &mut curve.as_mut().unwrap()[k];
+        assert_eq!(point[1], value);
+        point[1] = default_curve.unwrap()[k][1];
+    }
+    assert_eq!(at_1p2, walked(&default, 1.2));
+}
+
 /// The gait a walk at `v` runs, without its description: its fields read at `v` (the field
 /// tables dropped) and its speed tables one point each, their values at `v`. Two gaits walk
 /// alike at `v` when these are equal.
@@ -249,9 +278,11 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// Each default made by a search of table points walks as the one before it wherever its
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
-/// and today's, the twenty-seventh's (1.0 m/s), as the twenty-sixth's up to 0.8 m/s and from
-/// 1.2 m/s. Today's `[start]` was written in by hand after its search (`walks_1p0_best.toml`
-/// has none): it is compared without it, and the rest of the file must be the search's.
+/// the twenty-seventh's (1.0 m/s) as the twenty-sixth's up to 0.8 m/s and from 1.2 m/s, and
+/// the twenty-ninth's (1.2 m/s, from the twenty-eighth's) as the twenty-seventh's up to 1.0 m/s
+/// and from 1.4 m/s. Each `[start]` was written in by hand between searches and is compared
+/// apart: today's default is the twenty-ninth's best as the search wrote it but for its
+/// description and the top of its start band (1.2 → 1.1 m/s).
 #[test]
 fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     // (after, before, and the speeds between which the search moved points: held outside).
@@ -269,21 +300,22 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             1.6,
         ),
         (
-            "gaits/walk.toml",
+            "gaits/tune/walks_1p0_best.toml",
             "gaits/tune/walks_1p4_best.toml",
             0.8,
             1.2,
         ),
+        (
+            "gaits/tune/swing_plantarflex2_best.toml",
+            "gaits/tune/walks_1p0_best.toml",
+            1.0,
+            1.4,
+        ),
     ];
     for (after, before, lo, hi) in steps {
         let held = |v: f64| v <= lo + 1e-9 || v >= hi - 1e-9;
-        let (mut a, b) = (load(after), load(before));
-        if after == "gaits/walk.toml" {
-            a.start = None;
-            let mut best = load("gaits/tune/walks_1p0_best.toml");
-            best.description.clone_from(&a.description);
-            assert_eq!(a, best, "the default is the search's best but for [start]");
-        }
+        let (mut a, mut b) = (load(after), load(before));
+        (a.start, b.start) = (None, None);
         let mut compared = 0;
         for v in speeds().filter(|&v| held(v)) {
             assert_eq!(walked(&a, v), walked(&b, v), "{after} at {v} m/s");
@@ -291,14 +323,23 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
         }
         assert!(compared >= 6, "{after}: {compared} speeds");
     }
+    let (mut default, mut best) = (
+        load("gaits/walk.toml"),
+        load("gaits/tune/swing_plantarflex2_best.toml"),
+    );
+    assert_eq!(default.start.unwrap().speeds_m_per_s, [0.9, 1.1]);
+    assert_eq!(best.start.unwrap().speeds_m_per_s, [0.9, 1.2]);
+    best.start.as_mut().unwrap().speeds_m_per_s[1] = 1.1;
+    default.description.clone_from(&best.description);
+    assert_eq!(default, best, "the default is the search's best but for its [start]");
 }
 
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to twenty-seventh, on today's steps, the presets' touchdown
-/// lookahead; all but the eleventh to twenty-seventh, the contact spheres centred at the start
+/// coarse steps); the eighth to twenty-ninth, on today's steps, the presets' touchdown
+/// lookahead; all but the eleventh to twenty-ninth, the contact spheres centred at the start
 /// placement. Each loads against its start (the first stage's, `walk_before.toml`, is not in
 /// the repository: a gait without field tables stands in).
 #[test]
@@ -494,6 +535,20 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         (
             "walks_1p0",
             "gaits/tune/walks_1p0_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "swing_plantarflex",
+            "gaits/tune/swing_plantarflex_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "swing_plantarflex2",
+            "gaits/tune/swing_plantarflex_best.toml",
             120.0,
             today,
             None,
