@@ -223,7 +223,13 @@ fn the_swing_plantarflex_start_is_the_default_away_from_1_2_m_per_s() {
     let curve = &mut at_1p2.states.curves.as_mut().unwrap().swing_ankle_deg;
     // The default's swing-ankle curve as written; its lift-off point's table holds the same
     // value at 1.2 m/s.
-    let default_curve = default.states.curves.as_ref().unwrap().swing_ankle_deg.as_ref();
+    let default_curve = default
+        .states
+        .curves
+        .as_ref()
+        .unwrap()
+        .swing_ankle_deg
+        .as_ref();
     for (k, value) in set_by_hand {
         let point = &mut curve.as_mut().unwrap()[k];
         assert_eq!(point[1], value);
@@ -331,7 +337,10 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     assert_eq!(best.start.unwrap().speeds_m_per_s, [0.9, 1.2]);
     best.start.as_mut().unwrap().speeds_m_per_s[1] = 1.1;
     default.description.clone_from(&best.description);
-    assert_eq!(default, best, "the default is the search's best but for its [start]");
+    assert_eq!(
+        default, best,
+        "the default is the search's best but for its [start]"
+    );
 }
 
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for

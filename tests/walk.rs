@@ -361,6 +361,8 @@ fn a_field_table_walks_as_its_value_written_in() {
         a.model = Path::new(model);
         let mut options = walk_options(&a).expect("options");
         assert_eq!(options.speed_m_per_s, 1.2);
+        // Started at its speed: a ramp from another would read the tables there.
+        options.gait.start = None;
         edit(&mut options.gait);
         walk(&options, None).expect("runs").strikes
     };

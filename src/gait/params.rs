@@ -842,7 +842,8 @@ mod tests {
     /// points, held beyond the ends); every other number is as written.
     #[test]
     fn a_field_given_over_speed_reads_its_table_at_the_walks_speed() {
-        let base = default_gait();
+        // The default's numbers as written, without its own field tables.
+        let base = with_field_tables(&[]);
         assert_eq!(base.at_speed(1.2).unwrap(), base);
         let tabled = with_field_tables(&[
             ("states.early.swing_hip_deg", &[[1.0, 20.0], [1.4, 16.0]]),
