@@ -238,6 +238,23 @@ fn the_swing_plantarflex_start_is_the_default_away_from_1_2_m_per_s() {
     assert_eq!(at_1p2, walked(&default, 1.2));
 }
 
+/// The thirtieth search's start is today's default (its start band then ending at 1.1 m/s)
+/// with the 1.4 m/s point of each table set to the table's 1.2 m/s value: at and below 1.2 m/s and at and above 1.6 m/s a walk's gait
+/// is the default's, to the bit, and at 1.4 m/s it is the gait of 1.2 m/s.
+#[test]
+fn the_1_4_m_per_s_start_walks_the_gait_of_1_2_m_per_s_there() {
+    let start = load("gaits/tune/swing_plantarflex_1p4_start.toml");
+    // Made when the default's start band ended at 1.1 m/s (today 1.05).
+    let mut default = load("gaits/walk.toml");
+    assert_eq!(start.start.unwrap().speeds_m_per_s, [0.9, 1.1]);
+    default.start = start.start;
+    for v in speeds().filter(|&v| v <= 1.2 + 1e-9 || v >= 1.6 - 1e-9) {
+        assert_eq!(walked(&start, v), walked(&default, v), "at {v} m/s");
+    }
+    assert_eq!(walked(&start, 1.4), walked(&default, 1.2));
+    assert_ne!(walked(&start, 1.4), walked(&default, 1.4));
+}
+
 /// The gait a walk at `v` runs, without its description: its fields read at `v` (the field
 /// tables dropped) and its speed tables one point each, their values at `v`. Two gaits walk
 /// alike at `v` when these are equal.
@@ -288,7 +305,7 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// the twenty-ninth's (1.2 m/s, from the twenty-eighth's) as the twenty-seventh's up to 1.0 m/s
 /// and from 1.4 m/s. Each `[start]` was written in by hand between searches and is compared
 /// apart: today's default is the twenty-ninth's best as the search wrote it but for its
-/// description and the top of its start band (1.2 → 1.1 m/s).
+/// description and the top of its start band (1.2 → 1.05 m/s).
 #[test]
 fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     // (after, before, and the speeds between which the search moved points: held outside).
@@ -333,9 +350,9 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
         load("gaits/walk.toml"),
         load("gaits/tune/swing_plantarflex2_best.toml"),
     );
-    assert_eq!(default.start.unwrap().speeds_m_per_s, [0.9, 1.1]);
+    assert_eq!(default.start.unwrap().speeds_m_per_s, [0.9, 1.05]);
     assert_eq!(best.start.unwrap().speeds_m_per_s, [0.9, 1.2]);
-    best.start.as_mut().unwrap().speeds_m_per_s[1] = 1.1;
+    best.start.as_mut().unwrap().speeds_m_per_s[1] = 1.05;
     default.description.clone_from(&best.description);
     assert_eq!(
         default, best,
@@ -347,8 +364,8 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
 /// the first four stages, the walks' 120 Hz since), the default scenarios' coarse steps (1 ms of
 /// 4 substeps of 4 sweeps until the sixth stage; the seventh's are today's preset) and the fixed
 /// 5 mm touchdown margin of their day, in every scenario (fast scenarios keep the fast preset's
-/// coarse steps); the eighth to twenty-ninth, on today's steps, the presets' touchdown
-/// lookahead; all but the eleventh to twenty-ninth, the contact spheres centred at the start
+/// coarse steps); the eighth to thirty-first, on today's steps, the presets' touchdown
+/// lookahead; all but the eleventh to thirty-first, the contact spheres centred at the start
 /// placement. Each loads against its start (the first stage's, `walk_before.toml`, is not in
 /// the repository: a gait without field tables stands in).
 #[test]
@@ -558,6 +575,20 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         (
             "swing_plantarflex2",
             "gaits/tune/swing_plantarflex_best.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "swing_plantarflex_1p4",
+            "gaits/tune/swing_plantarflex_1p4_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "swing_plantarflex_1p4b",
+            "gaits/tune/swing_plantarflex_1p4_best.toml",
             120.0,
             today,
             None,
