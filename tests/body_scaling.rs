@@ -5,18 +5,13 @@
 //! times, heel velocities and postures agree, and every impulse is in the ratio of the masses.
 //! Without the scaling the lighter body walks a different walk.
 //!
-//! "The same" is not to rounding: over the strikes of 2 s at 1.0 m/s the 55 and 110 kg walks of
-//! the default gait part by 1.3e-5 s in strike time, 2.1e-4 m/s in heel velocity, 5.4e-3° in
-//! posture and 5.7e-5 of the heel impulse. How far a walk carries the residual depends on the
-//! walk: at 1.2 m/s the same pair parts by 1.3e-5 s started at 1.2 m/s and by 5.0e-4 s started
-//! at 1.1 m/s and ramped (the default's `[start]`); the default of 71ea60f at 1.2 m/s parted by
-//! 1.2e-6 s, 2.6e-6 m/s, 4.9e-5°, 3.4e-5, and those until 5523980 within 3e-6 s, 5e-6 m/s,
-//! 1e-4°, 7e-5 (on the earlier coarse steps, 4 substeps of 4
-//! sweeps: 1.1e-5 s, 5.9e-5 m/s, 9.0e-4°, 9.5e-5; the earlier default gait on rapier's 60 Hz
-//! contacts: 3.2e-6 s, 2.1e-6 m/s, 1.9e-4°, 3.7e-5), while a 1e-13 change of one gain moved the
-//! strike times by ≤ 2.4e-14 s. With the gains as written the same two bodies do not even strike
-//! alike (2 strikes against 6 in the 2 s; with the earlier steps they parted by 0.27 s, 7.3 m/s,
-//! 37°).
+//! "The same" is not to rounding: over the strikes of 2 s the 55 and 110 kg walks of the default
+//! gait part by 1.2e-6 s in strike time, 2.6e-6 m/s in heel velocity, 4.9e-5° in posture and
+//! 3.4e-5 of the heel impulse (on the default's earlier coarse steps, 4 substeps of 4 sweeps:
+//! 1.1e-5 s, 5.9e-5 m/s, 9.0e-4°, 9.5e-5; the earlier default gait on rapier's 60 Hz contacts:
+//! 3.2e-6 s, 2.1e-6 m/s, 1.9e-4°, 3.7e-5), while a 1e-13 change of one gain moved the strike
+//! times by ≤ 2.4e-14 s. With the gains as written the same two bodies do not even strike alike
+//! (3 strikes against 6 in the 2 s; with the earlier steps they parted by 0.27 s, 7.3 m/s, 37°).
 //! Something in the engine has an absolute scale; rapier's multibody step checks its implicit
 //! update against an energy margin of 1e-2 × the kinetic energy + 1e-8 J, whose 1e-8 J does not
 //! scale with the body (it weighs most where the kinetic energy is small, as at the start from
@@ -33,10 +28,9 @@ use heelstrike::sim::setup::{WalkArgs, walk_options_on};
 use heelstrike::sim::walk::walk;
 use std::path::Path;
 
-/// A 2 s walk at 1.0 m/s on the ground of `model` with `gait` (its own scaling applied): inside
-/// the default's start band, so that the walk starts at its speed and no ramp enters.
+/// A 2 s walk at 1.2 m/s on the ground of `model` with `gait` (its own scaling applied).
 fn walk_of(gait: &Gait, model: Model) -> WalkOutcome {
-    let args = WalkArgs::default_walk(Surface::Ground, 2.0, 1.0);
+    let args = WalkArgs::default_walk(Surface::Ground, 2.0, 1.2);
     let mut options = walk_options_on(&args, model, "a Winter body").expect("options");
     options.gait = gait.clone();
     walk(&options, None).expect("walks")
@@ -87,8 +81,8 @@ fn bodies_that_differ_only_in_mass_walk_the_same_walk() {
     assert!(light.strikes.len() >= 3, "{} strikes", light.strikes.len());
     let scaled = parting(&light, &heavy, 2.0).expect("the same strikes");
     println!("scaled pair parts by {scaled:?}");
-    // Measured: 1.3e-5 s, 2.1e-4 m/s, 5.4e-3°, 5.7e-5 (see the module doc).
-    let bounds = [3e-5, 5e-4, 1.2e-2, 1.2e-4];
+    // Measured: 1.2e-6 s, 2.6e-6 m/s, 4.9e-5°, 3.4e-5 (see the module doc).
+    let bounds = [3e-6, 5e-6, 1e-4, 7e-5];
     for (i, (x, bound)) in scaled.iter().zip(bounds).enumerate() {
         assert!(*x < bound, "quantity {i}: the walks part by {x}");
     }

@@ -88,8 +88,8 @@ fn a_bad_start_is_refused_by_name() {
     for (from, to, field, value) in [
         ("ramp_s = 1.5", "ramp_s = 3.0", "start.ramp_s", "3"),
         (
-            "speeds_m_per_s = [0.9, 1.05]",
-            "speeds_m_per_s = [1.05, 0.9]",
+            "speeds_m_per_s = [0.9, 1.2]",
+            "speeds_m_per_s = [1.2, 0.9]",
             "start.speeds_m_per_s[1]",
             "0.9",
         ),

@@ -238,14 +238,15 @@ fn the_swing_plantarflex_start_is_the_default_away_from_1_2_m_per_s() {
     assert_eq!(at_1p2, walked(&default, 1.2));
 }
 
-/// The thirtieth search's start is today's default (its start band then ending at 1.1 m/s)
-/// with the 1.4 m/s point of each table set to the table's 1.2 m/s value: at and below 1.2 m/s and at and above 1.6 m/s a walk's gait
-/// is the default's, to the bit, and at 1.4 m/s it is the gait of 1.2 m/s.
+/// The thirtieth search's start is the twenty-ninth search's best (its start band ending at
+/// 1.1 m/s, as it was tried as a default) with the 1.4 m/s point of each table set to the
+/// table's 1.2 m/s value: at and below 1.2 m/s and at and above 1.6 m/s a walk's gait is that
+/// gait's, to the bit, and at 1.4 m/s it is its gait of 1.2 m/s.
 #[test]
 fn the_1_4_m_per_s_start_walks_the_gait_of_1_2_m_per_s_there() {
     let start = load("gaits/tune/swing_plantarflex_1p4_start.toml");
-    // Made when the default's start band ended at 1.1 m/s (today 1.05).
-    let mut default = load("gaits/walk.toml");
+    // Made from the twenty-ninth search's best with its start band ending at 1.1 m/s.
+    let mut default = load("gaits/tune/swing_plantarflex2_best.toml");
     assert_eq!(start.start.unwrap().speeds_m_per_s, [0.9, 1.1]);
     default.start = start.start;
     for v in speeds().filter(|&v| v <= 1.2 + 1e-9 || v >= 1.6 - 1e-9) {
@@ -301,11 +302,11 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// Each default made by a search of table points walks as the one before it wherever its
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
-/// the twenty-seventh's (1.0 m/s) as the twenty-sixth's up to 0.8 m/s and from 1.2 m/s, and
-/// the twenty-ninth's (1.2 m/s, from the twenty-eighth's) as the twenty-seventh's up to 1.0 m/s
-/// and from 1.4 m/s. Each `[start]` was written in by hand between searches and is compared
-/// apart: today's default is the twenty-ninth's best as the search wrote it but for its
-/// description and the top of its start band (1.2 → 1.05 m/s).
+/// and today's, the twenty-seventh's (1.0 m/s), as the twenty-sixth's up to 0.8 m/s and from
+/// 1.2 m/s; and the twenty-ninth's best (1.2 m/s, from the twenty-eighth's; not shipped) as the
+/// twenty-seventh's up to 1.0 m/s and from 1.4 m/s. Today's `[start]` was written in by hand
+/// after its search (`walks_1p0_best.toml` has none): `[start]`s are compared apart, and the
+/// rest of the default must be the search's.
 #[test]
 fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     // (after, before, and the speeds between which the search moved points: held outside).
@@ -323,7 +324,7 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             1.6,
         ),
         (
-            "gaits/tune/walks_1p0_best.toml",
+            "gaits/walk.toml",
             "gaits/tune/walks_1p4_best.toml",
             0.8,
             1.2,
@@ -348,15 +349,14 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     }
     let (mut default, mut best) = (
         load("gaits/walk.toml"),
-        load("gaits/tune/swing_plantarflex2_best.toml"),
+        load("gaits/tune/walks_1p0_best.toml"),
     );
-    assert_eq!(default.start.unwrap().speeds_m_per_s, [0.9, 1.05]);
-    assert_eq!(best.start.unwrap().speeds_m_per_s, [0.9, 1.2]);
-    best.start.as_mut().unwrap().speeds_m_per_s[1] = 1.05;
-    default.description.clone_from(&best.description);
+    assert_eq!(default.start.unwrap().speeds_m_per_s, [0.9, 1.2]);
+    default.start = None;
+    best.description.clone_from(&default.description);
     assert_eq!(
         default, best,
-        "the default is the search's best but for its [start]"
+        "the default is the search's best but for [start]"
     );
 }
 
