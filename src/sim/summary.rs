@@ -584,18 +584,7 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
         s.strikes,
         s.strikes_within_2_percent
     );
-    if s.settings.start_ramp_s > 0.0 {
-        out += &format!(
-            "started at {:.2} m/s, the target ramped to {:.2} m/s over {:.1} s (the gait's [start])\n",
-            s.settings.start_speed_m_per_s, s.settings.speed_m_per_s, s.settings.start_ramp_s
-        );
-    }
-    if let Some(b) = &s.settings.body_scale {
-        out += &format!(
-            "gait scaled to this body: leg kp and clamps ×{:.3}, kd ×{:.3}, torso ×{:.3}, c_d ×{:.3}\n",
-            b.stiffness, b.damping, b.torso, b.placement
-        );
-    }
+    out += &walked_gait_report(&s.settings);
     out += &internal_report(s);
     out += &settled_cross_check_report(&s.settled_cross_check);
     let mut causes: BTreeMap<&str, usize> = Default::default();
@@ -625,6 +614,25 @@ pub fn walk_report(o: &super::walk::WalkOutcome) -> String {
                 if r.cycles == 1 { "" } else { "s" }
             );
         }
+    }
+    out
+}
+
+/// The report's lines on how the gait was walked: the start's ramp and the body's scaling (each
+/// only when it applied).
+fn walked_gait_report(settings: &RunSettings) -> String {
+    let mut out = String::new();
+    if settings.start_ramp_s > 0.0 {
+        out += &format!(
+            "started at {:.2} m/s, the target ramped to {:.2} m/s over {:.1} s (the gait's [start])\n",
+            settings.start_speed_m_per_s, settings.speed_m_per_s, settings.start_ramp_s
+        );
+    }
+    if let Some(b) = &settings.body_scale {
+        out += &format!(
+            "gait scaled to this body: leg kp and clamps ×{:.3}, kd ×{:.3}, torso ×{:.3}, c_d ×{:.3}\n",
+            b.stiffness, b.damping, b.torso, b.placement
+        );
     }
     out
 }
