@@ -389,10 +389,7 @@ impl RunSettings {
             window_steps: o.window_steps,
             body_scale: o.gait.body_scale(&o.model),
             start_speed_m_per_s: o.start_speed(),
-            start_ramp_s: match o.gait.start {
-                Some(s) if o.start_speed() != o.speed_m_per_s => s.ramp_s,
-                _ => 0.0,
-            },
+            start_ramp_s: o.start_ramp_s(),
         }
     }
 }

@@ -87,6 +87,15 @@ impl WalkOptions {
             .map_or(self.speed_m_per_s, |s| s.speed(self.speed_m_per_s))
     }
 
+    /// The time over which the controller's target goes from the start speed to the walk's,
+    /// s: the gait's `ramp_s` when the walk starts at another speed, else 0.
+    pub fn start_ramp_s(&self) -> f64 {
+        match self.gait.start {
+            Some(s) if self.start_speed() != self.speed_m_per_s => s.ramp_s,
+            _ => 0.0,
+        }
+    }
+
     /// The controller's target speed from a heel strike at `time_s` on, m/s: the start's ramp,
     /// then the walk's speed.
     pub fn target_speed_at(&self, time_s: f64) -> f64 {
@@ -493,7 +502,7 @@ impl WalkData {
             unanalysed: Unanalysed::default(),
             second_file,
             detect_later: true,
-            ramping: start_speed != o.speed_m_per_s,
+            ramping: o.start_ramp_s() > 0.0,
         })
     }
 
