@@ -10,6 +10,7 @@ use heelstrike::sim::setup::{WalkArgs, walk_options};
 use heelstrike::sim::strike::{AGREEMENT_TOLERANCE, Impact};
 use heelstrike::sim::walk::walk_first_impacts_only;
 use heelstrike::sim::{StrikeRecord, WalkOptions, WalkOutcome, walk};
+use nalgebra::Vector2;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -165,33 +166,58 @@ fn a_later_impact_balances_momentum_like_the_first() {
         .filter(|s| s.engine_law_error <= AGREEMENT_TOLERANCE)
         .count();
     assert!(first_within as f64 >= 0.95 * outcome.strikes.len() as f64);
-    // A later impact that begins at an aligned impact step with the heel approaching (≥ 0.1
-    // m/s) is an impact as the closed form has it, though the heel slides (the weak case of
-    // docs/engine.md): measured median 4.6 % off the `engine` law. One struck in a regular step
-    // with the heel barely moving is the leg pressing the foot down within the step, not an
-    // impact the closed form sees: its engine impulse is several times the law's.
+    // Two routes to the heel's impact: as walked, and the impact step taken again with the
+    // joints passive (held torques and dampers off for it, as the closed form has them). At a
+    // first impact the joint torques are small and the two agree (measured within 0.08 %).
+    for s in &outcome.strikes {
+        let passive = passive_heel(s);
+        let gap = (passive - vector(s.engine_heel_impulse)).norm();
+        assert!(gap < 0.005 * heel(s), "{}: {gap} N·s", s.index);
+    }
+    // A later impact begun in an aligned impact step is an impact as the closed form has it once
+    // the joints are passive: measured within 1.7 % of the `engine` law at 1.6 m/s (first
+    // impacts 1.2 %). As walked its heel impulse is ~10 % larger, up to 2.2 times: the stance
+    // ankle, pushed to 120–170 N·m by the first impact, presses the heel through the step
+    // (τ·Δt over the heel's lever; docs/walking.md, "Second contacts").
     let dt = o.step.dt_s;
-    let (impacts, pressed): (Vec<&StrikeRecord>, Vec<&StrikeRecord>) = outcome
+    let (aligned, regular): (Vec<&StrikeRecord>, Vec<&StrikeRecord>) = outcome
         .second_impacts
         .iter()
-        .partition(|s| s.impact_step_s < 0.5 * dt && -s.heel_velocity_m_per_s[1] >= 0.1);
-    let median = |v: &[&StrikeRecord]| {
-        let mut e: Vec<f64> = v.iter().map(|s| s.engine_law_error).collect();
-        e.sort_by(f64::total_cmp);
-        e[e.len() / 2]
-    };
+        .partition(|s| s.impact_step_s < 0.5 * dt);
     assert!(
-        impacts.len() >= 3,
+        aligned.len() >= 3,
         "{} aligned later impacts",
-        impacts.len()
+        aligned.len()
     );
-    assert!(median(&impacts) < 0.1, "median error {}", median(&impacts));
-    for s in &pressed {
-        let law = s.laws[Law::Engine.name()].magnitude;
-        if -s.heel_velocity_m_per_s[1] < 0.05 {
-            assert!(heel(s) > 2.0 * law, "{}: {} vs {law} N·s", s.index, heel(s));
-        }
+    for s in &aligned {
+        assert!(
+            s.engine_law_error_passive <= AGREEMENT_TOLERANCE,
+            "{} {:?}: passive {} (as walked {})",
+            s.index,
+            s.impact,
+            s.engine_law_error_passive,
+            s.engine_law_error
+        );
     }
+    // One that lands within a regular step is the leg putting the foot down: with the joints
+    // passive the heel does not reach the surface in that step (measured: no impulse at all).
+    for s in &regular {
+        let passive = passive_heel(s).norm();
+        assert!(passive < 0.01 * heel(s), "{}: {passive} N·s", s.index);
+        let law = s.laws[Law::Engine.name()].magnitude;
+        assert!(heel(s) > law, "{}: {} vs {law} N·s", s.index, heel(s));
+    }
+}
+
+fn vector([x, y]: [f64; 2]) -> Vector2<f64> {
+    Vector2::new(x, y)
+}
+
+fn passive_heel(s: &StrikeRecord) -> Vector2<f64> {
+    vector(
+        s.engine_heel_impulse_passive
+            .expect("a fork before the impact step"),
+    )
 }
 
 #[test]

@@ -136,6 +136,12 @@ pub struct SecondImpacts {
     pub walk_stepped: usize,
     pub walk_stepped_within_2_percent: usize,
     pub walk_stepped_heel_error_median_fraction: f64,
+    /// Of the heel-first later impacts, those begun in an aligned impact step (shorter than dt):
+    /// their count, and their heel error as walked and with the joints passive over the impact
+    /// step (`engine_heel_impulse_passive_n_s`), medians, fractions.
+    pub aligned: usize,
+    pub aligned_heel_error_median_fraction: f64,
+    pub aligned_passive_heel_error_median_fraction: f64,
     /// Median |engine − `engine` law| / |`engine` law| of the internal impulse, per site, a
     /// fraction.
     #[serde(rename = "internal_error_median_fraction")]
@@ -178,6 +184,11 @@ impl SecondImpacts {
                 s.walk_step_s
                     .is_none_or(|w| w <= 1.5 * s.impact_step_s.max(dt_s))
             })
+            .collect();
+        let aligned: Vec<&StrikeRecord> = heel
+            .iter()
+            .copied()
+            .filter(|s| s.impact_step_s < 0.5 * dt_s)
             .collect();
         let first_heel: Vec<&StrikeRecord> = first
             .iter()
@@ -236,6 +247,11 @@ impl SecondImpacts {
                 .filter(|s| s.engine_law_error <= super::strike::AGREEMENT_TOLERANCE)
                 .count(),
             walk_stepped_heel_error_median_fraction: m(&own, &|s| s.engine_law_error),
+            aligned: aligned.len(),
+            aligned_heel_error_median_fraction: m(&aligned, &|s| s.engine_law_error),
+            aligned_passive_heel_error_median_fraction: m(&aligned, &|s| {
+                s.engine_law_error_passive
+            }),
             internal_error_median,
             internal_within_5_percent: internal_within(later, SITE_AGREEMENT_TOLERANCE),
         }
@@ -285,6 +301,14 @@ impl SecondImpacts {
             self.walk_stepped_within_2_percent,
             self.walk_stepped,
         );
+        if self.aligned > 0 {
+            out += &format!(
+                "  second impacts in an aligned impact step: {}, heel {:.1} % off the engine law                  as walked, {:.1} % with the joints passive over the step (medians)\n",
+                self.aligned,
+                100.0 * self.aligned_heel_error_median_fraction,
+                100.0 * self.aligned_passive_heel_error_median_fraction,
+            );
+        }
         let sites: Vec<String> = self
             .internal_error_median
             .iter()

@@ -179,6 +179,16 @@ pub struct StrikeRecord {
     pub engine_heel_impulse_raw: [f64; 2],
     #[serde(rename = "engine_support_impulse_raw_n_s")]
     pub engine_support_impulse_raw: [f64; 2],
+    /// The heel's contact impulse over the impact step taken again with the joints passive (the
+    /// held joint torques and dampers off for that step, as the closed form has them), [x, y],
+    /// N·s; null without a fork. The walk's heel impulse exceeds it by what the actuation pressed
+    /// through the heel in the step: nothing to speak of at a first impact, ~10 % at a later one,
+    /// whose stance ankle is near its clamp (docs/walking.md, "Second contacts").
+    #[serde(rename = "engine_heel_impulse_passive_n_s")]
+    pub engine_heel_impulse_passive: Option<[f64; 2]>,
+    /// |passive heel impulse − `engine` law| / |`engine` law|, a fraction (NaN without either).
+    #[serde(rename = "heel_error_passive_fraction")]
+    pub engine_law_error_passive: f64,
     /// Steps in the impact window.
     pub window_steps: usize,
     /// Length of the impact step (the first of the window), s.
@@ -358,6 +368,9 @@ pub struct EngineImpact {
     pub heel_impulse_raw: Vector2<f64>,
     pub support_impulse_raw: Vector2<f64>,
     pub internal_raw: [Vector2<f64>; 7],
+    /// The heel's contact impulse over the impact step with the joints passive, N·s (None
+    /// without a fork).
+    pub heel_impulse_passive: Option<Vector2<f64>>,
     /// Steps in the window.
     pub window_steps: usize,
     /// Length of the impact step (the first of the window), s.
@@ -399,6 +412,9 @@ impl StrikeRecord {
         let (law_error, internal_error) = errors(heel, &engine.internal);
         let (law_error_raw, internal_error_raw) =
             errors(engine.heel_impulse_raw, &engine.internal_raw);
+        let law_error_passive = engine
+            .heel_impulse_passive
+            .map_or(f64::NAN, |h| errors(h, &engine.internal).0);
         let pair = |v: Vector2<f64>| [v.x, v.y];
         let mut laws = Laws {
             resolved: closed.laws,
@@ -424,6 +440,8 @@ impl StrikeRecord {
             engine_support_impulse: pair(engine.support_impulse),
             engine_heel_impulse_raw: pair(engine.heel_impulse_raw),
             engine_support_impulse_raw: pair(engine.support_impulse_raw),
+            engine_heel_impulse_passive: engine.heel_impulse_passive.map(pair),
+            engine_law_error_passive: law_error_passive,
             window_steps: engine.window_steps,
             impact_step_s: engine.impact_step_s,
             engine_law_error: law_error,

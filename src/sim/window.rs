@@ -77,6 +77,21 @@ pub struct CleanImpulse {
     pub support_reference_points: [Vector2<f64>; 2],
 }
 
+/// The striking heel's contact impulse over the impact step `first` taken from `before` with the
+/// joints passive: every held joint torque and damper off for that step, as the closed form has
+/// the joints at an impact, N·s. As walked, the step's torques act through the stopped heel too
+/// (τ·Δt over the heel's lever: 0.23 N·s at the ankle's 170 N·m over 0.1 ms); this is the impact
+/// alone, a second route to the engine's side of the cross-check.
+pub fn passive_heel_impulse(before: &World, first: StepKind, front: Side) -> Vector2<f64> {
+    let mut world = before.fork();
+    for segment in SegmentId::ALL {
+        world.set_joint_torque(segment, 0.0);
+        world.set_joint_damping(segment, 0.0);
+    }
+    first.take(&mut world);
+    world.contact_impulse(front, FootPoint::Heel).on_body
+}
+
 /// The sums of one world of the pair over the window.
 struct PairSide {
     world: World,
@@ -190,6 +205,8 @@ pub(super) struct ImpactWindow {
     /// The impulsive part over the window, measured in forks taken before the impact step
     /// (None when no fork was taken there: the record then falls back to the sums).
     clean: Option<CleanImpulse>,
+    /// The heel's impulse over the impact step with the joints passive (None without a fork).
+    passive_heel: Option<Vector2<f64>>,
     /// Which contact of its strike the impact is, and the index of the strike a later one
     /// follows (`later`).
     pub impact: Impact,
@@ -212,6 +229,7 @@ impl ImpactWindow {
         // The support's share of the impact arrives in the step after the impact step (rapier's
         // restitution pass does not re-solve the support), so the pair runs that step too.
         let clean = before.map(|(w, kind)| clean_impulse(w, *kind, front, 1 + steps));
+        let passive_heel = before.map(|(w, kind)| passive_heel_impulse(w, *kind, front));
         let loaded = |p| world.contact_impulse(front, p).normal > 0.0;
         let mut window = ImpactWindow {
             index,
@@ -223,6 +241,7 @@ impl ImpactWindow {
             support: Vector2::zeros(),
             steps: 0,
             clean,
+            passive_heel,
             impact: Impact::FIRST,
             first_strike_index: None,
         };
@@ -273,6 +292,7 @@ impl ImpactWindow {
             heel_impulse_raw: self.heel,
             support_impulse_raw: self.support,
             internal_raw: raw,
+            heel_impulse_passive: self.passive_heel,
             window_steps: self.steps,
             impact_step_s: self.impact_step_s,
         };
