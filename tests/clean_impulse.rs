@@ -80,7 +80,7 @@ fn state_bits(world: &World) -> Vec<u64> {
 
 #[test]
 fn a_fork_stepped_beside_its_original_stays_bitwise_equal_through_a_strike() {
-    let (records, forks) = strikes(1.5);
+    let (records, forks) = strikes(2.0);
     let f = &forks[0];
     let mut original = f.before.fork();
     let mut fork = original.fork();

@@ -17,7 +17,7 @@ use heelstrike::scenario::{Scenario, Surface};
 use heelstrike::sim::setup::{StepSettings, WalkArgs, walk_options};
 use heelstrike::sim::state::posture_of;
 use heelstrike::sim::strike::{ClosedForm, Laws, Strike};
-use heelstrike::sim::summary::SettledCrossCheck;
+use heelstrike::sim::summary::{SettledCrossCheck, StartUp};
 use heelstrike::sim::support::{
     LawInput, LawModes, SupportOutcome, SupportState, UNILATERAL, UNILATERAL_RIGID, WalkingLaws,
     stop_of,
@@ -295,24 +295,37 @@ fn a_push_off_load_on_the_cone_slides_where_the_engines_does() {
     }
 }
 
-/// Rapier's own contact softness (60 Hz) leaves the engine's support behind the rigid law by a
-/// floor of about 0.002 N·s of normal impulse, which a slow walk's gentle strike (0.03 N·s at the
-/// support contact) feels most; the walks' 120 Hz contacts remove most of it (docs/engine.md,
-/// "Contact stiffness"). The same 10 s walk on the driven belt at 0.8 m/s at both.
+/// Rapier's own contact softness leaves the engine's support behind the rigid law by a floor of
+/// normal impulse, the same at every strike whatever its size, which a slow walk's gentle strike
+/// (0.03–0.1 N·s at the support contact at 0.8 m/s) feels most; the walks' 120 Hz contacts
+/// remove most of it (docs/engine.md, "Contact stiffness"). The same 10 s walk on the driven belt
+/// at 0.8 m/s at both, the floor as the median of law − engine over the settled strikes, N·s
+/// (measured 0.0030–0.0046 at 60 Hz, 0.0006–0.0007 at 120 Hz; as a fraction of the support
+/// impulse it also moves with the walk's support, which the two contacts make differ).
 #[test]
 fn stiffer_contacts_bring_the_slow_walks_support_to_the_law() {
-    let median_support_error = |hz: f64| {
+    let support_floor = |hz: f64| {
         let mut args = WalkArgs::default_walk(Surface::BeltKinematic, 10.0, 0.8);
         args.step.contact_frequency_hz = hz;
         let walked = walk(&walk_options(&args).expect("options"), None).expect("walks");
         let a = &walked.summary.settled_cross_check.laws[UNILATERAL];
         assert!(a.strikes >= 6 && a.failed == 0, "{hz} Hz: {a:?}");
-        a.internal_error_median_fraction["support_contact"]
+        let mut behind: Vec<f64> = walked
+            .strikes
+            .iter()
+            .filter(|s| StartUp::DEFAULT.is_settled(s.index, s.time_s))
+            .map(|s| {
+                let law = s.laws[UNILATERAL].internal["support_contact"];
+                law - s.engine_internal["support_contact"]
+            })
+            .collect();
+        behind.sort_by(f64::total_cmp);
+        behind[behind.len() / 2]
     };
-    let (soft, stiff) = (median_support_error(60.0), median_support_error(120.0));
-    println!("support contact, median error: 60 Hz {soft:.4}, 120 Hz {stiff:.4}");
-    assert!(stiff < 0.01, "120 Hz: {stiff}");
-    assert!(stiff < soft / 3.0, "60 Hz {soft}, 120 Hz {stiff}");
+    let (soft, stiff) = (support_floor(60.0), support_floor(120.0));
+    println!("support contact behind the law, median: 60 Hz {soft:.5} N·s, 120 Hz {stiff:.5} N·s");
+    assert!(stiff > 0.0 && stiff < 0.001, "120 Hz: {stiff} N·s");
+    assert!(stiff < soft / 3.0, "60 Hz {soft}, 120 Hz {stiff} N·s");
 }
 
 /// A law that fails is `null` in the record with its reason, and the summary counts it.
