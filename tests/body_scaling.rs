@@ -6,8 +6,9 @@
 //! Without the scaling the lighter body walks a different walk.
 //!
 //! "The same" is not to rounding: over the strikes of 2 s the 55 and 110 kg walks of the default
-//! gait part by 1.2e-6 s in strike time, 2.6e-6 m/s in heel velocity, 4.9e-5° in posture and
-//! 3.4e-5 of the heel impulse (on the default's earlier coarse steps, 4 substeps of 4 sweeps:
+//! gait (started at 1.05 m/s and ramped, its `[start]`) part by 1.2e-6 s in strike time,
+//! 1.7e-6 m/s in heel velocity, 4.1e-5° in posture and 2.7e-5 of the heel impulse (the default
+//! of 71ea60f: 1.2e-6 s, 2.6e-6 m/s, 4.9e-5°, 3.4e-5; on its earlier coarse steps, 4 substeps of 4 sweeps:
 //! 1.1e-5 s, 5.9e-5 m/s, 9.0e-4°, 9.5e-5; the earlier default gait on rapier's 60 Hz contacts:
 //! 3.2e-6 s, 2.1e-6 m/s, 1.9e-4°, 3.7e-5), while a 1e-13 change of one gain moved the strike
 //! times by ≤ 2.4e-14 s. With the gains as written the same two bodies do not even strike alike
@@ -81,7 +82,7 @@ fn bodies_that_differ_only_in_mass_walk_the_same_walk() {
     assert!(light.strikes.len() >= 3, "{} strikes", light.strikes.len());
     let scaled = parting(&light, &heavy, 2.0).expect("the same strikes");
     println!("scaled pair parts by {scaled:?}");
-    // Measured: 1.2e-6 s, 2.6e-6 m/s, 4.9e-5°, 3.4e-5 (see the module doc).
+    // Measured: 1.2e-6 s, 1.7e-6 m/s, 4.1e-5°, 2.7e-5 (see the module doc).
     let bounds = [3e-6, 5e-6, 1e-4, 7e-5];
     for (i, (x, bound)) in scaled.iter().zip(bounds).enumerate() {
         assert!(*x < bound, "quantity {i}: the walks part by {x}");

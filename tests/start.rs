@@ -86,10 +86,10 @@ fn a_bad_start_is_refused_by_name() {
     let dir = std::env::temp_dir().join(format!("heelstrike-start-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     for (from, to, field, value) in [
-        ("ramp_s = 1.5", "ramp_s = 3.0", "start.ramp_s", "3"),
+        ("ramp_s = 2.0", "ramp_s = 3.0", "start.ramp_s", "3"),
         (
-            "speeds_m_per_s = [0.9, 1.2]",
-            "speeds_m_per_s = [1.2, 0.9]",
+            "speeds_m_per_s = [0.9, 1.05]",
+            "speeds_m_per_s = [1.05, 0.9]",
             "start.speeds_m_per_s[1]",
             "0.9",
         ),

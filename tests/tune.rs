@@ -302,11 +302,11 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// Each default made by a search of table points walks as the one before it wherever its
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
-/// and today's, the twenty-seventh's (1.0 m/s), as the twenty-sixth's up to 0.8 m/s and from
-/// 1.2 m/s; and the twenty-ninth's best (1.2 m/s, from the twenty-eighth's; not shipped) as the
-/// twenty-seventh's up to 1.0 m/s and from 1.4 m/s. Today's `[start]` was written in by hand
-/// after its search (`walks_1p0_best.toml` has none): `[start]`s are compared apart, and the
-/// rest of the default must be the search's.
+/// the twenty-seventh's (1.0 m/s) as the twenty-sixth's up to 0.8 m/s and from 1.2 m/s, and
+/// today's, the twenty-ninth's (1.2 m/s, from the twenty-eighth's), as the twenty-seventh's up
+/// to 1.0 m/s and from 1.4 m/s. Today's `[start]` was written in by hand after its search
+/// (`swing_plantarflex2_best.toml` has the one of its start): `[start]`s are compared apart, and
+/// the rest of the default must be the search's.
 #[test]
 fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     // (after, before, and the speeds between which the search moved points: held outside).
@@ -324,13 +324,13 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             1.6,
         ),
         (
-            "gaits/walk.toml",
+            "gaits/tune/walks_1p0_best.toml",
             "gaits/tune/walks_1p4_best.toml",
             0.8,
             1.2,
         ),
         (
-            "gaits/tune/swing_plantarflex2_best.toml",
+            "gaits/walk.toml",
             "gaits/tune/walks_1p0_best.toml",
             1.0,
             1.4,
@@ -349,9 +349,11 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     }
     let (mut default, mut best) = (
         load("gaits/walk.toml"),
-        load("gaits/tune/walks_1p0_best.toml"),
+        load("gaits/tune/swing_plantarflex2_best.toml"),
     );
-    assert_eq!(default.start.unwrap().speeds_m_per_s, [0.9, 1.2]);
+    let start = default.start.unwrap();
+    assert_eq!((start.speeds_m_per_s, start.ramp_s), ([0.9, 1.05], 2.0));
+    best.start = None;
     default.start = None;
     best.description.clone_from(&default.description);
     assert_eq!(

@@ -163,6 +163,34 @@ fn heel_impulse(s: &StrikeRecord) -> f64 {
     x.hypot(y)
 }
 
+/// Each later impact's pre-impact time after its strike's, s.
+fn delays_after_strike(first: &[StrikeRecord], later: &[StrikeRecord]) -> Vec<f64> {
+    let first_time = |s: &StrikeRecord| {
+        let i = s.first_strike_index?;
+        first
+            .iter()
+            .find(|f| f.index == i)
+            .map(|f| s.time_s - f.time_s)
+    };
+    later.iter().filter_map(first_time).collect()
+}
+
+/// Median |engine − `engine` law| / |`engine` law| of the internal impulse per site over
+/// `records`, a fraction (sites without a finite median left out).
+fn internal_error_medians(records: &[&StrikeRecord]) -> BTreeMap<String, f64> {
+    JOINTS
+        .iter()
+        .map(|&j| {
+            let errors = records
+                .iter()
+                .map(|s| s.engine_internal_error.get(j).copied().unwrap_or(f64::NAN))
+                .collect();
+            (j.to_string(), median(errors))
+        })
+        .filter(|(_, e)| e.is_finite())
+        .collect()
+}
+
 impl SecondImpacts {
     /// The summary of the later impacts `later` of the first impacts `first`.
     /// `dt_s` is the walk's strike time step.
@@ -197,30 +225,13 @@ impl SecondImpacts {
         let m = |v: &[&StrikeRecord], f: &dyn Fn(&StrikeRecord) -> f64| {
             median(v.iter().map(|s| f(s)).collect())
         };
-        let first_time = |s: &StrikeRecord| {
-            let i = s.first_strike_index?;
-            first
-                .iter()
-                .find(|f| f.index == i)
-                .map(|f| s.time_s - f.time_s)
-        };
-        let delays: Vec<f64> = later.iter().filter_map(first_time).collect();
+        let delays = delays_after_strike(first, later);
         let mut by_contact = BTreeMap::new();
         for s in later {
             *by_contact.entry(s.impact).or_insert(0) += 1;
         }
         let mut strikes: Vec<usize> = later.iter().filter_map(|s| s.first_strike_index).collect();
         strikes.dedup();
-        let internal_error_median = JOINTS
-            .iter()
-            .map(|&j| {
-                let e = m(&heel, &|s| {
-                    s.engine_internal_error.get(j).copied().unwrap_or(f64::NAN)
-                });
-                (j.to_string(), e)
-            })
-            .filter(|(_, e)| e.is_finite())
-            .collect();
         SecondImpacts {
             count: later.len(),
             by_contact,
@@ -252,7 +263,7 @@ impl SecondImpacts {
             aligned_passive_heel_error_median_fraction: m(&aligned, &|s| {
                 s.engine_law_error_passive
             }),
-            internal_error_median,
+            internal_error_median: internal_error_medians(&heel),
             internal_within_5_percent: internal_within(later, SITE_AGREEMENT_TOLERANCE),
         }
     }

@@ -389,32 +389,13 @@ impl StrikeRecord {
         walking: Option<WalkingLaws>,
     ) -> StrikeRecord {
         let posture_deg = posture_degrees(pre.posture);
-        let by_site = |f: &dyn Fn(usize) -> f64| -> BTreeMap<String, f64> {
-            (0..JOINTS.len())
-                .map(|k| (JOINTS[k].to_string(), f(k)))
-                .collect()
-        };
         let heel = engine.heel_impulse;
-        let errors = |heel: Vector2<f64>, internal: &[Vector2<f64>; 7]| match closed
-            .laws
-            .get(Law::Engine.name())
-        {
-            Some(law) => {
-                let c = Vector2::new(law.external[0], law.external[1]);
-                let site = |k: usize| {
-                    let c = closed.engine_law_internal[k];
-                    (internal[k] - c).norm() / c.norm()
-                };
-                ((heel - c).norm() / c.norm(), by_site(&site))
-            }
-            None => (f64::NAN, BTreeMap::new()),
-        };
-        let (law_error, internal_error) = errors(heel, &engine.internal);
+        let (law_error, internal_error) = engine_law_errors(&closed, heel, &engine.internal);
         let (law_error_raw, internal_error_raw) =
-            errors(engine.heel_impulse_raw, &engine.internal_raw);
-        let law_error_passive = engine
-            .heel_impulse_passive
-            .map_or(f64::NAN, |h| errors(h, &engine.internal).0);
+            engine_law_errors(&closed, engine.heel_impulse_raw, &engine.internal_raw);
+        let law_error_passive = engine.heel_impulse_passive.map_or(f64::NAN, |h| {
+            engine_law_errors(&closed, h, &engine.internal).0
+        });
         let pair = |v: Vector2<f64>| [v.x, v.y];
         let mut laws = Laws {
             resolved: closed.laws,
@@ -462,6 +443,31 @@ impl StrikeRecord {
             walking_vectors: walking.vectors,
         }
     }
+}
+
+/// `f` of every site, by its `JOINTS` name.
+fn by_site(f: &dyn Fn(usize) -> f64) -> BTreeMap<String, f64> {
+    (0..JOINTS.len())
+        .map(|k| (JOINTS[k].to_string(), f(k)))
+        .collect()
+}
+
+/// |engine − `engine` law| / |`engine` law| of the heel impulse `heel` and, per site, of the
+/// internal impulses `internal` (N·s, `JOINTS` order), fractions; NaN and none without the law.
+fn engine_law_errors(
+    closed: &ClosedForm,
+    heel: Vector2<f64>,
+    internal: &[Vector2<f64>; 7],
+) -> (f64, BTreeMap<String, f64>) {
+    let Some(law) = closed.laws.get(Law::Engine.name()) else {
+        return (f64::NAN, BTreeMap::new());
+    };
+    let c = Vector2::new(law.external[0], law.external[1]);
+    let site = |k: usize| {
+        let c = closed.engine_law_internal[k];
+        (internal[k] - c).norm() / c.norm()
+    };
+    ((heel - c).norm() / c.norm(), by_site(&site))
 }
 
 /// Clinical angles of `posture` by field name, degrees.
