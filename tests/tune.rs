@@ -136,6 +136,30 @@ fn the_double_support_recipes_load_against_their_starts() {
     }
 }
 
+/// The first-peak stages (the thirty-second and thirty-third) load against their start, which
+/// is the twenty-ninth's best with today's `[start]`, and free only 1.0 m/s points.
+#[test]
+fn the_first_peak_recipes_load_against_their_start() {
+    let start = load("gaits/tune/first_peak_1p0_start.toml");
+    let mut best = load("gaits/tune/swing_plantarflex2_best.toml");
+    let mut copy = start.clone();
+    (copy.start, best.start) = (None, None);
+    best.description.clone_from(&copy.description);
+    assert_eq!(copy, best, "the twenty-ninth's best but for [start]");
+    let band = start.start.expect("a [start]");
+    assert_eq!((band.speeds_m_per_s, band.ramp_s), ([0.9, 1.05], 2.0));
+    for recipe in [
+        "gaits/tune/first_peak_1p0.toml",
+        "gaits/tune/first_peak_1p0b.toml",
+    ] {
+        let r = Recipe::load(Path::new(recipe), &start).unwrap();
+        assert_eq!(r.parameters.len(), 16, "{recipe}");
+        for p in &r.parameters {
+            assert!(p.path.ends_with("[1][1]"), "{recipe}: {}", p.path);
+        }
+    }
+}
+
 /// The speed-table stages (the seventeenth and eighteenth) start from the stage before's best
 /// with a point added to each table at the value the table gave there: at every speed the
 /// start walks as that best did, and every value but the tables is the same.
@@ -304,7 +328,8 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
 /// the twenty-seventh's (1.0 m/s) as the twenty-sixth's up to 0.8 m/s and from 1.2 m/s, and
 /// today's, the twenty-ninth's (1.2 m/s, from the twenty-eighth's), as the twenty-seventh's up
-/// to 1.0 m/s and from 1.4 m/s. Today's `[start]` was written in by hand after its search
+/// to 1.0 m/s and from 1.4 m/s; and the thirty-second's best (1.0 m/s, not shipped) as its
+/// start up to 0.8 m/s and from 1.2 m/s. Today's `[start]` was written in by hand after its search
 /// (`swing_plantarflex2_best.toml` has the one of its start): `[start]`s are compared apart, and
 /// the rest of the default must be the search's.
 #[test]
@@ -334,6 +359,12 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             "gaits/tune/walks_1p0_best.toml",
             1.0,
             1.4,
+        ),
+        (
+            "gaits/tune/first_peak_1p0_best.toml",
+            "gaits/tune/first_peak_1p0_start.toml",
+            0.8,
+            1.2,
         ),
     ];
     for (after, before, lo, hi) in steps {
