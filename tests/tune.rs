@@ -136,10 +136,11 @@ fn the_double_support_recipes_load_against_their_starts() {
     }
 }
 
-/// The first-peak stages (the thirty-second and thirty-third) load against their start, which
-/// is the twenty-ninth's best with today's `[start]`, and free only 1.0 m/s points.
+/// The first-peak stages (the thirty-second and thirty-third) and the torque stage (the
+/// thirty-fourth) load against their start, which is the twenty-ninth's best with today's
+/// `[start]`, and free only the points of one speed: 1.0 m/s (index 1), 1.6 m/s (index 4).
 #[test]
-fn the_first_peak_recipes_load_against_their_start() {
+fn the_first_peak_and_torque_recipes_load_against_their_start() {
     let start = load("gaits/tune/first_peak_1p0_start.toml");
     let mut best = load("gaits/tune/swing_plantarflex2_best.toml");
     let mut copy = start.clone();
@@ -148,14 +149,15 @@ fn the_first_peak_recipes_load_against_their_start() {
     assert_eq!(copy, best, "the twenty-ninth's best but for [start]");
     let band = start.start.expect("a [start]");
     assert_eq!((band.speeds_m_per_s, band.ramp_s), ([0.9, 1.05], 2.0));
-    for recipe in [
-        "gaits/tune/first_peak_1p0.toml",
-        "gaits/tune/first_peak_1p0b.toml",
+    for (recipe, point) in [
+        ("gaits/tune/first_peak_1p0.toml", "[1][1]"),
+        ("gaits/tune/first_peak_1p0b.toml", "[1][1]"),
+        ("gaits/tune/torque_1p6.toml", "[4][1]"),
     ] {
         let r = Recipe::load(Path::new(recipe), &start).unwrap();
         assert_eq!(r.parameters.len(), 16, "{recipe}");
         for p in &r.parameters {
-            assert!(p.path.ends_with("[1][1]"), "{recipe}: {}", p.path);
+            assert!(p.path.ends_with(point), "{recipe}: {}", p.path);
         }
     }
 }
@@ -326,12 +328,12 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// Each default made by a search of table points walks as the one before it wherever its
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
-/// the twenty-seventh's (1.0 m/s) as the twenty-sixth's up to 0.8 m/s and from 1.2 m/s, and
-/// today's, the twenty-ninth's (1.2 m/s, from the twenty-eighth's), as the twenty-seventh's up
-/// to 1.0 m/s and from 1.4 m/s; and the thirty-second's best (1.0 m/s, not shipped) as its
-/// start up to 0.8 m/s and from 1.2 m/s. Today's `[start]` was written in by hand after its search
-/// (`swing_plantarflex2_best.toml` has the one of its start): `[start]`s are compared apart, and
-/// the rest of the default must be the search's.
+/// the twenty-seventh's (1.0 m/s) as the twenty-sixth's up to 0.8 m/s and from 1.2 m/s, the
+/// twenty-ninth's (1.2 m/s, from the twenty-eighth's) as the twenty-seventh's up to 1.0 m/s and
+/// from 1.4 m/s, the thirty-second's best (1.0 m/s, not shipped) as its start up to 0.8 m/s and
+/// from 1.2 m/s, and today's, the thirty-fourth's (1.6 m/s), as its start (the default of
+/// fa512fa) up to 1.4 m/s. `[start]`s are compared apart (the default of fa512fa's was written
+/// in by hand after the twenty-ninth search); the default is the thirty-fourth's best as written.
 #[test]
 fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     // (after, before, and the speeds between which the search moved points: held outside).
@@ -355,7 +357,7 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             1.2,
         ),
         (
-            "gaits/walk.toml",
+            "gaits/tune/swing_plantarflex2_best.toml",
             "gaits/tune/walks_1p0_best.toml",
             1.0,
             1.4,
@@ -365,6 +367,12 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             "gaits/tune/first_peak_1p0_start.toml",
             0.8,
             1.2,
+        ),
+        (
+            "gaits/walk.toml",
+            "gaits/tune/first_peak_1p0_start.toml",
+            1.4,
+            9.0,
         ),
     ];
     for (after, before, lo, hi) in steps {
@@ -378,19 +386,14 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
         }
         assert!(compared >= 6, "{after}: {compared} speeds");
     }
-    let (mut default, mut best) = (
+    let (default, mut best) = (
         load("gaits/walk.toml"),
-        load("gaits/tune/swing_plantarflex2_best.toml"),
+        load("gaits/tune/torque_1p6_best.toml"),
     );
     let start = default.start.unwrap();
     assert_eq!((start.speeds_m_per_s, start.ramp_s), ([0.9, 1.05], 2.0));
-    best.start = None;
-    default.start = None;
     best.description.clone_from(&default.description);
-    assert_eq!(
-        default, best,
-        "the default is the search's best but for [start]"
-    );
+    assert_eq!(default, best, "the default is the search's best");
 }
 
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
