@@ -331,9 +331,11 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
 /// the twenty-seventh's (1.0 m/s) as the twenty-sixth's up to 0.8 m/s and from 1.2 m/s, the
 /// twenty-ninth's (1.2 m/s, from the twenty-eighth's) as the twenty-seventh's up to 1.0 m/s and
 /// from 1.4 m/s, the thirty-second's best (1.0 m/s, not shipped) as its start up to 0.8 m/s and
-/// from 1.2 m/s, and today's, the thirty-fourth's (1.6 m/s), as its start (the default of
-/// fa512fa) up to 1.4 m/s. `[start]`s are compared apart (the default of fa512fa's was written
-/// in by hand after the twenty-ninth search); the default is the thirty-fourth's best as written.
+/// from 1.2 m/s, the thirty-fourth's (1.6 m/s) as its start (the default of fa512fa) up to
+/// 1.4 m/s, and today's default, the thirty-fourth's best with the thirty-first's 1.4 m/s points
+/// copied in by hand, as the thirty-fourth's up to 1.2 m/s and as the thirty-first's at 1.4 m/s.
+/// `[start]`s are compared apart (the default of fa512fa's was written in by hand after the
+/// twenty-ninth search).
 #[test]
 fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     // (after, before, and the speeds between which the search moved points: held outside).
@@ -369,9 +371,15 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             1.2,
         ),
         (
-            "gaits/walk.toml",
+            "gaits/tune/torque_1p6_best.toml",
             "gaits/tune/first_peak_1p0_start.toml",
             1.4,
+            9.0,
+        ),
+        (
+            "gaits/walk.toml",
+            "gaits/tune/torque_1p6_best.toml",
+            1.2,
             9.0,
         ),
     ];
@@ -386,14 +394,15 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
         }
         assert!(compared >= 6, "{after}: {compared} speeds");
     }
-    let (default, mut best) = (
+    // At 1.4 m/s the default is the thirty-first's best (its 1.4 m/s points, copied by hand).
+    let (mut default, mut at_1_4) = (
         load("gaits/walk.toml"),
-        load("gaits/tune/torque_1p6_best.toml"),
+        load("gaits/tune/swing_plantarflex_1p4b_best.toml"),
     );
-    let start = default.start.unwrap();
+    let start = default.start.take().unwrap();
     assert_eq!((start.speeds_m_per_s, start.ramp_s), ([0.9, 1.05], 2.0));
-    best.description.clone_from(&default.description);
-    assert_eq!(default, best, "the default is the search's best");
+    at_1_4.start = None;
+    assert_eq!(walked(&default, 1.4), walked(&at_1_4, 1.4));
 }
 
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
