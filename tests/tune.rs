@@ -325,6 +325,31 @@ fn field_table_starts_walk_as_the_gait_they_were_made_from() {
     }
 }
 
+/// The thirty-fifth stage's recipe loads against its start, the default of fc2214d as it is
+/// (the thirty-fourth's best with the thirty-first's 1.4 m/s points), and frees only 1.4 m/s
+/// points (index 3).
+#[test]
+fn the_knee_recipe_loads_against_its_start() {
+    let start = load("gaits/tune/knee_1p4_start.toml");
+    let (torque, knee) = (
+        load("gaits/tune/torque_1p6_best.toml"),
+        load("gaits/tune/swing_plantarflex_1p4b_best.toml"),
+    );
+    let mut bare = start.clone();
+    bare.start = None;
+    for v in speeds().filter(|&v| v <= 1.2 + 1e-9) {
+        assert_eq!(walked(&start, v), walked(&torque, v), "at {v} m/s");
+    }
+    let mut at_1_4 = knee.clone();
+    at_1_4.start = None;
+    assert_eq!(walked(&bare, 1.4), walked(&at_1_4, 1.4));
+    let r = Recipe::load(Path::new("gaits/tune/knee_1p4.toml"), &start).unwrap();
+    assert_eq!(r.parameters.len(), 15, "the thirty-first's fifteen");
+    for p in &r.parameters {
+        assert!(p.path.ends_with("[3][1]"), "{}", p.path);
+    }
+}
+
 /// Each default made by a search of table points walks as the one before it wherever its
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
