@@ -183,7 +183,7 @@ fn a_later_impact_balances_momentum_like_the_first() {
     let (aligned, regular): (Vec<&StrikeRecord>, Vec<&StrikeRecord>) = outcome
         .second_impacts
         .iter()
-        .partition(|s| s.impact_step_s < 0.5 * dt);
+        .partition(|s| s.began_in_aligned_step(dt));
     assert!(
         aligned.len() >= 3,
         "{} aligned later impacts",
@@ -200,12 +200,17 @@ fn a_later_impact_balances_momentum_like_the_first() {
         );
     }
     // One that lands within a regular step is the leg putting the foot down: with the joints
-    // passive the heel does not reach the surface in that step (measured: no impulse at all).
+    // passive the heel does not reach the surface in that step (measured: no impulse at all),
+    // and its engine impulse is above the law's, which scales with the approach; with the heel
+    // barely moving (< 0.05 m/s) several times the law's.
     for s in &regular {
         let passive = passive_heel(s).norm();
         assert!(passive < 0.01 * heel(s), "{}: {passive} N·s", s.index);
         let law = s.laws[Law::Engine.name()].magnitude;
         assert!(heel(s) > law, "{}: {} vs {law} N·s", s.index, heel(s));
+        if -s.heel_velocity_m_per_s[1] < 0.05 {
+            assert!(heel(s) > 2.0 * law, "{}: {} vs {law} N·s", s.index, heel(s));
+        }
     }
 }
 

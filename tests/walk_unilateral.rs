@@ -320,10 +320,16 @@ fn stiffer_contacts_bring_the_slow_walks_support_to_the_law() {
             })
             .collect();
         behind.sort_by(f64::total_cmp);
-        behind[behind.len() / 2]
+        let relative = a.internal_error_median_fraction["support_contact"];
+        (behind[behind.len() / 2], relative)
     };
-    let (soft, stiff) = (support_floor(60.0), support_floor(120.0));
+    let ((soft, _), (stiff, stiff_relative)) = (support_floor(60.0), support_floor(120.0));
     println!("support contact behind the law, median: 60 Hz {soft:.5} N·s, 120 Hz {stiff:.5} N·s");
+    // And as a fraction of the support impulse at 120 Hz, as before (measured 0.00996 median).
+    assert!(
+        stiff_relative < 0.01,
+        "120 Hz: median error {stiff_relative}"
+    );
     assert!(stiff > 0.0 && stiff < 0.001, "120 Hz: {stiff} N·s");
     assert!(stiff < soft / 3.0, "60 Hz {soft}, 120 Hz {stiff} N·s");
 }

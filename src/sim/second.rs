@@ -216,7 +216,7 @@ impl SecondImpacts {
         let aligned: Vec<&StrikeRecord> = heel
             .iter()
             .copied()
-            .filter(|s| s.impact_step_s < 0.5 * dt_s)
+            .filter(|s| s.began_in_aligned_step(dt_s))
             .collect();
         let first_heel: Vec<&StrikeRecord> = first
             .iter()
@@ -314,7 +314,8 @@ impl SecondImpacts {
         );
         if self.aligned > 0 {
             out += &format!(
-                "  second impacts in an aligned impact step: {}, heel {:.1} % off the engine law                  as walked, {:.1} % with the joints passive over the step (medians)\n",
+                "  second impacts in an aligned impact step: {}, heel {:.1} % off the engine law \
+                 as walked, {:.1} % with the joints passive over the step (medians)\n",
                 self.aligned,
                 100.0 * self.aligned_heel_error_median_fraction,
                 100.0 * self.aligned_passive_heel_error_median_fraction,

@@ -393,9 +393,9 @@ impl StrikeRecord {
         let (law_error, internal_error) = engine_law_errors(&closed, heel, &engine.internal);
         let (law_error_raw, internal_error_raw) =
             engine_law_errors(&closed, engine.heel_impulse_raw, &engine.internal_raw);
-        let law_error_passive = engine.heel_impulse_passive.map_or(f64::NAN, |h| {
-            engine_law_errors(&closed, h, &engine.internal).0
-        });
+        let law_error_passive = engine
+            .heel_impulse_passive
+            .map_or(f64::NAN, |h| engine_law_heel_error(&closed, h));
         let pair = |v: Vector2<f64>| [v.x, v.y];
         let mut laws = Laws {
             resolved: closed.laws,
@@ -452,22 +452,30 @@ fn by_site(f: &dyn Fn(usize) -> f64) -> BTreeMap<String, f64> {
         .collect()
 }
 
-/// |engine − `engine` law| / |`engine` law| of the heel impulse `heel` and, per site, of the
-/// internal impulses `internal` (N·s, `JOINTS` order), fractions; NaN and none without the law.
+/// |engine − `engine` law| / |`engine` law| of the heel impulse `heel` (N·s), a fraction; NaN
+/// without the law.
+fn engine_law_heel_error(closed: &ClosedForm, heel: Vector2<f64>) -> f64 {
+    closed.laws.get(Law::Engine.name()).map_or(f64::NAN, |law| {
+        let c = Vector2::new(law.external[0], law.external[1]);
+        (heel - c).norm() / c.norm()
+    })
+}
+
+/// [`engine_law_heel_error`] of `heel` and, per site, the same of the internal impulses
+/// `internal` (N·s, `JOINTS` order), fractions; NaN and none without the law.
 fn engine_law_errors(
     closed: &ClosedForm,
     heel: Vector2<f64>,
     internal: &[Vector2<f64>; 7],
 ) -> (f64, BTreeMap<String, f64>) {
-    let Some(law) = closed.laws.get(Law::Engine.name()) else {
+    if !closed.laws.contains_key(Law::Engine.name()) {
         return (f64::NAN, BTreeMap::new());
-    };
-    let c = Vector2::new(law.external[0], law.external[1]);
+    }
     let site = |k: usize| {
         let c = closed.engine_law_internal[k];
         (internal[k] - c).norm() / c.norm()
     };
-    ((heel - c).norm() / c.norm(), by_site(&site))
+    (engine_law_heel_error(closed, heel), by_site(&site))
 }
 
 /// Clinical angles of `posture` by field name, degrees.
@@ -544,6 +552,12 @@ pub struct Disagreement {
 }
 
 impl StrikeRecord {
+    /// Whether the impact began in an aligned impact step (shorter than the walk's strike step
+    /// `dt_s`, s), not inside a regular step.
+    pub fn began_in_aligned_step(&self, dt_s: f64) -> bool {
+        self.impact_step_s < 0.5 * dt_s
+    }
+
     /// Magnitude of the engine's heel contact impulse of the impact, N·s.
     pub fn engine_heel_impulse_magnitude_n_s(&self) -> f64 {
         let [x, y] = self.engine_heel_impulse;
