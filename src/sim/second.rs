@@ -158,11 +158,6 @@ fn law_heel(s: &StrikeRecord) -> f64 {
         .map_or(f64::NAN, |l| l.magnitude)
 }
 
-fn heel_impulse(s: &StrikeRecord) -> f64 {
-    let [x, y] = s.engine_heel_impulse;
-    x.hypot(y)
-}
-
 /// Each later impact's pre-impact time after its strike's, s.
 fn delays_after_strike(first: &[StrikeRecord], later: &[StrikeRecord]) -> Vec<f64> {
     let first_time = |s: &StrikeRecord| {
@@ -244,9 +239,12 @@ impl SecondImpacts {
             delay_max_s: delays.iter().copied().reduce(f64::max).unwrap_or(f64::NAN),
             approach_speed_median_m_per_s: m(&heel, &|s| -s.heel_velocity_m_per_s[1]),
             first_approach_speed_median_m_per_s: m(&first_heel, &|s| -s.heel_velocity_m_per_s[1]),
-            heel_impulse_median_n_s: m(&heel, &heel_impulse),
+            heel_impulse_median_n_s: m(&heel, &StrikeRecord::engine_heel_impulse_magnitude_n_s),
             engine_law_heel_impulse_median_n_s: m(&heel, &law_heel),
-            first_heel_impulse_median_n_s: m(&first_heel, &heel_impulse),
+            first_heel_impulse_median_n_s: m(
+                &first_heel,
+                &StrikeRecord::engine_heel_impulse_magnitude_n_s,
+            ),
             heel_error_median_fraction: m(&heel, &|s| s.engine_law_error),
             within_2_percent: heel
                 .iter()
