@@ -350,6 +350,33 @@ fn the_knee_recipe_loads_against_its_start() {
     }
 }
 
+/// The thirty-sixth and thirty-seventh stages start from the default of fc2214d with its eight
+/// PD gains given over speed at their values: it walks as that default at every speed, to the
+/// bit, and each recipe frees the points of one speed only, the gains' among them.
+#[test]
+fn the_gains_start_walks_as_the_default_it_was_made_from() {
+    let start = load("gaits/tune/gains_1p6_start.toml");
+    let from = load("gaits/tune/knee_1p4_start.toml");
+    let fields = |g: &Gait| g.states.by_speed.as_ref().unwrap().fields.len();
+    assert_eq!(fields(&start), fields(&from) + 8);
+    assert_eq!(start.start, from.start);
+    for v in speeds() {
+        assert_eq!(walked(&start, v), walked(&from, v), "at {v} m/s");
+    }
+    for (recipe, point, count) in [("gains_1p6", "[4][1]", 10), ("slow_0p8", "[0][1]", 24)] {
+        let file = format!("gaits/tune/{recipe}.toml");
+        let r = Recipe::load(Path::new(&file), &start).unwrap();
+        assert_eq!(r.parameters.len(), count, "{recipe}");
+        for p in &r.parameters {
+            assert!(p.path.ends_with(point), "{recipe}: {}", p.path);
+        }
+        let gains = (14..22).map(|k| format!("states.by_speed.fields[{k}].table{point}"));
+        for g in gains {
+            assert!(r.parameters.iter().any(|p| p.path == g), "{recipe}: {g}");
+        }
+    }
+}
+
 /// Each default made by a search of table points walks as the one before it wherever its
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
@@ -659,6 +686,20 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         (
             "swing_plantarflex_1p4b",
             "gaits/tune/swing_plantarflex_1p4_best.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "gains_1p6",
+            "gaits/tune/gains_1p6_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "slow_0p8",
+            "gaits/tune/gains_1p6_start.toml",
             120.0,
             today,
             None,
