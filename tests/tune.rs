@@ -350,7 +350,7 @@ fn the_knee_recipe_loads_against_its_start() {
     }
 }
 
-/// The thirty-sixth and thirty-seventh stages start from the default of fc2214d with its eight
+/// The thirty-sixth to thirty-eighth stages start from the default of fc2214d with its eight
 /// PD gains given over speed at their values: it walks as that default at every speed, to the
 /// bit, and each recipe frees the points of one speed only, the gains' among them.
 #[test]
@@ -363,7 +363,11 @@ fn the_gains_start_walks_as_the_default_it_was_made_from() {
     for v in speeds() {
         assert_eq!(walked(&start, v), walked(&from, v), "at {v} m/s");
     }
-    for (recipe, point, count) in [("gains_1p6", "[4][1]", 10), ("slow_0p8", "[0][1]", 24)] {
+    for (recipe, point, count) in [
+        ("gains_1p6", "[4][1]", 10),
+        ("slow_0p8", "[0][1]", 24),
+        ("gains_1p2", "[2][1]", 23),
+    ] {
         let file = format!("gaits/tune/{recipe}.toml");
         let r = Recipe::load(Path::new(&file), &start).unwrap();
         assert_eq!(r.parameters.len(), count, "{recipe}");
@@ -699,6 +703,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         ),
         (
             "slow_0p8",
+            "gaits/tune/gains_1p6_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "gains_1p2",
             "gaits/tune/gains_1p6_start.toml",
             120.0,
             today,
