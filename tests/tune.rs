@@ -5,6 +5,7 @@
 
 use heelstrike::error::Error;
 use heelstrike::gait::Gait;
+use heelstrike::gait::params::Pd;
 use heelstrike::gait::path::GaitValue;
 use heelstrike::jobs::tune::{TuneOptions, tune};
 use heelstrike::sim::setup::StepSettings;
@@ -35,7 +36,7 @@ min = 0.22
 max = 0.36
 
 [[parameters]]
-path = "gains.knee.kd"
+path = "gains.ankle.kd"
 min = 20.0
 max = 40.0
 
@@ -352,10 +353,18 @@ fn the_knee_recipe_loads_against_its_start() {
 
 /// The thirty-sixth to thirty-eighth stages start from the default of fc2214d with its eight
 /// PD gains given over speed at their values: it walks as that default at every speed, to the
-/// bit, and each recipe frees the points of one speed only, the gains' among them.
+/// bit, and each recipe frees the points of one speed only, the gains' among them. The
+/// thirty-ninth's start is that one with the swing hip's ramp at 1.6 m/s set to 0.1 s.
 #[test]
 fn the_gains_start_walks_as_the_default_it_was_made_from() {
     let start = load("gaits/tune/gains_1p6_start.toml");
+    let mut ramp = load("gaits/tune/ramp_1p6_start.toml");
+    let tables = ramp.states.by_speed.as_mut().unwrap();
+    assert_eq!(tables.fields[0].path, "states.swing_hip_ramp_s");
+    assert_eq!(tables.fields[0].table[4], [1.6, 0.1]);
+    tables.fields[0].table[4][1] = start.states.by_speed.as_ref().unwrap().fields[0].table[4][1];
+    ramp.description.clone_from(&start.description);
+    assert_eq!(ramp, start);
     let from = load("gaits/tune/knee_1p4_start.toml");
     let fields = |g: &Gait| g.states.by_speed.as_ref().unwrap().fields.len();
     assert_eq!(fields(&start), fields(&from) + 8);
@@ -367,6 +376,7 @@ fn the_gains_start_walks_as_the_default_it_was_made_from() {
         ("gains_1p6", "[4][1]", 10),
         ("slow_0p8", "[0][1]", 24),
         ("gains_1p2", "[2][1]", 23),
+        ("ramp_1p6", "[4][1]", 24),
     ] {
         let file = format!("gaits/tune/{recipe}.toml");
         let r = Recipe::load(Path::new(&file), &start).unwrap();
@@ -388,8 +398,10 @@ fn the_gains_start_walks_as_the_default_it_was_made_from() {
 /// twenty-ninth's (1.2 m/s, from the twenty-eighth's) as the twenty-seventh's up to 1.0 m/s and
 /// from 1.4 m/s, the thirty-second's best (1.0 m/s, not shipped) as its start up to 0.8 m/s and
 /// from 1.2 m/s, the thirty-fourth's (1.6 m/s) as its start (the default of fa512fa) up to
-/// 1.4 m/s, and today's default, the thirty-fourth's best with the thirty-first's 1.4 m/s points
-/// copied in by hand, as the thirty-fourth's up to 1.2 m/s and as the thirty-first's at 1.4 m/s.
+/// 1.4 m/s, the default of fc2214d (the thirty-fourth's best with the thirty-first's 1.4 m/s
+/// points copied in by hand) as the thirty-fourth's up to 1.2 m/s and as the thirty-first's at
+/// 1.4 m/s, and today's default as that of fc2214d up to 1.4 m/s and, but for three values set
+/// by hand, from 1.6 m/s.
 /// `[start]`s are compared apart (the default of fa512fa's was written in by hand after the
 /// twenty-ninth search).
 #[test]
@@ -438,6 +450,12 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             1.2,
             9.0,
         ),
+        (
+            "gaits/walk.toml",
+            "gaits/tune/knee_1p4_start.toml",
+            1.4,
+            9.0,
+        ),
     ];
     for (after, before, lo, hi) in steps {
         let held = |v: f64| v <= lo + 1e-9 || v >= hi - 1e-9;
@@ -459,6 +477,19 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     assert_eq!((start.speeds_m_per_s, start.ramp_s), ([0.9, 1.05], 2.0));
     at_1_4.start = None;
     assert_eq!(walked(&default, 1.4), walked(&at_1_4, 1.4));
+    // From 1.6 m/s on it is the default of fc2214d with three values set by hand: the swing
+    // hip's ramp, and the knee's gains at the thirty-sixth search's best's.
+    let mut before = load("gaits/tune/knee_1p4_start.toml");
+    before.start = None;
+    for v in speeds().filter(|&v| v >= 1.6 - 1e-9) {
+        let mut expected = walked(&before, v);
+        expected.states.swing_hip_ramp_s = 0.1;
+        expected.gains.knee = Pd {
+            kp: 205.6699595331379,
+            kd: 27.22601481847927,
+        };
+        assert_eq!(walked(&default, v), expected, "at {v} m/s");
+    }
 }
 
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
@@ -715,6 +746,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
             today,
             None,
         ),
+        (
+            "ramp_1p6",
+            "gaits/tune/ramp_1p6_start.toml",
+            120.0,
+            today,
+            None,
+        ),
     ];
     let first_on_sole = stages
         .iter()
@@ -808,9 +846,9 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
         ),
         (
             "unknown-path",
-            Box::new(|s| s.replace("gains.knee.kd", "gains.knee.kx")),
+            Box::new(|s| s.replace("gains.ankle.kd", "gains.ankle.kx")),
             "parameters[1].path",
-            "gains.knee.kx",
+            "gains.ankle.kx",
         ),
         (
             "reversed",
@@ -1203,7 +1241,7 @@ fn a_tiny_search_is_the_same_with_one_and_two_threads() {
     assert_eq!(first, expected);
     let gait = Gait::load(&file).unwrap();
     assert_eq!(gait.states.early_s, one.best.values[0]);
-    assert_eq!(gait.gains.knee.kd, one.best.values[1]);
+    assert_eq!(gait.gains.ankle.kd, one.best.values[1]);
     // best.json: its score is the sum of its terms.
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("one").join("best.json")).unwrap())

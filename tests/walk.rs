@@ -32,6 +32,9 @@ fn zero_gains_are_reported_as_a_fall_with_time_and_cause() {
     options.gait.gains.swing_hip = zero;
     options.gait.gains.knee = zero;
     options.gait.gains.ankle = zero;
+    // The default gives some gains over speed: its tables would be read in their place.
+    let tables = options.gait.states.by_speed.as_mut().expect("speed tables");
+    tables.fields.retain(|f| !f.path.starts_with("gains."));
     let dir = out_dir("fall");
     let outcome = walk(&options, Some(&dir)).expect("a fall is a result");
     match &outcome.summary.status {
@@ -389,14 +392,22 @@ fn a_field_table_walks_as_its_value_written_in() {
     let keys = |v: &[heelstrike::sim::StrikeRecord]| v.iter().map(key).collect::<Vec<_>>();
     assert_eq!(keys(&written), keys(&tabled));
     assert_ne!(keys(&written), keys(&as_first));
-    // On another body the gains scale after the table is read: a tabled knee gain walks as
-    // the gain written in, both scaled to the body.
+    // On another body the gains scale after the table is read: a tabled ankle gain (one the
+    // default does not table) walks as the gain written in, both scaled to the body.
     let winter = "models/winter_1p81m_82kg.toml";
-    let written = walk_on(winter, &|g| g.gains.knee.kp = 260.0);
+    let gain = "gains.ankle.kp";
+    let written = walk_on(winter, &|g| {
+        let fields = &g.states.by_speed.as_ref().unwrap().fields;
+        assert!(
+            fields.iter().all(|f| f.path != gain),
+            "the default tables {gain}"
+        );
+        g.gains.ankle.kp = 320.0;
+    });
     let tabled = walk_on(winter, &|g| {
         g.states.by_speed.as_mut().unwrap().fields.push(FieldTable {
-            path: "gains.knee.kp".into(),
-            table: vec![[1.2, 260.0]],
+            path: gain.into(),
+            table: vec![[1.2, 320.0]],
         });
     });
     assert!(written.len() >= 4, "{} strikes", written.len());
