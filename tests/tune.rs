@@ -391,6 +391,19 @@ fn the_gains_start_walks_as_the_default_it_was_made_from() {
     }
 }
 
+/// The fortieth stage's start is the default of e48ec1b as it is (today's default), and its
+/// recipe frees the 1.6 m/s points of the speed tables and of the sixteen fields only.
+#[test]
+fn the_fortieth_recipe_loads_against_its_start() {
+    let start = load("gaits/tune/torque_1p6b_start.toml");
+    assert_eq!(start, load("gaits/walk.toml"));
+    let r = Recipe::load(Path::new("gaits/tune/torque_1p6b.toml"), &start).unwrap();
+    assert_eq!(r.parameters.len(), 18);
+    for p in &r.parameters {
+        assert!(p.path.ends_with("[4][1]"), "{}", p.path);
+    }
+}
+
 /// Each default made by a search of table points walks as the one before it wherever its
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
@@ -749,6 +762,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         (
             "ramp_1p6",
             "gaits/tune/ramp_1p6_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "torque_1p6b",
+            "gaits/tune/torque_1p6b_start.toml",
             120.0,
             today,
             None,
