@@ -391,16 +391,19 @@ fn the_gains_start_walks_as_the_default_it_was_made_from() {
     }
 }
 
-/// The fortieth stage's start is the default of e48ec1b as it is (today's default), and its
-/// recipe frees the 1.6 m/s points of the speed tables and of the sixteen fields only.
+/// The fortieth and forty-first stages' start is the default of e48ec1b as it is (today's
+/// default), and their recipes free the 1.6 m/s points of the speed tables and of the sixteen
+/// fields only.
 #[test]
-fn the_fortieth_recipe_loads_against_its_start() {
+fn the_fortieth_recipes_load_against_their_start() {
     let start = load("gaits/tune/torque_1p6b_start.toml");
     assert_eq!(start, load("gaits/walk.toml"));
-    let r = Recipe::load(Path::new("gaits/tune/torque_1p6b.toml"), &start).unwrap();
-    assert_eq!(r.parameters.len(), 18);
-    for p in &r.parameters {
-        assert!(p.path.ends_with("[4][1]"), "{}", p.path);
+    for recipe in ["gaits/tune/torque_1p6b.toml", "gaits/tune/torque_1p6c.toml"] {
+        let r = Recipe::load(Path::new(recipe), &start).unwrap();
+        assert_eq!(r.parameters.len(), 18, "{recipe}");
+        for p in &r.parameters {
+            assert!(p.path.ends_with("[4][1]"), "{recipe}: {}", p.path);
+        }
     }
 }
 
@@ -768,6 +771,13 @@ fn recipes_carry_the_contacts_and_steps_they_were_searched_on() {
         ),
         (
             "torque_1p6b",
+            "gaits/tune/torque_1p6b_start.toml",
+            120.0,
+            today,
+            None,
+        ),
+        (
+            "torque_1p6c",
             "gaits/tune/torque_1p6b_start.toml",
             120.0,
             today,
