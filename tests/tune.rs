@@ -391,13 +391,35 @@ fn the_gains_start_walks_as_the_default_it_was_made_from() {
     }
 }
 
-/// The fortieth and forty-first stages' start is the default of e48ec1b as it is (today's
-/// default), and their recipes free the 1.6 m/s points of the speed tables and of the sixteen
-/// fields only.
+/// The gait a walk at `v` (up to 1.4 m/s, or from 1.6 m/s on) runs with the default of
+/// e48ec1b: the default of fc2214d's, with the swing hip's ramp and the knee's gains set by hand
+/// from 1.6 m/s on (between 1.4 and 1.6 m/s the tables interpolate the two).
+fn default_of_e48ec1b(v: f64) -> Gait {
+    let mut before = load("gaits/tune/knee_1p4_start.toml");
+    before.start = None;
+    let mut g = walked(&before, v);
+    if v >= 1.6 - 1e-9 {
+        g.states.swing_hip_ramp_s = 0.1;
+        g.gains.knee = Pd {
+            kp: 205.6699595331379,
+            kd: 27.22601481847927,
+        };
+    }
+    g
+}
+
+/// The fortieth and forty-first stages' start is the default of e48ec1b (it walks as that
+/// gait up to 1.4 m/s and from 1.6 m/s on, its `[start]` that of fc2214d), and their recipes
+/// free the 1.6 m/s points of the speed tables and of the sixteen fields only.
 #[test]
 fn the_fortieth_recipes_load_against_their_start() {
-    let start = load("gaits/tune/torque_1p6b_start.toml");
-    assert_eq!(start, load("gaits/walk.toml"));
+    let mut start = load("gaits/tune/torque_1p6b_start.toml");
+    let band = start.start.take();
+    assert_eq!(band, load("gaits/tune/knee_1p4_start.toml").start);
+    for v in speeds().filter(|&v| v <= 1.4 + 1e-9 || v >= 1.6 - 1e-9) {
+        assert_eq!(walked(&start, v), default_of_e48ec1b(v), "at {v} m/s");
+    }
+    start.start = band;
     for recipe in ["gaits/tune/torque_1p6b.toml", "gaits/tune/torque_1p6c.toml"] {
         let r = Recipe::load(Path::new(recipe), &start).unwrap();
         assert_eq!(r.parameters.len(), 18, "{recipe}");
@@ -495,16 +517,8 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     assert_eq!(walked(&default, 1.4), walked(&at_1_4, 1.4));
     // From 1.6 m/s on it is the default of fc2214d with three values set by hand: the swing
     // hip's ramp, and the knee's gains at the thirty-sixth search's best's.
-    let mut before = load("gaits/tune/knee_1p4_start.toml");
-    before.start = None;
     for v in speeds().filter(|&v| v >= 1.6 - 1e-9) {
-        let mut expected = walked(&before, v);
-        expected.states.swing_hip_ramp_s = 0.1;
-        expected.gains.knee = Pd {
-            kp: 205.6699595331379,
-            kd: 27.22601481847927,
-        };
-        assert_eq!(walked(&default, v), expected, "at {v} m/s");
+        assert_eq!(walked(&default, v), default_of_e48ec1b(v), "at {v} m/s");
     }
 }
 

@@ -412,4 +412,5 @@ fn a_field_table_walks_as_its_value_written_in() {
     });
     assert!(written.len() >= 4, "{} strikes", written.len());
     assert_eq!(keys(&written), keys(&tabled));
+    assert_ne!(keys(&written), keys(&walk_on(winter, &|_| {})));
 }
