@@ -5,7 +5,6 @@
 
 use heelstrike::error::Error;
 use heelstrike::gait::Gait;
-use heelstrike::gait::params::Pd;
 use heelstrike::gait::path::GaitValue;
 use heelstrike::jobs::tune::{TuneOptions, tune};
 use heelstrike::sim::setup::StepSettings;
@@ -369,8 +368,13 @@ fn the_gains_start_walks_as_the_default_it_was_made_from() {
     let fields = |g: &Gait| g.states.by_speed.as_ref().unwrap().fields.len();
     assert_eq!(fields(&start), fields(&from) + 8);
     assert_eq!(start.start, from.start);
+    // The thirty-sixth's best moved its points at 1.6 m/s only.
+    let best = load("gaits/tune/gains_1p6_best.toml");
     for v in speeds() {
         assert_eq!(walked(&start, v), walked(&from, v), "at {v} m/s");
+        if v <= 1.4 + 1e-9 {
+            assert_eq!(walked(&best, v), walked(&start, v), "at {v} m/s");
+        }
     }
     for (recipe, point, count) in [
         ("gains_1p6", "[4][1]", 10),
@@ -392,18 +396,18 @@ fn the_gains_start_walks_as_the_default_it_was_made_from() {
 }
 
 /// The gait a walk at `v` (up to 1.4 m/s, or from 1.6 m/s on) runs with the default of
-/// e48ec1b: the default of fc2214d's, with the swing hip's ramp and the knee's gains set by hand
-/// from 1.6 m/s on (between 1.4 and 1.6 m/s the tables interpolate the two).
+/// e48ec1b: the default of fc2214d's, with the swing hip's ramp set by hand to 0.1 s and the
+/// knee's gains the thirty-sixth search's best's from 1.6 m/s on (between 1.4 and 1.6 m/s the
+/// tables interpolate the two).
 fn default_of_e48ec1b(v: f64) -> Gait {
     let mut before = load("gaits/tune/knee_1p4_start.toml");
     before.start = None;
     let mut g = walked(&before, v);
     if v >= 1.6 - 1e-9 {
         g.states.swing_hip_ramp_s = 0.1;
-        g.gains.knee = Pd {
-            kp: 205.6699595331379,
-            kd: 27.22601481847927,
-        };
+        g.gains.knee = walked(&load("gaits/tune/gains_1p6_best.toml"), v)
+            .gains
+            .knee;
     }
     g
 }
