@@ -433,6 +433,39 @@ fn the_fortieth_recipes_load_against_their_start() {
     }
 }
 
+/// The forty-second search's start is the default of ad09337 with fifteen more fields given over
+/// speed at their values: it walks as that default (up to 1.4 m/s and from 1.6 m/s on, where
+/// [`default_of_e48ec1b`] says it), with its `[start]`. Its recipe is a coordinate search of the
+/// 1.2 m/s points of every table, with the walks that pass 1.2 m/s at their start scored on
+/// falling only.
+#[test]
+fn the_coordinate_recipe_loads_against_its_start() {
+    use heelstrike::tune::recipe::Method;
+    let mut start = load("gaits/tune/coordinate_start.toml");
+    assert_eq!(start.states.by_speed.as_ref().unwrap().fields.len(), 31);
+    let band = start.start.take();
+    assert_eq!(band, load("gaits/tune/knee_1p4_start.toml").start);
+    for v in speeds().filter(|&v| v <= 1.4 + 1e-9 || v >= 1.6 - 1e-9) {
+        assert_eq!(walked(&start, v), default_of_e48ec1b(v), "at {v} m/s");
+    }
+    start.start = band;
+    let r = Recipe::load(Path::new("gaits/tune/coordinate_1p2.toml"), &start).unwrap();
+    assert_eq!(r.search.method, Method::Coordinate);
+    assert_eq!(r.parameters.len(), 33);
+    for p in &r.parameters {
+        assert!(p.path.ends_with("[2][1]"), "{}", p.path);
+    }
+    for s in &r.scenarios {
+        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
+        assert_eq!(
+            fall_only,
+            s.speed_m_per_s != 1.2 || s.body.is_some(),
+            "{}",
+            s.label()
+        );
+    }
+}
+
 /// Each default made by a search of table points walks as the one before it wherever its
 /// search held the points: the twenty-second's best (1.6 m/s points) as the eighteenth's up to
 /// 1.4 m/s, the twenty-sixth's (1.4 m/s) as the twenty-second's up to 1.2 m/s and from 1.6 m/s,
@@ -879,7 +912,7 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             )
         })
     };
-    let cases: [(&str, Edit, &str, &str); 16] = [
+    let cases: [(&str, Edit, &str, &str); 21] = [
         (
             "body-height-in-cm",
             body("{ height_m = 175.0, mass_kg = 70.0 }"),
@@ -999,6 +1032,46 @@ fn bad_recipes_name_the_file_the_field_and_the_value() {
             }),
             "default_coarse",
             "2,4",
+        ),
+        (
+            "coordinate-with-population",
+            Box::new(|s| s.replace("population = 4", "method = \"coordinate\"\npopulation = 4")),
+            "search.population",
+            "4",
+        ),
+        (
+            "cma-es-without-population",
+            Box::new(|s| s.replace("population = 4\n", "")),
+            "search.population",
+            "(none)",
+        ),
+        (
+            "scenario-target-not-in-the-recipe",
+            Box::new(|s| {
+                s.replace(
+                    "duration_s = 2.0\n",
+                    "duration_s = 2.0\ntargets = [\"grf\"]\n",
+                )
+            }),
+            "scenarios[0].targets",
+            "grf",
+        ),
+        (
+            "scenario-targets-empty",
+            Box::new(|s| s.replace("duration_s = 2.0\n", "duration_s = 2.0\ntargets = []\n")),
+            "scenarios[0].targets",
+            "[]",
+        ),
+        (
+            "scenario-target-twice",
+            Box::new(|s| {
+                s.replace(
+                    "duration_s = 2.0\n",
+                    "duration_s = 2.0\ntargets = [\"fall\", \"fall\"]\n",
+                )
+            }),
+            "scenarios[0].targets",
+            "fall",
         ),
         (
             "no-scenarios",
@@ -1303,4 +1376,64 @@ fn a_tiny_search_is_the_same_with_one_and_two_threads() {
     let score = json["score"].as_f64().unwrap();
     let penalty = json["candidate"]["bounds_penalty"].as_f64().unwrap();
     assert!((total + penalty - score).abs() < 1e-9 * score.max(1.0));
+}
+
+/// A coordinate search: the same with 1 and 2 threads; every sweep keeps or lowers the score;
+/// the best differs from the start by whole steps (5 % of a range) of each parameter, inside its
+/// bounds; walking the best's values again scores the same; a scenario given `targets` is scored
+/// on those alone; an unknown method is refused, naming the file.
+#[test]
+fn a_tiny_coordinate_search_moves_by_whole_steps() {
+    let dir = temp("coordinate");
+    let recipe = dir.join("coordinate.toml");
+    let text = recipe_text(&|s| {
+        s.replace("population = 4\n", "method = \"coordinate\"\n")
+            .replace("sigma = 0.2", "sigma = 0.05")
+            .replace(
+                "[targets]",
+                "[[scenarios]]\nsurface = \"belt_kinematic\"\nspeed_m_per_s = 1.2\n\
+                 duration_s = 2.0\ntargets = [\"fall\"]\n\n[targets]",
+            )
+    });
+    std::fs::write(&recipe, &text).unwrap();
+    let one = tune(&options(&dir.join("one"), 1, 7, &recipe)).unwrap();
+    let two = tune(&options(&dir.join("two"), 2, 7, &recipe)).unwrap();
+    assert_eq!(one.best.values, two.best.values);
+    assert_eq!(one.best.score, two.best.score);
+    let sweeps = &one.generations;
+    assert!(sweeps.len() >= 2 && sweeps.len() <= 3, "{}", sweeps.len());
+    for w in sweeps.windows(2) {
+        assert!(w[1].best_so_far <= w[0].best_so_far);
+    }
+    assert_eq!(one.best.score, sweeps.last().unwrap().best_so_far);
+    let r = Recipe::load(&recipe, &start()).unwrap();
+    let start_values = [start().states.early_s, start().gains.ankle.kd];
+    for ((p, &x), x0) in r.parameters.iter().zip(&one.best.values).zip(start_values) {
+        assert!((p.min..=p.max).contains(&x), "{}: {x}", p.path);
+        let steps = (x - x0) / (0.05 * (p.max - p.min));
+        let at_bound = x == p.min || x == p.max;
+        assert!(
+            at_bound || (steps - steps.round()).abs() < 1e-9,
+            "{}: {steps}",
+            p.path
+        );
+    }
+    let evaluator = heelstrike::tune::Evaluator::new(
+        r,
+        Path::new("gaits/walk.toml"),
+        Path::new("models/so2008.toml"),
+    )
+    .unwrap();
+    let again = evaluator.evaluate(&one.best.values, 0.0);
+    assert_eq!(again.score, one.best.score);
+    let names = |k: usize| again.scenarios[k].terms.keys().copied().collect::<Vec<_>>();
+    assert_eq!(names(0), ["cadence", "fall", "speed"]);
+    assert_eq!(names(1), ["fall"]);
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, text.replace("\"coordinate\"", "\"annealing\"")).unwrap();
+    let e = Recipe::load(&bad, &start()).unwrap_err().to_string();
+    assert!(
+        e.contains(&bad.display().to_string()) && e.contains("annealing"),
+        "{e}"
+    );
 }

@@ -1,4 +1,4 @@
-//! `heelstrike tune RECIPE.toml`: a seeded CMA-ES search of gait parameters
+//! `heelstrike tune RECIPE.toml`: a seeded CMA-ES (or coordinate) search of gait parameters
 //! ([`crate::tune`]), written into `--out`:
 //!
 //! ```text

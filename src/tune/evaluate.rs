@@ -148,6 +148,7 @@ impl Evaluator {
                     .recipe
                     .targets
                     .iter()
+                    .filter(|t| s.targets.as_ref().is_none_or(|k| k.contains(&t.kind)))
                     .map(|t| (t.kind.name(), t.weight * term(t, &observed)))
                     .collect();
                 ScenarioScore {

@@ -46,13 +46,31 @@ struct RecipeFile {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Search {
-    /// Candidates per generation, 2 to 1000.
-    pub population: usize,
-    /// Generations, 1 to 100 000 (`--generations` overrides).
+    /// How candidates are proposed (without it, CMA-ES).
+    #[serde(default)]
+    pub method: Method,
+    /// CMA-ES candidates per generation, 2 to 1000; not given with `coordinate`.
+    pub population: Option<usize>,
+    /// Generations (CMA-ES) or sweeps (`coordinate`), 1 to 100 000 (`--generations`
+    /// overrides).
     pub generations: usize,
-    /// Initial step of the search as a fraction of every parameter's range, in (0, 1].
+    /// CMA-ES's initial step, or `coordinate`'s fixed step, as a fraction of every parameter's
+    /// range, in (0, 1].
     #[serde(default = "default_sigma")]
     pub sigma: f64,
+}
+
+/// The search method (`search.method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// CMA-ES (the `cmaes` crate): a population of candidates per generation, seeded.
+    #[default]
+    CmaEs,
+    /// A greedy coordinate (compass) search: each sweep steps one parameter at a time by
+    /// ± `sigma` of its range, walks both candidates and keeps the better if it beats the
+    /// current gait. Deterministic (the seed has no effect).
+    Coordinate,
 }
 
 fn default_sigma() -> f64 {
@@ -80,6 +98,8 @@ struct ScenarioFile {
     step: String,
     restitution: Option<f64>,
     body: Option<WinterBody>,
+    /// The recipe's targets this scenario is scored on (without it, all of them).
+    targets: Option<Vec<String>>,
 }
 
 /// A body made from Winter's table for a scenario (`body = { height_m, mass_kg }`), as
@@ -110,6 +130,8 @@ pub struct TuneScenario {
     pub restitution: Option<f64>,
     /// `None`: the search's model (`--model`).
     pub body: Option<WinterBody>,
+    /// The targets the scenario is scored on; `None`: every target of the recipe.
+    pub targets: Option<Vec<TargetKind>>,
 }
 
 /// A checked recipe.
@@ -190,6 +212,13 @@ impl Recipe {
                 "give at least one target",
             ));
         }
+        for (i, (s, raw_s)) in scenarios.iter_mut().zip(&raw.scenarios).enumerate() {
+            s.targets = raw_s
+                .targets
+                .as_ref()
+                .map(|names| scenario_targets(file, i, names, &targets))
+                .transpose()?;
+        }
         Ok(Recipe {
             file: file.to_path_buf(),
             description: raw.description,
@@ -202,13 +231,26 @@ impl Recipe {
 }
 
 fn check_search(file: &Path, s: &Search) -> Result<()> {
-    if !(2..=1000).contains(&s.population) {
-        return Err(Error::invalid(
-            file,
-            "search.population",
-            s.population,
-            "must be in [2, 1000]",
-        ));
+    match (s.method, s.population) {
+        (Method::CmaEs, Some(p)) if (2..=1000).contains(&p) => {}
+        (Method::CmaEs, p) => {
+            let p = p.map_or("(none)".to_string(), |p| p.to_string());
+            return Err(Error::invalid(
+                file,
+                "search.population",
+                p,
+                "CMA-ES needs one in [2, 1000]",
+            ));
+        }
+        (Method::Coordinate, None) => {}
+        (Method::Coordinate, Some(p)) => {
+            return Err(Error::invalid(
+                file,
+                "search.population",
+                p,
+                "only for CMA-ES: a coordinate search walks two candidates per parameter",
+            ));
+        }
     }
     if !(1..=100_000).contains(&s.generations) {
         let why = "must be in [1, 100000]";
@@ -365,7 +407,36 @@ fn scenario(file: &Path, i: usize, s: &ScenarioFile) -> Result<TuneScenario> {
         step_name: s.step.clone(),
         step,
         restitution: s.restitution,
+        targets: None,
     })
+}
+
+/// A scenario's `targets`: at least one, each a target of the recipe, none twice.
+fn scenario_targets(
+    file: &Path,
+    i: usize,
+    names: &[String],
+    targets: &[Target],
+) -> Result<Vec<TargetKind>> {
+    let field = format!("scenarios[{i}].targets");
+    if names.is_empty() {
+        let why = "name at least one of the recipe's targets, or leave it out for all";
+        return Err(Error::invalid(file, field, "[]", why));
+    }
+    let mut kinds = Vec::new();
+    for name in names {
+        let kind = TargetKind::from_name(name).filter(|k| targets.iter().any(|t| t.kind == *k));
+        let Some(kind) = kind else {
+            let known: Vec<&str> = targets.iter().map(|t| t.kind.name()).collect();
+            let why = format!("not a target of the recipe (it has: {})", known.join(", "));
+            return Err(Error::invalid(file, field, name, why));
+        };
+        if kinds.contains(&kind) {
+            return Err(Error::invalid(file, field, name, "named twice"));
+        }
+        kinds.push(kind);
+    }
+    Ok(kinds)
 }
 
 /// A scenario's Winter body can be made: its height and mass within `winter-model`'s ranges.

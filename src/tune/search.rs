@@ -1,9 +1,16 @@
-//! The search: CMA-ES (the `cmaes` crate) over the recipe's parameters scaled to [0, 1] by their
-//! bounds, seeded, its candidates walked in parallel on a pool of `jobs` threads. Every candidate
-//! of a generation is drawn from the seeded generator before any is walked, and each walk is
-//! deterministic, so the result does not depend on the thread count.
+//! The search, by the recipe's `search.method`:
+//!
+//! - CMA-ES (the `cmaes` crate) over the recipe's parameters scaled to [0, 1] by their bounds,
+//!   seeded, its candidates walked in parallel on a pool of `jobs` threads. Every candidate of a
+//!   generation is drawn from the seeded generator before any is walked, and each walk is
+//!   deterministic, so the result does not depend on the thread count.
+//! - A coordinate (compass) search: one parameter at a time, both candidates ± a fixed step
+//!   walked (in parallel), the better kept if it beats the current gait. It is what a person does
+//!   probing one value at a time, made reproducible; no crate among the well-kept optimisers
+//!   (argmin's solvers, `cmaes`) offers it, and it is a loop over [`Evaluator::evaluate`].
 
 use super::evaluate::{BOUNDS_PENALTY, Candidate, Evaluator};
+use super::recipe::Method;
 use crate::error::{Error, Result};
 use cmaes::{CMAESOptions, DVector};
 use std::sync::Mutex;
@@ -83,8 +90,32 @@ fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool> {
         })
 }
 
-/// Runs the search; `each` sees every generation as it ends (to write it at once).
+/// Runs the search; `each` sees every generation (a sweep of a coordinate search) as it ends
+/// (to write it at once).
 pub fn search(
+    e: &Evaluator,
+    run: &SearchRun,
+    each: impl FnMut(&Generation) -> Result<()>,
+) -> Result<Searched> {
+    match e.recipe.search.method {
+        Method::CmaEs => cma_es(e, run, each),
+        Method::Coordinate => coordinate(e, run, each),
+    }
+}
+
+/// Generation 0: the start gait alone, so that the best is never worse than the start.
+fn start_generation(e: &Evaluator) -> Generation {
+    let start = e.evaluate(&e.start_values(), 0.0);
+    Generation {
+        index: 0,
+        evaluations: 1,
+        median_score: start.score,
+        best_so_far: start.score,
+        best: start,
+    }
+}
+
+fn cma_es(
     e: &Evaluator,
     run: &SearchRun,
     mut each: impl FnMut(&Generation) -> Result<()>,
@@ -105,7 +136,7 @@ pub fn search(
         score
     };
     let mut cma = CMAESOptions::new(mean, r.search.sigma)
-        .population_size(r.search.population)
+        .population_size(r.search.population.expect("checked for CMA-ES"))
         .max_generations(run.generations)
         .seed(run.seed)
         .tol_fun(0.0)
@@ -115,18 +146,10 @@ pub fn search(
             Error::invalid(&r.file, "search", format!("{err:?}"), "CMA-ES refused it")
         })?;
     let pool = thread_pool(run.jobs)?;
-    // Generation 0 is the start gait alone: the best is never worse than the start.
-    let start = e.evaluate(&e.start_values(), 0.0);
-    let g0 = Generation {
-        index: 0,
-        evaluations: 1,
-        median_score: start.score,
-        best_so_far: start.score,
-        best: start.clone(),
-    };
+    let g0 = start_generation(e);
     each(&g0)?;
+    let mut best: Option<(Candidate, usize)> = Some((g0.best.clone(), 0));
     let mut generations: Vec<Generation> = vec![g0];
-    let mut best: Option<(Candidate, usize)> = Some((start, 0));
     let mut evaluations = 1;
     for index in 1..=run.generations {
         let end = pool.install(|| cma.next_parallel());
@@ -157,6 +180,84 @@ pub fn search(
     Ok(Searched {
         generations,
         best,
+        best_generation,
+    })
+}
+
+/// The coordinate search: `run.generations` sweeps at most, each over the parameters in the
+/// recipe's order. For each, the two candidates with it moved by ± `sigma` of its range (within
+/// its bounds) are walked, and the better (the + one on a tie) becomes the current gait if it
+/// scores below it. A sweep that keeps none ends the search. A sweep's record is its best
+/// candidate (the current gait if it moved).
+fn coordinate(
+    e: &Evaluator,
+    run: &SearchRun,
+    mut each: impl FnMut(&Generation) -> Result<()>,
+) -> Result<Searched> {
+    let r = &e.recipe;
+    let pool = thread_pool(run.jobs)?;
+    let g0 = start_generation(e);
+    each(&g0)?;
+    let mut current = g0.best.clone();
+    let mut best_generation = 0;
+    let mut evaluations = 1;
+    let mut generations = vec![g0];
+    for index in 1..=run.generations {
+        let mut walked: Vec<Candidate> = Vec::new();
+        let mut moved = false;
+        for (k, p) in r.parameters.iter().enumerate() {
+            let step = r.search.sigma * (p.max - p.min);
+            let x = current.values[k];
+            let moved_to = |to: f64| {
+                let mut values = current.values.clone();
+                values[k] = to.clamp(p.min, p.max);
+                values
+            };
+            let (up, down) = (moved_to(x + step), moved_to(x - step));
+            let (up, down) = pool.install(|| {
+                rayon::join(
+                    || (up != current.values).then(|| e.evaluate(&up, 0.0)),
+                    || (down != current.values).then(|| e.evaluate(&down, 0.0)),
+                )
+            });
+            let tried: Vec<Candidate> = [up, down].into_iter().flatten().collect();
+            evaluations += tried.len();
+            let better = tried
+                .iter()
+                .min_by(|a, b| a.score.total_cmp(&b.score))
+                .filter(|c| c.score < current.score)
+                .cloned();
+            walked.extend(tried);
+            if let Some(c) = better {
+                current = c;
+                moved = true;
+            }
+        }
+        sort(&mut walked);
+        let median_score = walked.get(walked.len() / 2).map_or(f64::NAN, |c| c.score);
+        if moved {
+            best_generation = index;
+        }
+        let g = Generation {
+            index,
+            evaluations,
+            median_score,
+            best_so_far: current.score,
+            best: if moved || walked.is_empty() {
+                current.clone()
+            } else {
+                walked.swap_remove(0)
+            },
+        };
+        each(&g)?;
+        generations.push(g);
+        if !moved {
+            break;
+        }
+    }
+    Ok(Searched {
+        generations,
+        best: current,
         best_generation,
     })
 }
