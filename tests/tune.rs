@@ -1408,6 +1408,7 @@ fn a_tiny_coordinate_search_moves_by_whole_steps() {
     assert_eq!(one.best.score, sweeps.last().unwrap().best_so_far);
     let r = Recipe::load(&recipe, &start()).unwrap();
     let start_values = [start().states.early_s, start().gains.ankle.kd];
+    assert_ne!(one.best.values, start_values, "the search moved");
     for ((p, &x), x0) in r.parameters.iter().zip(&one.best.values).zip(start_values) {
         assert!((p.min..=p.max).contains(&x), "{}: {x}", p.path);
         let steps = (x - x0) / (0.05 * (p.max - p.min));
@@ -1436,4 +1437,29 @@ fn a_tiny_coordinate_search_moves_by_whole_steps() {
         e.contains(&bad.display().to_string()) && e.contains("annealing"),
         "{e}"
     );
+}
+
+/// A coordinate search keeps no state beyond its current gait, so one continued from its best
+/// gait (`--gait best_gait.toml`) is the longer search: one sweep, then one more from its best,
+/// ends where two sweeps do.
+#[test]
+fn a_coordinate_search_continued_from_its_best_is_the_longer_search() {
+    let dir = temp("continued");
+    let recipe = dir.join("coordinate.toml");
+    let text = recipe_text(&|s| {
+        s.replace("population = 4\n", "method = \"coordinate\"\n")
+            .replace("sigma = 0.2", "sigma = 0.05")
+    });
+    std::fs::write(&recipe, text).unwrap();
+    let at = |sweeps: usize, gait: PathBuf, out: &str| TuneOptions {
+        gait,
+        generations: Some(sweeps),
+        ..options(&dir.join(out), 2, 1, &recipe)
+    };
+    let two = tune(&at(2, "gaits/walk.toml".into(), "two")).unwrap();
+    let one = tune(&at(1, "gaits/walk.toml".into(), "one")).unwrap();
+    let then = tune(&at(1, dir.join("one").join("best_gait.toml"), "then")).unwrap();
+    assert_eq!(then.generations[0].best.score, one.best.score);
+    assert_eq!(then.best.values, two.best.values);
+    assert_eq!(then.best.score, two.best.score);
 }
