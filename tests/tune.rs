@@ -433,13 +433,13 @@ fn the_fortieth_recipes_load_against_their_start() {
     }
 }
 
-/// The forty-second search's start is the default of ad09337 with fifteen more fields given over
-/// speed at their values: it walks as that default (up to 1.4 m/s and from 1.6 m/s on, where
-/// [`default_of_e48ec1b`] says it), with its `[start]`. Its recipe is a coordinate search of the
-/// 1.2 m/s points of every table, with the walks that pass 1.2 m/s at their start scored on
-/// falling only.
+/// The forty-second and forty-third searches' start is the default of ad09337 with fifteen more
+/// fields given over speed at their values: it walks as that default (up to 1.4 m/s and from
+/// 1.6 m/s on, where [`default_of_e48ec1b`] says it), with its `[start]`. Their recipes are
+/// coordinate searches of the 1.2 m/s, and the 1.6 m/s, points of every table, with the walks
+/// that pass 1.2 m/s at their start, and the bodies, scored on falling only.
 #[test]
-fn the_coordinate_recipe_loads_against_its_start() {
+fn the_coordinate_recipes_load_against_their_start() {
     use heelstrike::tune::recipe::Method;
     let mut start = load("gaits/tune/coordinate_start.toml");
     assert_eq!(start.states.by_speed.as_ref().unwrap().fields.len(), 31);
@@ -463,6 +463,19 @@ fn the_coordinate_recipe_loads_against_its_start() {
             "{}",
             s.label()
         );
+    }
+    let r = Recipe::load(Path::new("gaits/tune/coordinate_1p6.toml"), &start).unwrap();
+    assert_eq!(
+        (r.search.method, r.parameters.len()),
+        (Method::Coordinate, 33)
+    );
+    for p in &r.parameters {
+        assert!(p.path.ends_with("[4][1]"), "{}", p.path);
+    }
+    for s in &r.scenarios {
+        assert_eq!(s.speed_m_per_s, 1.6, "{}", s.label());
+        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
+        assert_eq!(fall_only, s.body.is_some(), "{}", s.label());
     }
 }
 
