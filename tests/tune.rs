@@ -53,8 +53,13 @@ fall = { weight = 100.0 }
     )
 }
 
+/// The gait the test recipe loads against and searches from: the default of fc2214d, whose
+/// `states.early_s` and `gains.ankle.kd` are plain values (today's default gives both over speed,
+/// so a recipe frees their table points instead).
+const TEST_GAIT: &str = "gaits/tune/knee_1p4_start.toml";
+
 fn start() -> Gait {
-    Gait::load(Path::new("gaits/walk.toml")).unwrap()
+    Gait::load(Path::new(TEST_GAIT)).unwrap()
 }
 
 /// Loads the edited recipe; returns the error's field, value and file.
@@ -488,8 +493,9 @@ fn the_coordinate_recipes_load_against_their_start() {
 /// from 1.2 m/s, the thirty-fourth's (1.6 m/s) as its start (the default of fa512fa) up to
 /// 1.4 m/s, the default of fc2214d (the thirty-fourth's best with the thirty-first's 1.4 m/s
 /// points copied in by hand) as the thirty-fourth's up to 1.2 m/s and as the thirty-first's at
-/// 1.4 m/s, and today's default as that of fc2214d up to 1.4 m/s and, but for three values set
-/// by hand, from 1.6 m/s.
+/// 1.4 m/s, the default of ad09337 as that of fc2214d up to 1.4 m/s and, but for three values
+/// set by hand, from 1.6 m/s, and today's default, the forty-third's best (1.6 m/s), as the
+/// default of ad09337 up to 1.4 m/s.
 /// `[start]`s are compared apart (the default of fa512fa's was written in by hand after the
 /// twenty-ninth search).
 #[test]
@@ -565,11 +571,17 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     assert_eq!((start.speeds_m_per_s, start.ramp_s), ([0.9, 1.05], 2.0));
     at_1_4.start = None;
     assert_eq!(walked(&default, 1.4), walked(&at_1_4, 1.4));
-    // From 1.6 m/s on it is the default of fc2214d with three values set by hand: the swing
-    // hip's ramp, and the knee's gains at the thirty-sixth search's best's.
-    for v in speeds().filter(|&v| v >= 1.6 - 1e-9) {
+    // It is the forty-third search's best, whose start walks as the default of ad09337 and
+    // which moved only 1.6 m/s points: up to 1.4 m/s it is that default.
+    let mut best = load("gaits/tune/coordinate_1p6_best.toml");
+    assert_eq!(best.start.take(), Some(start));
+    for v in speeds() {
+        assert_eq!(walked(&default, v), walked(&best, v), "at {v} m/s");
+    }
+    for v in speeds().filter(|&v| v <= 1.4 + 1e-9) {
         assert_eq!(walked(&default, v), default_of_e48ec1b(v), "at {v} m/s");
     }
+    assert_ne!(walked(&default, 1.6), default_of_e48ec1b(1.6));
 }
 
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
@@ -1147,7 +1159,7 @@ fn a_bad_recipe_exits_non_zero_with_the_message() {
     let file = dir.join("recipe.toml");
     std::fs::write(&file, recipe_text(&|s| s.replace("speed = {", "sped = {"))).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_heelstrike"))
-        .args(["tune", file.to_str().unwrap(), "--out"])
+        .args(["tune", file.to_str().unwrap(), "--gait", TEST_GAIT, "--out"])
         .arg(dir.join("out"))
         .output()
         .unwrap();
@@ -1319,7 +1331,7 @@ fn gait_paths_read_and_write_nested_fields() {
 fn options(out: &Path, jobs: usize, seed: u64, recipe: &Path) -> TuneOptions {
     TuneOptions {
         recipe: recipe.to_path_buf(),
-        gait: "gaits/walk.toml".into(),
+        gait: TEST_GAIT.into(),
         model: "models/so2008.toml".into(),
         seed,
         jobs: Some(jobs),
@@ -1368,7 +1380,7 @@ fn a_tiny_search_is_the_same_with_one_and_two_threads() {
     let text = std::fs::read_to_string(&file).unwrap();
     let first = text.lines().next().unwrap();
     let expected = format!(
-        "# Made by: heelstrike tune {} --gait gaits/walk.toml --model models/so2008.toml \
+        "# Made by: heelstrike tune {} --gait {TEST_GAIT} --model models/so2008.toml \
          --seed 7 --generations 2",
         recipe.display()
     );
@@ -1432,12 +1444,9 @@ fn a_tiny_coordinate_search_moves_by_whole_steps() {
             p.path
         );
     }
-    let evaluator = heelstrike::tune::Evaluator::new(
-        r,
-        Path::new("gaits/walk.toml"),
-        Path::new("models/so2008.toml"),
-    )
-    .unwrap();
+    let evaluator =
+        heelstrike::tune::Evaluator::new(r, Path::new(TEST_GAIT), Path::new("models/so2008.toml"))
+            .unwrap();
     let again = evaluator.evaluate(&one.best.values, 0.0);
     assert_eq!(again.score, one.best.score);
     let names = |k: usize| again.scenarios[k].terms.keys().copied().collect::<Vec<_>>();
@@ -1469,8 +1478,8 @@ fn a_coordinate_search_continued_from_its_best_is_the_longer_search() {
         generations: Some(sweeps),
         ..options(&dir.join(out), 2, 1, &recipe)
     };
-    let two = tune(&at(2, "gaits/walk.toml".into(), "two")).unwrap();
-    let one = tune(&at(1, "gaits/walk.toml".into(), "one")).unwrap();
+    let two = tune(&at(2, TEST_GAIT.into(), "two")).unwrap();
+    let one = tune(&at(1, TEST_GAIT.into(), "one")).unwrap();
     let then = tune(&at(1, dir.join("one").join("best_gait.toml"), "then")).unwrap();
     assert_eq!(then.generations[0].best.score, one.best.score);
     assert_eq!(then.best.values, two.best.values);

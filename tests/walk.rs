@@ -392,22 +392,22 @@ fn a_field_table_walks_as_its_value_written_in() {
     let keys = |v: &[heelstrike::sim::StrikeRecord]| v.iter().map(key).collect::<Vec<_>>();
     assert_eq!(keys(&written), keys(&tabled));
     assert_ne!(keys(&written), keys(&as_first));
-    // On another body the gains scale after the table is read: a tabled ankle gain (one the
+    // On another body the gains scale after the table is read: a tabled swing-hip gain (one the
     // default does not table) walks as the gain written in, both scaled to the body.
     let winter = "models/winter_1p81m_82kg.toml";
-    let gain = "gains.ankle.kp";
+    let gain = "gains.swing_hip.kp";
     let written = walk_on(winter, &|g| {
         let fields = &g.states.by_speed.as_ref().unwrap().fields;
         assert!(
             fields.iter().all(|f| f.path != gain),
             "the default tables {gain}"
         );
-        g.gains.ankle.kp = 320.0;
+        g.gains.swing_hip.kp = 230.0;
     });
     let tabled = walk_on(winter, &|g| {
         g.states.by_speed.as_mut().unwrap().fields.push(FieldTable {
             path: gain.into(),
-            table: vec![[1.2, 320.0]],
+            table: vec![[1.2, 230.0]],
         });
     });
     assert!(written.len() >= 4, "{} strikes", written.len());
