@@ -60,8 +60,9 @@ enum Command {
     /// The heel-strike posture within human bounds that minimises the impulses at chosen sites
     /// (docs/optimise.md): optimum.json, the analysis at the optimum and figures.
     Optimise(OptimiseOptions),
-    /// A seeded, reproducible search of gait parameters (CMA-ES, or a coordinate search); the objective (parameters with
-    /// bounds, scenarios, weighted targets) is the recipe file (docs/walking.md, "Tuning").
+    /// A seeded, reproducible search of gait parameters (CMA-ES, or a coordinate search); the
+    /// objective (parameters with bounds, scenarios, weighted targets) is the recipe file
+    /// (docs/walking.md, "Tuning").
     Tune(TuneOptions),
 }
 

@@ -25,7 +25,7 @@ pub struct TuneOptions {
     /// Body model.
     #[arg(long, default_value = "models/so2008.toml")]
     pub model: PathBuf,
-    /// Seed of the search's random generator.
+    /// Seed of the search's random generator (CMA-ES; a coordinate search draws nothing).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Candidates walked at a time, 1 to 1024 (no effect on the result) [default: the number of
