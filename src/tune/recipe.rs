@@ -213,11 +213,7 @@ impl Recipe {
             ));
         }
         for (i, (s, raw_s)) in scenarios.iter_mut().zip(&raw.scenarios).enumerate() {
-            s.targets = raw_s
-                .targets
-                .as_ref()
-                .map(|names| scenario_targets(file, i, names, &targets))
-                .transpose()?;
+            s.targets = scenario_targets(file, i, raw_s.targets.as_deref(), &targets)?;
         }
         Ok(Recipe {
             file: file.to_path_buf(),
@@ -411,13 +407,17 @@ fn scenario(file: &Path, i: usize, s: &ScenarioFile) -> Result<TuneScenario> {
     })
 }
 
-/// A scenario's `targets`: at least one, each a target of the recipe, none twice.
+/// A scenario's `targets` (`None`: every target of the recipe): at least one, each a target of
+/// the recipe, none twice.
 fn scenario_targets(
     file: &Path,
     i: usize,
-    names: &[String],
+    names: Option<&[String]>,
     targets: &[Target],
-) -> Result<Vec<TargetKind>> {
+) -> Result<Option<Vec<TargetKind>>> {
+    let Some(names) = names else {
+        return Ok(None);
+    };
     let field = format!("scenarios[{i}].targets");
     if names.is_empty() {
         let why = "name at least one of the recipe's targets, or leave it out for all";
@@ -436,7 +436,7 @@ fn scenario_targets(
         }
         kinds.push(kind);
     }
-    Ok(kinds)
+    Ok(Some(kinds))
 }
 
 /// A scenario's Winter body can be made: its height and mass within `winter-model`'s ranges.
