@@ -438,7 +438,8 @@ fn the_fortieth_recipes_load_against_their_start() {
     }
 }
 
-/// The forty-second and forty-third searches' start is the default of ad09337 with fifteen more
+/// The forty-second and forty-third searches' start (the forty-fourth's is the forty-third's best)
+/// is the default of ad09337 with fifteen more
 /// fields given over speed at their values: it walks as that default (up to 1.4 m/s and from
 /// 1.6 m/s on, where [`default_of_e48ec1b`] says it), with its `[start]`. Their recipes are
 /// coordinate searches of the 1.2 m/s, and the 1.6 m/s, points of every table, with the walks
@@ -482,6 +483,32 @@ fn the_coordinate_recipes_load_against_their_start() {
         let fall_only = s.targets == Some(vec![TargetKind::Fall]);
         assert_eq!(fall_only, s.body.is_some(), "{}", s.label());
     }
+    // The forty-fourth: the 1.4 m/s points, from the forty-third's best (today's default), the
+    // walks at 1.6 m/s and the bodies scored on falling only; its best moved 1.4 m/s points only.
+    let mut from = load("gaits/tune/coordinate_1p6_best.toml");
+    let r = Recipe::load(Path::new("gaits/tune/coordinate_1p4.toml"), &from).unwrap();
+    assert_eq!(
+        (r.search.method, r.parameters.len()),
+        (Method::Coordinate, 33)
+    );
+    for p in &r.parameters {
+        assert!(p.path.ends_with("[3][1]"), "{}", p.path);
+    }
+    for s in &r.scenarios {
+        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
+        assert_eq!(
+            fall_only,
+            s.speed_m_per_s != 1.4 || s.body.is_some(),
+            "{}",
+            s.label()
+        );
+    }
+    let mut best = load("gaits/tune/coordinate_1p4_best.toml");
+    assert_eq!(best.start.take(), from.start.take());
+    for v in speeds().filter(|&v| v <= 1.2 + 1e-9 || v >= 1.6 - 1e-9) {
+        assert_eq!(walked(&best, v), walked(&from, v), "at {v} m/s");
+    }
+    assert_ne!(walked(&best, 1.4), walked(&from, 1.4));
 }
 
 /// Each default made by a search of table points walks as the one before it wherever its
