@@ -1430,6 +1430,13 @@ fn a_tiny_search_is_the_same_with_one_and_two_threads() {
     assert!((total + penalty - score).abs() < 1e-9 * score.max(1.0));
 }
 
+/// The test recipe as a coordinate search, stepping by 5 % of each range.
+fn coordinate(recipe: String) -> String {
+    recipe
+        .replace("population = 4\n", "method = \"coordinate\"\n")
+        .replace("sigma = 0.2", "sigma = 0.05")
+}
+
 /// A coordinate search: the same with 1 and 2 threads; every sweep keeps or lowers the score;
 /// the best differs from the start by whole steps (5 % of a range) of each parameter, inside its
 /// bounds; walking the best's values again scores the same; a scenario given `targets` is scored
@@ -1438,15 +1445,13 @@ fn a_tiny_search_is_the_same_with_one_and_two_threads() {
 fn a_tiny_coordinate_search_moves_by_whole_steps() {
     let dir = temp("coordinate");
     let recipe = dir.join("coordinate.toml");
-    let text = recipe_text(&|s| {
-        s.replace("population = 4\n", "method = \"coordinate\"\n")
-            .replace("sigma = 0.2", "sigma = 0.05")
-            .replace(
-                "[targets]",
-                "[[scenarios]]\nsurface = \"belt_kinematic\"\nspeed_m_per_s = 1.2\n\
-                 duration_s = 2.0\ntargets = [\"fall\"]\n\n[targets]",
-            )
-    });
+    let text = coordinate(recipe_text(&|s| {
+        s.replace(
+            "[targets]",
+            "[[scenarios]]\nsurface = \"belt_kinematic\"\nspeed_m_per_s = 1.2\n\
+             duration_s = 2.0\ntargets = [\"fall\"]\n\n[targets]",
+        )
+    }));
     std::fs::write(&recipe, &text).unwrap();
     let one = tune(&options(&dir.join("one"), 1, 7, &recipe)).unwrap();
     let two = tune(&options(&dir.join("two"), 2, 7, &recipe)).unwrap();
@@ -1495,10 +1500,7 @@ fn a_tiny_coordinate_search_moves_by_whole_steps() {
 fn a_coordinate_search_continued_from_its_best_is_the_longer_search() {
     let dir = temp("continued");
     let recipe = dir.join("coordinate.toml");
-    let text = recipe_text(&|s| {
-        s.replace("population = 4\n", "method = \"coordinate\"\n")
-            .replace("sigma = 0.2", "sigma = 0.05")
-    });
+    let text = coordinate(recipe_text(&|s| s));
     std::fs::write(&recipe, text).unwrap();
     let at = |sweeps: usize, gait: PathBuf, out: &str| TuneOptions {
         gait,
