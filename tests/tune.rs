@@ -1514,3 +1514,59 @@ fn a_coordinate_search_continued_from_its_best_is_the_longer_search() {
     assert_eq!(then.best.values, two.best.values);
     assert_eq!(then.best.score, two.best.score);
 }
+
+/// A coordinate search reports each parameter as it tries it: every sweep reports each
+/// parameter once, in the recipe's order; the current score after a parameter is the lower of
+/// its two moves where one was kept and unchanged where none was; and a sweep's last report is
+/// the score the sweep ends on.
+#[test]
+fn a_coordinate_search_reports_every_parameter_it_tries() {
+    use heelstrike::tune::{Evaluator, Progress, SearchRun, search};
+    let dir = temp("progress");
+    let recipe = dir.join("coordinate.toml");
+    std::fs::write(&recipe, coordinate(recipe_text(&|s| s))).unwrap();
+    let r = Recipe::load(&recipe, &start()).unwrap();
+    let n = r.parameters.len();
+    let evaluator =
+        Evaluator::new(r, Path::new(TEST_GAIT), Path::new("models/so2008.toml")).unwrap();
+    let run = SearchRun {
+        seed: 1,
+        jobs: 2,
+        generations: 2,
+    };
+    let mut steps = Vec::new();
+    let mut sweeps = Vec::new();
+    let searched = search(&evaluator, &run, |p| {
+        match p {
+            Progress::Step(s) => steps.push(s.clone()),
+            Progress::Generation(g) => sweeps.push((g.index, g.best_so_far, steps.len())),
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(sweeps.len(), searched.generations.len());
+    let mut current = sweeps[0].1;
+    for (i, s) in steps.iter().enumerate() {
+        assert_eq!((s.sweep, s.parameter), (i / n + 1, i % n), "{s:?}");
+        let best_move = [s.up, s.down]
+            .into_iter()
+            .flatten()
+            .fold(f64::INFINITY, f64::min);
+        if s.kept {
+            assert!(
+                best_move < current && s.current == best_move,
+                "{s:?} after {current}"
+            );
+        } else {
+            assert!(
+                best_move >= current && s.current == current,
+                "{s:?} after {current}"
+            );
+        }
+        current = s.current;
+    }
+    for &(index, best_so_far, reported) in &sweeps[1..] {
+        assert_eq!(reported, index * n, "sweep {index} reported each parameter");
+        assert_eq!(steps[reported - 1].current, best_so_far);
+    }
+}

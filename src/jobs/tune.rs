@@ -11,7 +11,7 @@ use super::{available_jobs, check_out_folder};
 use crate::error::{Error, Result};
 use crate::gait::Gait;
 use crate::tune::output::{GenerationsCsv, write_best};
-use crate::tune::{Evaluator, Recipe, SearchRun, Searched, search};
+use crate::tune::{Evaluator, Progress, Recipe, SearchRun, Searched, Step, search};
 use std::path::{Path, PathBuf};
 
 /// Options of `heelstrike tune`.
@@ -82,16 +82,45 @@ pub fn tune(o: &TuneOptions) -> Result<Searched> {
         generations,
     };
     let mut csv = GenerationsCsv::create(&out, &evaluator)?;
-    let searched = search(&evaluator, &run, |g| {
-        eprintln!(
-            "generation {:>3}: best {:.4}, median {:.4}, best so far {:.4} ({} walks)",
-            g.index, g.best.score, g.median_score, g.best_so_far, g.evaluations
-        );
-        csv.push(g)
+    let parameters = &evaluator.recipe.parameters;
+    let searched = search(&evaluator, &run, |progress| match progress {
+        Progress::Generation(g) => {
+            eprintln!(
+                "generation {:>3}: best {:.4}, median {:.4}, best so far {:.4} ({} walks)",
+                g.index, g.best.score, g.median_score, g.best_so_far, g.evaluations
+            );
+            csv.push(g)
+        }
+        Progress::Step(s) => {
+            eprintln!(
+                "{}",
+                step_line(s, parameters.len(), &parameters[s.parameter].path)
+            );
+            Ok(())
+        }
     })?;
     let command = o.command(generations);
     write_best(&out, &evaluator, &searched, &command, o.seed)?;
     Ok(searched)
+}
+
+/// A coordinate search's line for one parameter tried, e.g.
+/// `sweep 1, 3 of 33 (states.early_s): + 4.1250, - 5.0211; current 4.1250 (moved)`.
+fn step_line(s: &Step, of: usize, path: &str) -> String {
+    let score = |x: Option<f64>| {
+        x.map_or("not walked (at its bound)".to_string(), |x| {
+            format!("{x:.4}")
+        })
+    };
+    format!(
+        "sweep {}, {} of {of} ({path}): + {}, - {}; current {:.4}{}",
+        s.sweep,
+        s.parameter + 1,
+        score(s.up),
+        score(s.down),
+        s.current,
+        if s.kept { " (moved)" } else { "" }
+    )
 }
 
 /// `heelstrike tune`: [`tune`], then a line on the best.

@@ -14,4 +14,4 @@ pub mod target;
 
 pub use evaluate::{Candidate, Evaluator};
 pub use recipe::Recipe;
-pub use search::{SearchRun, Searched, search};
+pub use search::{Progress, SearchRun, Searched, Step, search};

@@ -39,6 +39,32 @@ pub struct Generation {
     pub best_so_far: f64,
 }
 
+/// One parameter of a coordinate search's sweep, tried: what its two moves scored.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// The sweep, from 1.
+    pub sweep: usize,
+    /// The parameter's place in the recipe's order, from 0.
+    pub parameter: usize,
+    /// The value moved up and down by the step, and each one's score (`None`: the move was
+    /// clamped to where it started, so not walked).
+    pub up: Option<f64>,
+    pub down: Option<f64>,
+    /// The current gait's score after this parameter (lower than before it if a move was kept).
+    pub current: f64,
+    /// A move was kept.
+    pub kept: bool,
+}
+
+/// What a search reports as it goes.
+#[derive(Debug, Clone, Copy)]
+pub enum Progress<'a> {
+    /// A generation (a sweep of a coordinate search) has ended.
+    Generation(&'a Generation),
+    /// A coordinate search has tried one parameter (a sweep takes minutes; this says where it is).
+    Step(&'a Step),
+}
+
 /// The search's result.
 #[derive(Debug, Clone)]
 pub struct Searched {
@@ -90,12 +116,12 @@ fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool> {
         })
 }
 
-/// Runs the search; `each` sees every generation (a sweep of a coordinate search) as it ends
-/// (to write it at once).
+/// Runs the search; `each` sees every generation (a sweep of a coordinate search) as it ends (to
+/// write it at once) and, in a coordinate search, every parameter tried.
 pub fn search(
     e: &Evaluator,
     run: &SearchRun,
-    each: impl FnMut(&Generation) -> Result<()>,
+    each: impl FnMut(Progress<'_>) -> Result<()>,
 ) -> Result<Searched> {
     match e.recipe.search.method {
         Method::CmaEs => cma_es(e, run, each),
@@ -118,7 +144,7 @@ fn start_generation(e: &Evaluator) -> Generation {
 fn cma_es(
     e: &Evaluator,
     run: &SearchRun,
-    mut each: impl FnMut(&Generation) -> Result<()>,
+    mut each: impl FnMut(Progress<'_>) -> Result<()>,
 ) -> Result<Searched> {
     let r = &e.recipe;
     let mean: Vec<f64> = e
@@ -147,7 +173,7 @@ fn cma_es(
         })?;
     let pool = thread_pool(run.jobs)?;
     let g0 = start_generation(e);
-    each(&g0)?;
+    each(Progress::Generation(&g0))?;
     let mut best: Option<(Candidate, usize)> = Some((g0.best.clone(), 0));
     let mut generations: Vec<Generation> = vec![g0];
     let mut evaluations = 1;
@@ -169,7 +195,7 @@ fn cma_es(
             best_so_far: best.as_ref().map_or(f64::NAN, |b| b.0.score),
             best: batch.swap_remove(0),
         };
-        each(&g)?;
+        each(Progress::Generation(&g))?;
         generations.push(g);
         if end.is_some() {
             break;
@@ -192,12 +218,12 @@ fn cma_es(
 fn coordinate(
     e: &Evaluator,
     run: &SearchRun,
-    mut each: impl FnMut(&Generation) -> Result<()>,
+    mut each: impl FnMut(Progress<'_>) -> Result<()>,
 ) -> Result<Searched> {
     let r = &e.recipe;
     let pool = thread_pool(run.jobs)?;
     let g0 = start_generation(e);
-    each(&g0)?;
+    each(Progress::Generation(&g0))?;
     let mut current = g0.best.clone();
     let mut best_generation = 0;
     let mut evaluations = 1;
@@ -220,6 +246,8 @@ fn coordinate(
                     || (down != current.values).then(|| e.evaluate(&down, 0.0)),
                 )
             });
+            let (up_score, down_score) =
+                (up.as_ref().map(|c| c.score), down.as_ref().map(|c| c.score));
             let tried: Vec<Candidate> = [up, down].into_iter().flatten().collect();
             evaluations += tried.len();
             let better = tried
@@ -228,10 +256,19 @@ fn coordinate(
                 .filter(|c| c.score < current.score)
                 .cloned();
             walked.extend(tried);
+            let kept = better.is_some();
             if let Some(c) = better {
                 current = c;
                 moved = true;
             }
+            each(Progress::Step(&Step {
+                sweep: index,
+                parameter: k,
+                up: up_score,
+                down: down_score,
+                current: current.score,
+                kept,
+            }))?;
         }
         sort(&mut walked);
         let median_score = walked.get(walked.len() / 2).map_or(f64::NAN, |c| c.score);
@@ -249,7 +286,7 @@ fn coordinate(
                 walked.swap_remove(0)
             },
         };
-        each(&g)?;
+        each(Progress::Generation(&g))?;
         generations.push(g);
         if !moved {
             break;
