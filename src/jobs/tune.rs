@@ -104,8 +104,9 @@ pub fn tune(o: &TuneOptions) -> Result<Searched> {
     Ok(searched)
 }
 
-/// A coordinate search's line for one parameter tried, e.g.
-/// `sweep 1, 3 of 33 (states.early_s): + 4.1250, - 5.0211; current 4.1250 (moved)`.
+/// A coordinate search's line for one parameter tried:
+/// `sweep <s>, <k> of <n> (<path>): + <score>, - <score>; current <score>`, then ` (moved)` if a
+/// move was kept.
 fn step_line(s: &Step, of: usize, path: &str) -> String {
     let score = |x: Option<f64>| {
         x.map_or("not walked (at its bound)".to_string(), |x| {
