@@ -504,11 +504,49 @@ fn the_coordinate_recipes_load_against_their_start() {
         );
     }
     let mut best = load("gaits/tune/coordinate_1p4_best.toml");
+    let r = Recipe::load(Path::new("gaits/tune/coordinate_1p4b.toml"), &best).unwrap();
+    assert_eq!(
+        (r.search.method, r.parameters.len()),
+        (Method::Coordinate, 33)
+    );
+    for p in &r.parameters {
+        assert!(p.path.ends_with("[3][1]"), "{}", p.path);
+    }
+    // The forty-fifth: as the forty-fourth, but with bodies at 1.4 m/s scored on more than
+    // falling.
+    let scored_bodies = r
+        .scenarios
+        .iter()
+        .filter(|s| s.body.is_some() && s.speed_m_per_s == 1.4)
+        .inspect(|s| {
+            let t = s.targets.as_ref().unwrap();
+            assert!(
+                t.contains(&TargetKind::Fall) && t.len() > 1,
+                "{}",
+                s.label()
+            );
+        })
+        .count();
+    assert_eq!(scored_bodies, 3);
     assert_eq!(best.start.take(), from.start.take());
     for v in speeds().filter(|&v| v <= 1.2 + 1e-9 || v >= 1.6 - 1e-9) {
         assert_eq!(walked(&best, v), walked(&from, v), "at {v} m/s");
     }
     assert_ne!(walked(&best, 1.4), walked(&from, 1.4));
+    // The forty-sixth: the 0.8 m/s points, from today's default, at 0.8 m/s only.
+    let r = Recipe::load(Path::new("gaits/tune/coordinate_0p8.toml"), &from).unwrap();
+    assert_eq!(
+        (r.search.method, r.parameters.len()),
+        (Method::Coordinate, 33)
+    );
+    for p in &r.parameters {
+        assert!(p.path.ends_with("[0][1]"), "{}", p.path);
+    }
+    for s in &r.scenarios {
+        assert_eq!(s.speed_m_per_s, 0.8, "{}", s.label());
+        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
+        assert_eq!(fall_only, s.body.is_some(), "{}", s.label());
+    }
 }
 
 /// Each default made by a search of table points walks as the one before it wherever its
