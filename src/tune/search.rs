@@ -46,8 +46,8 @@ pub struct Step {
     pub sweep: usize,
     /// The parameter's place in the recipe's order, from 0.
     pub parameter: usize,
-    /// The value moved up and down by the step, and each one's score (`None`: the move was
-    /// clamped to where it started, so not walked).
+    /// The scores of the parameter moved up and down by the step (`None`: at its bound the move
+    /// was clamped to where it started, so not walked).
     pub up: Option<f64>,
     pub down: Option<f64>,
     /// The current gait's score after this parameter (lower than before it if a move was kept).
@@ -210,6 +210,26 @@ fn cma_es(
     })
 }
 
+/// The two candidates of `current` with parameter `k` moved up and down by `sigma` of its range
+/// (clamped to its bounds), walked in parallel; `None` where the clamp left it where it was.
+fn moves(e: &Evaluator, current: &Candidate, k: usize) -> (Option<Candidate>, Option<Candidate>) {
+    let p = &e.recipe.parameters[k];
+    let step = e.recipe.search.sigma * (p.max - p.min);
+    let moved_to = |to: f64| {
+        let mut values = current.values.clone();
+        values[k] = to.clamp(p.min, p.max);
+        values
+    };
+    let (up, down) = (
+        moved_to(current.values[k] + step),
+        moved_to(current.values[k] - step),
+    );
+    rayon::join(
+        || (up != current.values).then(|| e.evaluate(&up, 0.0)),
+        || (down != current.values).then(|| e.evaluate(&down, 0.0)),
+    )
+}
+
 /// The coordinate search: `run.generations` sweeps at most, each over the parameters in the
 /// recipe's order. For each, the two candidates with it moved by ± `sigma` of its range (within
 /// its bounds) are walked, and the better (the + one on a tie) becomes the current gait if it
@@ -231,21 +251,8 @@ fn coordinate(
     for index in 1..=run.generations {
         let mut walked: Vec<Candidate> = Vec::new();
         let mut moved = false;
-        for (k, p) in r.parameters.iter().enumerate() {
-            let step = r.search.sigma * (p.max - p.min);
-            let x = current.values[k];
-            let moved_to = |to: f64| {
-                let mut values = current.values.clone();
-                values[k] = to.clamp(p.min, p.max);
-                values
-            };
-            let (up, down) = (moved_to(x + step), moved_to(x - step));
-            let (up, down) = pool.install(|| {
-                rayon::join(
-                    || (up != current.values).then(|| e.evaluate(&up, 0.0)),
-                    || (down != current.values).then(|| e.evaluate(&down, 0.0)),
-                )
-            });
+        for k in 0..r.parameters.len() {
+            let (up, down) = pool.install(|| moves(e, &current, k));
             let (up_score, down_score) =
                 (up.as_ref().map(|c| c.score), down.as_ref().map(|c| c.score));
             let tried: Vec<Candidate> = [up, down].into_iter().flatten().collect();
