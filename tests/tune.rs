@@ -547,6 +547,24 @@ fn the_coordinate_recipes_load_against_their_start() {
         let fall_only = s.targets == Some(vec![TargetKind::Fall]);
         assert_eq!(fall_only, s.body.is_some(), "{}", s.label());
     }
+    // Its best moved 0.8 m/s points only; the forty-seventh starts there, its bodies scored on
+    // every target.
+    let mut best = load("gaits/tune/coordinate_0p8_best.toml");
+    let r = Recipe::load(Path::new("gaits/tune/coordinate_0p8b.toml"), &best).unwrap();
+    assert_eq!(r.parameters.len(), 33);
+    assert!(r.parameters.iter().all(|p| p.path.ends_with("[0][1]")));
+    let bodies: Vec<_> = r.scenarios.iter().filter(|s| s.body.is_some()).collect();
+    assert_eq!(bodies.len(), 3);
+    assert!(
+        bodies
+            .iter()
+            .all(|s| s.targets.is_none() && s.speed_m_per_s == 0.8)
+    );
+    assert_eq!(best.start.take(), load("gaits/walk.toml").start);
+    for v in speeds().filter(|&v| v >= 1.0 - 1e-9) {
+        assert_eq!(walked(&best, v), walked(&from, v), "at {v} m/s");
+    }
+    assert_ne!(walked(&best, 0.8), walked(&from, 0.8));
 }
 
 /// Each default made by a search of table points walks as the one before it wherever its
