@@ -577,8 +577,9 @@ fn the_coordinate_recipes_load_against_their_start() {
 /// 1.4 m/s, the default of fc2214d (the thirty-fourth's best with the thirty-first's 1.4 m/s
 /// points copied in by hand) as the thirty-fourth's up to 1.2 m/s and as the thirty-first's at
 /// 1.4 m/s, the default of ad09337 as that of fc2214d up to 1.4 m/s and, but for three values
-/// set by hand, from 1.6 m/s, and today's default, the forty-third's best (1.6 m/s), as the
-/// default of ad09337 up to 1.4 m/s.
+/// set by hand, from 1.6 m/s, the default of 69aa0dd, the forty-third's best (1.6 m/s), as the
+/// default of ad09337 up to 1.4 m/s, and today's default, the forty-seventh's best (0.8 m/s), as
+/// the default of 69aa0dd from 1.0 m/s.
 /// `[start]`s are compared apart (the default of fa512fa's was written in by hand after the
 /// twenty-ninth search).
 #[test]
@@ -622,16 +623,22 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
             9.0,
         ),
         (
-            "gaits/walk.toml",
+            "gaits/tune/coordinate_1p6_best.toml",
             "gaits/tune/torque_1p6_best.toml",
             1.2,
             9.0,
         ),
         (
-            "gaits/walk.toml",
+            "gaits/tune/coordinate_1p6_best.toml",
             "gaits/tune/knee_1p4_start.toml",
             1.4,
             9.0,
+        ),
+        (
+            "gaits/walk.toml",
+            "gaits/tune/coordinate_1p6_best.toml",
+            0.0,
+            1.0,
         ),
     ];
     for (after, before, lo, hi) in steps {
@@ -654,17 +661,19 @@ fn each_tables_default_walks_as_the_one_before_away_from_its_points() {
     assert_eq!((start.speeds_m_per_s, start.ramp_s), ([0.9, 1.05], 2.0));
     at_1_4.start = None;
     assert_eq!(walked(&default, 1.4), walked(&at_1_4, 1.4));
-    // It is the forty-third search's best, whose start walks as the default of ad09337 and
-    // which moved only 1.6 m/s points: up to 1.4 m/s it is that default.
-    let mut best = load("gaits/tune/coordinate_1p6_best.toml");
+    // It is the forty-seventh search's best; the forty-sixth and forty-seventh moved only
+    // 0.8 m/s points of the forty-third's best, whose start walks as the default of ad09337 and
+    // which moved only 1.6 m/s points: at 1.0-1.4 m/s it is that default.
+    let mut best = load("gaits/tune/coordinate_0p8b_best.toml");
     assert_eq!(best.start.take(), Some(start));
     for v in speeds() {
         assert_eq!(walked(&default, v), walked(&best, v), "at {v} m/s");
     }
-    for v in speeds().filter(|&v| v <= 1.4 + 1e-9) {
+    for v in speeds().filter(|&v| (1.0 - 1e-9..=1.4 + 1e-9).contains(&v)) {
         assert_eq!(walked(&default, v), default_of_e48ec1b(v), "at {v} m/s");
     }
     assert_ne!(walked(&default, 1.6), default_of_e48ec1b(1.6));
+    assert_ne!(walked(&default, 0.8), default_of_e48ec1b(0.8));
 }
 
 /// Every shipped recipe names the steps it was searched on: the contacts (rapier's 60 Hz for
