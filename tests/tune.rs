@@ -438,6 +438,22 @@ fn the_fortieth_recipes_load_against_their_start() {
     }
 }
 
+/// A coordinate-search recipe of the thirty-three points of one speed (each parameter's path
+/// ends with `point`, e.g. `[3][1]` for 1.4 m/s), loaded against `start`.
+fn coordinate_recipe(file: &str, start: &Gait, point: &str) -> Recipe {
+    let r = Recipe::load(Path::new(file), start).unwrap();
+    assert_eq!(
+        r.search.method,
+        heelstrike::tune::recipe::Method::Coordinate,
+        "{file}"
+    );
+    assert_eq!(r.parameters.len(), 33, "{file}");
+    for p in &r.parameters {
+        assert!(p.path.ends_with(point), "{file}: {}", p.path);
+    }
+    r
+}
+
 /// The forty-second and forty-third searches' start (the forty-fourth's is the forty-third's best)
 /// is the default of ad09337 with fifteen more
 /// fields given over speed at their values: it walks as that default (up to 1.4 m/s and from
@@ -446,7 +462,6 @@ fn the_fortieth_recipes_load_against_their_start() {
 /// that pass 1.2 m/s at their start, and the bodies, scored on falling only.
 #[test]
 fn the_coordinate_recipes_load_against_their_start() {
-    use heelstrike::tune::recipe::Method;
     let mut start = load("gaits/tune/coordinate_start.toml");
     assert_eq!(start.states.by_speed.as_ref().unwrap().fields.len(), 31);
     let band = start.start.take();
@@ -455,12 +470,7 @@ fn the_coordinate_recipes_load_against_their_start() {
         assert_eq!(walked(&start, v), default_of_e48ec1b(v), "at {v} m/s");
     }
     start.start = band;
-    let r = Recipe::load(Path::new("gaits/tune/coordinate_1p2.toml"), &start).unwrap();
-    assert_eq!(r.search.method, Method::Coordinate);
-    assert_eq!(r.parameters.len(), 33);
-    for p in &r.parameters {
-        assert!(p.path.ends_with("[2][1]"), "{}", p.path);
-    }
+    let r = coordinate_recipe("gaits/tune/coordinate_1p2.toml", &start, "[2][1]");
     for s in &r.scenarios {
         let fall_only = s.targets == Some(vec![TargetKind::Fall]);
         assert_eq!(
@@ -470,14 +480,7 @@ fn the_coordinate_recipes_load_against_their_start() {
             s.label()
         );
     }
-    let r = Recipe::load(Path::new("gaits/tune/coordinate_1p6.toml"), &start).unwrap();
-    assert_eq!(
-        (r.search.method, r.parameters.len()),
-        (Method::Coordinate, 33)
-    );
-    for p in &r.parameters {
-        assert!(p.path.ends_with("[4][1]"), "{}", p.path);
-    }
+    let r = coordinate_recipe("gaits/tune/coordinate_1p6.toml", &start, "[4][1]");
     for s in &r.scenarios {
         assert_eq!(s.speed_m_per_s, 1.6, "{}", s.label());
         let fall_only = s.targets == Some(vec![TargetKind::Fall]);
@@ -486,14 +489,7 @@ fn the_coordinate_recipes_load_against_their_start() {
     // The forty-fourth: the 1.4 m/s points, from the forty-third's best (today's default), the
     // walks at 1.6 m/s and the bodies scored on falling only; its best moved 1.4 m/s points only.
     let mut from = load("gaits/tune/coordinate_1p6_best.toml");
-    let r = Recipe::load(Path::new("gaits/tune/coordinate_1p4.toml"), &from).unwrap();
-    assert_eq!(
-        (r.search.method, r.parameters.len()),
-        (Method::Coordinate, 33)
-    );
-    for p in &r.parameters {
-        assert!(p.path.ends_with("[3][1]"), "{}", p.path);
-    }
+    let r = coordinate_recipe("gaits/tune/coordinate_1p4.toml", &from, "[3][1]");
     for s in &r.scenarios {
         let fall_only = s.targets == Some(vec![TargetKind::Fall]);
         assert_eq!(
@@ -504,14 +500,7 @@ fn the_coordinate_recipes_load_against_their_start() {
         );
     }
     let mut best = load("gaits/tune/coordinate_1p4_best.toml");
-    let r = Recipe::load(Path::new("gaits/tune/coordinate_1p4b.toml"), &best).unwrap();
-    assert_eq!(
-        (r.search.method, r.parameters.len()),
-        (Method::Coordinate, 33)
-    );
-    for p in &r.parameters {
-        assert!(p.path.ends_with("[3][1]"), "{}", p.path);
-    }
+    let r = coordinate_recipe("gaits/tune/coordinate_1p4b.toml", &best, "[3][1]");
     // The forty-fifth: as the forty-fourth, but with bodies at 1.4 m/s scored on more than
     // falling.
     let scored_bodies = r
@@ -528,20 +517,27 @@ fn the_coordinate_recipes_load_against_their_start() {
         })
         .count();
     assert_eq!(scored_bodies, 3);
+    // Its continuation: the same, with the grid's sixteen walks at 1.6 m/s on falling.
+    let c = coordinate_recipe("gaits/tune/coordinate_1p4c.toml", &best, "[3][1]");
+    let at_1_6: Vec<_> = c
+        .scenarios
+        .iter()
+        .filter(|s| s.speed_m_per_s == 1.6 && s.body.is_none())
+        .collect();
+    assert_eq!(at_1_6.len(), 16);
+    assert!(
+        at_1_6
+            .iter()
+            .all(|s| s.targets == Some(vec![TargetKind::Fall]))
+    );
+    assert_eq!(c.scenarios.len(), r.scenarios.len() - 3 + 16);
     assert_eq!(best.start.take(), from.start.take());
     for v in speeds().filter(|&v| v <= 1.2 + 1e-9 || v >= 1.6 - 1e-9) {
         assert_eq!(walked(&best, v), walked(&from, v), "at {v} m/s");
     }
     assert_ne!(walked(&best, 1.4), walked(&from, 1.4));
     // The forty-sixth: the 0.8 m/s points, from today's default, at 0.8 m/s only.
-    let r = Recipe::load(Path::new("gaits/tune/coordinate_0p8.toml"), &from).unwrap();
-    assert_eq!(
-        (r.search.method, r.parameters.len()),
-        (Method::Coordinate, 33)
-    );
-    for p in &r.parameters {
-        assert!(p.path.ends_with("[0][1]"), "{}", p.path);
-    }
+    let r = coordinate_recipe("gaits/tune/coordinate_0p8.toml", &from, "[0][1]");
     for s in &r.scenarios {
         assert_eq!(s.speed_m_per_s, 0.8, "{}", s.label());
         let fall_only = s.targets == Some(vec![TargetKind::Fall]);
@@ -550,9 +546,7 @@ fn the_coordinate_recipes_load_against_their_start() {
     // Its best moved 0.8 m/s points only; the forty-seventh starts there, its bodies scored on
     // every target.
     let mut best = load("gaits/tune/coordinate_0p8_best.toml");
-    let r = Recipe::load(Path::new("gaits/tune/coordinate_0p8b.toml"), &best).unwrap();
-    assert_eq!(r.parameters.len(), 33);
-    assert!(r.parameters.iter().all(|p| p.path.ends_with("[0][1]")));
+    let r = coordinate_recipe("gaits/tune/coordinate_0p8b.toml", &best, "[0][1]");
     let bodies: Vec<_> = r.scenarios.iter().filter(|s| s.body.is_some()).collect();
     assert_eq!(bodies.len(), 3);
     assert!(
