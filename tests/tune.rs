@@ -559,6 +559,18 @@ fn the_coordinate_recipes_load_against_their_start() {
         assert_eq!(walked(&best, v), walked(&from, v), "at {v} m/s");
     }
     assert_ne!(walked(&best, 0.8), walked(&from, 0.8));
+    // The forty-eighth: the 1.0 m/s points, from the forty-seventh's best, scored at 1.0 m/s
+    // (the bodies too), and on falling at the speeds whose start reads them.
+    best.start = load("gaits/walk.toml").start;
+    let r = coordinate_recipe("gaits/tune/coordinate_1p0.toml", &best, "[1][1]");
+    for s in &r.scenarios {
+        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
+        assert_eq!(fall_only, s.speed_m_per_s != 1.0, "{}", s.label());
+        assert!(fall_only || s.targets.is_none(), "{}", s.label());
+    }
+    for v in [0.8, 1.2, 1.4, 1.6] {
+        assert!(r.scenarios.iter().any(|s| s.speed_m_per_s == v), "{v} m/s");
+    }
 }
 
 /// Each default made by a search of table points walks as the one before it wherever its
