@@ -571,6 +571,23 @@ fn the_coordinate_recipes_load_against_their_start() {
     for v in [0.8, 1.2, 1.4, 1.6] {
         assert!(r.scenarios.iter().any(|s| s.speed_m_per_s == v), "{v} m/s");
     }
+    // Its best and its continuation's (the 1.5 m body at 1.4 m/s held too) moved 1.0 m/s
+    // points only.
+    let mut first = load("gaits/tune/coordinate_1p0_best.toml");
+    let c = coordinate_recipe("gaits/tune/coordinate_1p0b.toml", &first, "[1][1]");
+    assert_eq!(c.scenarios.len(), r.scenarios.len() + 1);
+    assert!(c.scenarios.iter().any(|s| s.speed_m_per_s == 1.4
+        && s.body.as_ref().is_some_and(|b| b.height_m == 1.5)
+        && s.targets == Some(vec![TargetKind::Fall])));
+    let mut then = load("gaits/tune/coordinate_1p0b_best.toml");
+    let mut start = load("gaits/tune/coordinate_0p8b_best.toml");
+    (start.start, first.start, then.start) = (None, None, None);
+    for v in speeds().filter(|&v| v <= 0.8 + 1e-9 || v >= 1.2 - 1e-9) {
+        assert_eq!(walked(&first, v), walked(&start, v), "at {v} m/s");
+        assert_eq!(walked(&then, v), walked(&start, v), "at {v} m/s");
+    }
+    assert_ne!(walked(&first, 1.0), walked(&start, 1.0));
+    assert_ne!(walked(&then, 1.0), walked(&first, 1.0));
 }
 
 /// Each default made by a search of table points walks as the one before it wherever its
