@@ -10,6 +10,7 @@ use heelstrike::jobs::tune::{TuneOptions, tune};
 use heelstrike::sim::setup::StepSettings;
 use heelstrike::tune::Recipe;
 use heelstrike::tune::objective::{MISSING, Observed, human_cadence, term};
+use heelstrike::tune::recipe::TuneScenario;
 use heelstrike::tune::target::{Target, TargetKind};
 use std::path::{Path, PathBuf};
 
@@ -454,6 +455,14 @@ fn coordinate_recipe(file: &str, start: &Gait, point: &str) -> Recipe {
     r
 }
 
+/// Every scenario of `r` is scored on falling alone, or (where `scored` says so) on more.
+fn scored_where(r: &Recipe, scored: impl Fn(&TuneScenario) -> bool) {
+    for s in &r.scenarios {
+        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
+        assert_eq!(fall_only, !scored(s), "{}: {}", r.file.display(), s.label());
+    }
+}
+
 /// The forty-second and forty-third searches' start (the forty-fourth's is the forty-third's best)
 /// is the default of ad09337 with fifteen more
 /// fields given over speed at their values: it walks as that default (up to 1.4 m/s and from
@@ -471,34 +480,15 @@ fn the_coordinate_recipes_load_against_their_start() {
     }
     start.start = band;
     let r = coordinate_recipe("gaits/tune/coordinate_1p2.toml", &start, "[2][1]");
-    for s in &r.scenarios {
-        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
-        assert_eq!(
-            fall_only,
-            s.speed_m_per_s != 1.2 || s.body.is_some(),
-            "{}",
-            s.label()
-        );
-    }
+    scored_where(&r, |s| s.speed_m_per_s == 1.2 && s.body.is_none());
     let r = coordinate_recipe("gaits/tune/coordinate_1p6.toml", &start, "[4][1]");
-    for s in &r.scenarios {
-        assert_eq!(s.speed_m_per_s, 1.6, "{}", s.label());
-        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
-        assert_eq!(fall_only, s.body.is_some(), "{}", s.label());
-    }
+    assert!(r.scenarios.iter().all(|s| s.speed_m_per_s == 1.6));
+    scored_where(&r, |s| s.body.is_none());
     // The forty-fourth: the 1.4 m/s points, from the forty-third's best (today's default), the
     // walks at 1.6 m/s and the bodies scored on falling only; its best moved 1.4 m/s points only.
     let mut from = load("gaits/tune/coordinate_1p6_best.toml");
     let r = coordinate_recipe("gaits/tune/coordinate_1p4.toml", &from, "[3][1]");
-    for s in &r.scenarios {
-        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
-        assert_eq!(
-            fall_only,
-            s.speed_m_per_s != 1.4 || s.body.is_some(),
-            "{}",
-            s.label()
-        );
-    }
+    scored_where(&r, |s| s.speed_m_per_s == 1.4 && s.body.is_none());
     let mut best = load("gaits/tune/coordinate_1p4_best.toml");
     let r = coordinate_recipe("gaits/tune/coordinate_1p4b.toml", &best, "[3][1]");
     // The forty-fifth: as the forty-fourth, but with bodies at 1.4 m/s scored on more than
@@ -538,11 +528,8 @@ fn the_coordinate_recipes_load_against_their_start() {
     assert_ne!(walked(&best, 1.4), walked(&from, 1.4));
     // The forty-sixth: the 0.8 m/s points, from today's default, at 0.8 m/s only.
     let r = coordinate_recipe("gaits/tune/coordinate_0p8.toml", &from, "[0][1]");
-    for s in &r.scenarios {
-        assert_eq!(s.speed_m_per_s, 0.8, "{}", s.label());
-        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
-        assert_eq!(fall_only, s.body.is_some(), "{}", s.label());
-    }
+    assert!(r.scenarios.iter().all(|s| s.speed_m_per_s == 0.8));
+    scored_where(&r, |s| s.body.is_none());
     // Its best moved 0.8 m/s points only; the forty-seventh starts there, its bodies scored on
     // every target.
     let mut best = load("gaits/tune/coordinate_0p8_best.toml");
@@ -561,13 +548,14 @@ fn the_coordinate_recipes_load_against_their_start() {
     assert_ne!(walked(&best, 0.8), walked(&from, 0.8));
     // The forty-eighth: the 1.0 m/s points, from the forty-seventh's best, scored at 1.0 m/s
     // (the bodies too), and on falling at the speeds whose start reads them.
-    best.start = load("gaits/walk.toml").start;
     let r = coordinate_recipe("gaits/tune/coordinate_1p0.toml", &best, "[1][1]");
-    for s in &r.scenarios {
-        let fall_only = s.targets == Some(vec![TargetKind::Fall]);
-        assert_eq!(fall_only, s.speed_m_per_s != 1.0, "{}", s.label());
-        assert!(fall_only || s.targets.is_none(), "{}", s.label());
-    }
+    scored_where(&r, |s| s.speed_m_per_s == 1.0);
+    // Those at 1.0 m/s, the bodies with them, on every target.
+    assert!(
+        r.scenarios
+            .iter()
+            .all(|s| s.speed_m_per_s != 1.0 || s.targets.is_none())
+    );
     for v in [0.8, 1.2, 1.4, 1.6] {
         assert!(r.scenarios.iter().any(|s| s.speed_m_per_s == v), "{v} m/s");
     }
